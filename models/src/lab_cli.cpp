@@ -1,0 +1,324 @@
+#include "screener/models/lab_cli.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "screener/common/catalogue.h"
+#include "screener/common/corpus.h"
+#include "screener/common/importer.h"
+#include "screener/common/question_mapper.h"
+#include "screener/models/synthetic_cohort.h"
+
+namespace screener {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+int Fail(const Status& s) {
+  std::cerr << "screener-lab: error: " << s.message() << "\n";
+  return kExitFailure;
+}
+
+Result<QuestionCatalogue> LoadCatalogue(const std::string& path) {
+  return QuestionCatalogue::Load(path.empty() ? DefaultCataloguePath() : path);
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---------------------------------------------------------------- import
+struct ImportArgs {
+  std::vector<std::string> inputs;
+  std::string out, labels, speakers, pattern, catalogue;
+  bool skip_bad = false, verbatim = false, json = false;
+  double threshold = QuestionMapperOptions{}.threshold;
+};
+
+int RunImport(const ImportArgs& a) {
+  auto cat = LoadCatalogue(a.catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  ImportOptions o;
+  o.inputs = a.inputs;
+  o.labels_path = a.labels;
+  o.participant_pattern = a.pattern;
+  o.skip_bad = a.skip_bad;
+  o.chat.verbatim = a.verbatim;
+  o.mapper.threshold = a.threshold;
+  if (!a.speakers.empty()) {
+    Status s = ParseSpeakerRoles(a.speakers, &o.speakers);
+    if (!s.ok()) return Fail(s);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto report = ImportCorpus(*cat, o, a.out);
+  if (!report.ok()) return Fail(report.status());
+  const double secs = SecondsSince(t0);
+  if (a.json) {
+    std::cout << report->ToJson(o, *cat);
+    return kExitOk;
+  }
+  const ImportReport& r = *report;
+  std::printf("imported %d files into %s in %.2f s\n", r.files, a.out.c_str(), secs);
+  std::printf("  participants %d, conversations %d, questions %lld (answered %lld)\n",
+              r.participants, r.conversations, static_cast<long long>(r.turns),
+              static_cast<long long>(r.answered_turns));
+  std::printf("  mapped %lld, below threshold -> unspecified %lld, ids given %lld, mean score %.3f\n",
+              static_cast<long long>(r.mapped), static_cast<long long>(r.below_threshold),
+              static_cast<long long>(r.given_question_ids), r.mean_score);
+  if (!r.labels.empty()) {
+    std::printf("  labels:");
+    for (const auto& [l, n] : r.labels) std::printf(" %s %d", l.c_str(), n);
+    std::printf("\n");
+  }
+  if (!r.skipped.empty()) {
+    std::printf("  skipped %zu problems (--skip-bad); see import-report.json:\n", r.skipped.size());
+    for (std::size_t i = 0; i < r.skipped.size() && i < 10; ++i) {
+      const auto& p = r.skipped[i];
+      std::printf("    %s%s: %s\n", p.file.c_str(),
+                  p.line ? (":" + std::to_string(p.line)).c_str() : "", p.problem.c_str());
+    }
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- synth
+struct SynthArgs {
+  std::string out, catalogue;
+  SynthOptions options;
+  bool json = false;
+};
+
+nlohmann::ordered_json SummaryJson(const SynthSummary& s) {
+  return {{"participants", s.participants},
+          {"mci", s.mci},
+          {"nl", s.nl},
+          {"conversations", s.conversations},
+          {"question_turns", s.question_turns},
+          {"min_turns_per_conversation", s.min_turns_per_conversation},
+          {"max_turns_per_conversation", s.max_turns_per_conversation}};
+}
+
+int RunSynth(const SynthArgs& a) {
+  auto cat = LoadCatalogue(a.catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto summary = WriteSyntheticCohort(*cat, a.options, a.out);
+  if (!summary.ok()) return Fail(summary.status());
+  if (a.json) {
+    auto j = SummaryJson(*summary);
+    j["seed"] = a.options.seed;
+    j["seconds"] = SecondsSince(t0);
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  const SynthSummary& s = *summary;
+  std::printf("wrote synthetic cohort (seed %llu, generator v%d) to %s in %.2f s\n",
+              static_cast<unsigned long long>(a.options.seed), kSyntheticCohortVersion,
+              a.out.c_str(), SecondsSince(t0));
+  std::printf("  participants %d (MCI %d, NL %d), conversations %d, question turns %lld\n",
+              s.participants, s.mci, s.nl, s.conversations,
+              static_cast<long long>(s.question_turns));
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- summary
+int RunSummary(const std::string& dir, const std::string& catalogue, bool json) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadCorpus(dir, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  int mci = 0, nl = 0, unlabelled = 0, conversations = 0;
+  long long turns = 0, answered = 0, words = 0;
+  std::vector<std::size_t> per_conv;
+  std::vector<long long> per_category(kCategoryCount, 0);
+  for (const auto& p : corpus->participants) {
+    if (!p.label) ++unlabelled;
+    else if (*p.label == Label::kMCI) ++mci;
+    else ++nl;
+    for (const auto& c : p.conversations) {
+      ++conversations;
+      per_conv.push_back(c.turns.size());
+      for (const auto& t : c.turns) {
+        ++turns;
+        ++per_category[static_cast<std::size_t>(cat->question(t.question).category)];
+        if (!t.answered) continue;
+        ++answered;
+        bool in_word = false;
+        for (char ch : t.response) {
+          bool sp = ch == ' ';
+          if (!sp && !in_word) ++words;
+          in_word = !sp;
+        }
+      }
+    }
+  }
+  std::sort(per_conv.begin(), per_conv.end());
+  const std::size_t median = per_conv.empty() ? 0 : per_conv[per_conv.size() / 2];
+  const int n = static_cast<int>(corpus->participants.size());
+  if (json) {
+    nlohmann::ordered_json j = {{"corpus", dir},
+                                {"transcripts_sha256", corpus->transcripts_sha256},
+                                {"participants", n},
+                                {"mci", mci},
+                                {"nl", nl},
+                                {"unlabelled", unlabelled},
+                                {"conversations", conversations},
+                                {"turns", turns},
+                                {"answered_turns", answered},
+                                {"median_turns_per_conversation", median},
+                                {"max_turns_per_conversation", per_conv.empty() ? 0 : per_conv.back()},
+                                {"mean_words_per_answer", answered ? double(words) / answered : 0.0}};
+    nlohmann::ordered_json cats;
+    for (std::size_t c = 0; c < kCategoryCount; ++c)
+      cats[std::string(CategoryName(static_cast<Category>(c)))] = per_category[c];
+    j["turns_per_category"] = cats;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::printf("corpus %s (transcripts sha256 %.12s)\n", dir.c_str(),
+              corpus->transcripts_sha256.c_str());
+  std::printf("  participants %d: MCI %d, NL %d, unlabelled %d\n", n, mci, nl, unlabelled);
+  std::printf("  conversations %d (%.2f per participant), turns %lld (answered %lld)\n",
+              conversations, n ? double(conversations) / n : 0.0, turns, answered);
+  std::printf("  turns per conversation: median %zu, max %zu; words per answer: mean %.1f\n", median,
+              per_conv.empty() ? std::size_t{0} : per_conv.back(),
+              answered ? double(words) / answered : 0.0);
+  std::printf("  turns by category:");
+  for (std::size_t c = 0; c < kCategoryCount; ++c)
+    if (per_category[c]) std::printf(" %s %lld", std::string(CategoryName(static_cast<Category>(c))).c_str(), per_category[c]);
+  std::printf("\n");
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- mapping-eval
+int RunMappingEval(const std::string& labelled, const std::string& catalogue, double threshold,
+                   bool sweep, bool json) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto text = ReadFile(labelled);
+  if (!text.ok()) return Fail(text.status());
+  std::vector<std::pair<std::string, std::size_t>> items;
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text->size()) {
+    std::size_t end = text->find('\n', pos);
+    if (end == std::string::npos) end = text->size();
+    std::string line = text->substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = labelled + ":" + std::to_string(line_no) + ": ";
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("text") || !j.contains("question_id") ||
+        !j["text"].is_string() || !j["question_id"].is_string())
+      return Fail(Status::InvalidArgument(where + "expected {\"text\": ..., \"question_id\": ...}"));
+    auto q = cat->IndexOf(j["question_id"].get<std::string>());
+    if (!q) return Fail(Status::InvalidArgument(where + "unknown question_id"));
+    items.emplace_back(j["text"].get<std::string>(), *q);
+  }
+  if (items.empty()) return Fail(Status::InvalidArgument(labelled + ": no items"));
+  std::vector<double> thresholds = {threshold};
+  if (sweep) {
+    thresholds.clear();
+    for (int t = 5; t <= 60; t += 5) thresholds.push_back(t / 100.0);
+  }
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (double th : thresholds) {
+    QuestionMapperOptions mo;
+    mo.threshold = th;
+    QuestionMapper mapper(*cat, mo);
+    int correct = 0, correct_unspec = 0, n_unspec = 0;
+    for (const auto& [t, q] : items) {
+      bool unspec = cat->question(q).category == Category::kUnspecified;
+      bool ok = mapper.Map(t).question == q;
+      correct += ok;
+      n_unspec += unspec;
+      correct_unspec += ok && unspec;
+    }
+    const double acc = double(correct) / items.size();
+    rows.push_back({{"threshold", th},
+                    {"items", items.size()},
+                    {"top1_accuracy", acc},
+                    {"unspecified_items", n_unspec},
+                    {"unspecified_correct", correct_unspec}});
+    if (!json)
+      std::printf("threshold %.2f: top-1 accuracy %.4f (%d/%zu); unspecified %d/%d\n", th, acc,
+                  correct, items.size(), correct_unspec, n_unspec);
+  }
+  if (json) std::cout << rows.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunLab(int argc, char** argv) {
+  CLI::App app{"screener-lab: offline tool of the Screener MCI screening service"};
+  app.require_subcommand(1);
+  std::string catalogue;
+  app.add_option("--catalogue", catalogue, "question catalogue (default: schema/questions.json)");
+
+  ImportArgs ia;
+  auto* imp = app.add_subcommand("import", "import JSONL / CHAT transcripts into a corpus directory");
+  imp->add_option("inputs", ia.inputs, "JSONL or .cha files, or directories of them")->required();
+  imp->add_option("--out", ia.out, "corpus directory to write")->required();
+  imp->add_option("--labels", ia.labels, "labels.csv (participant,label with MCI or NL)");
+  imp->add_option("--speakers", ia.speakers,
+                  "CHAT speaker roles, e.g. MOT=interviewer,CHI=participant,COL=other "
+                  "(default INV=interviewer,PAR=participant)");
+  imp->add_option("--participant-pattern", ia.pattern,
+                  "regex whose first group of a CHAT file stem is the participant id");
+  imp->add_option("--threshold", ia.threshold, "question-mapping similarity threshold")
+      ->check(CLI::Range(0.0, 1.0));
+  imp->add_flag("--skip-bad", ia.skip_bad, "skip bad lines and report them instead of failing");
+  imp->add_flag("--verbatim", ia.verbatim, "CHAT: keep retraced words and original forms");
+  imp->add_flag("--json", ia.json, "print the import report as JSON");
+
+  SynthArgs sa;
+  auto* syn = app.add_subcommand("synth", "generate the synthetic cohort");
+  syn->add_option("--out", sa.out, "corpus directory to write")->required();
+  syn->add_option("--seed", sa.options.seed, "seed of all randomness");
+  syn->add_option("--participants", sa.options.participants, "number of participants")
+      ->check(CLI::PositiveNumber);
+  syn->add_option("--mci-fraction", sa.options.mci_fraction, "fraction of participants with MCI")
+      ->check(CLI::Range(0.0, 1.0));
+  syn->add_flag("--with-question-ids", sa.options.with_question_ids,
+                "write the true question_id on interviewer lines");
+  syn->add_flag("--json", sa.json, "print the summary as JSON");
+
+  std::string corpus_dir;
+  bool summary_json = false;
+  auto* sum = app.add_subcommand("summary", "summarise an imported corpus directory");
+  sum->add_option("--corpus", corpus_dir, "corpus directory")->required();
+  sum->add_flag("--json", summary_json, "print JSON");
+
+  std::string labelled;
+  double threshold = QuestionMapperOptions{}.threshold;
+  bool sweep = false, eval_json = false;
+  auto* me = app.add_subcommand("mapping-eval",
+                                "top-1 accuracy of question mapping on a labelled JSONL set");
+  me->add_option("--labelled", labelled, "JSONL of {\"text\", \"question_id\"}")->required();
+  me->add_option("--threshold", threshold, "similarity threshold")->check(CLI::Range(0.0, 1.0));
+  me->add_flag("--sweep", sweep, "evaluate thresholds 0.05..0.60");
+  me->add_flag("--json", eval_json, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  ia.catalogue = catalogue;
+  sa.catalogue = catalogue;
+  if (*imp) return RunImport(ia);
+  if (*syn) return RunSynth(sa);
+  if (*sum) return RunSummary(corpus_dir, catalogue, summary_json);
+  if (*me) return RunMappingEval(labelled, catalogue, threshold, sweep, eval_json);
+  return kExitUsage;
+}
+
+}  // namespace screener

@@ -1,0 +1,427 @@
+#include "synth_text.h"
+
+#include <cmath>
+
+namespace screener::synth {
+namespace {
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n'; }
+bool IsPunct(char c) { return c == ',' || c == '.' || c == '?' || c == '!' || c == ';'; }
+bool IsPunctOnly(std::string_view w) {
+  if (w.empty()) return false;
+  for (char c : w)
+    if (!IsPunct(c)) return false;
+  return true;
+}
+
+class Parser {
+ public:
+  Parser(std::string_view src, FactLookup lookup) : src_(src), lookup_(lookup) {}
+
+  bool Parse(Template* out, std::string* error) {
+    out->needs = 0;
+    needs_ = &out->needs;
+    out->nodes = Seq(false);
+    if (error_.empty() && pos_ < src_.size())
+      error_ = "unexpected '" + std::string(1, src_[pos_]) + "'";
+    if (!error_.empty()) {
+      *error = "template \"" + std::string(src_) + "\": " + error_ + " at offset " +
+               std::to_string(pos_);
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<Node> Seq(bool in_group) {
+    std::vector<Node> seq;
+    while (error_.empty()) {
+      while (pos_ < src_.size() && IsSpace(src_[pos_])) ++pos_;
+      if (pos_ >= src_.size()) {
+        if (in_group) error_ = "unterminated '['";
+        break;
+      }
+      const char c = src_[pos_];
+      if (c == '|' || c == ']') {
+        if (!in_group) error_ = "'|' or ']' outside a group";
+        break;
+      }
+      if (c == '[') {
+        seq.push_back(Group(Node::kAlt));
+      } else if ((c == '~' || c == '^') && pos_ + 1 < src_.size() && src_[pos_ + 1] == '[') {
+        ++pos_;
+        seq.push_back(Group(c == '~' ? Node::kSyn : Node::kIndef));
+      } else if (c == '{') {
+        seq.push_back(Slot());
+      } else if (c == '}') {
+        error_ = "'}' without '{'";
+      } else {
+        std::size_t start = pos_;
+        while (pos_ < src_.size() && !IsSpace(src_[pos_]) && src_[pos_] != '[' &&
+               src_[pos_] != ']' && src_[pos_] != '|' && src_[pos_] != '{' && src_[pos_] != '}')
+          ++pos_;
+        Node n;
+        n.kind = Node::kWord;
+        n.word = std::string(src_.substr(start, pos_ - start));
+        seq.push_back(std::move(n));
+      }
+    }
+    return seq;
+  }
+
+  Node Group(Node::Kind kind) {
+    Node n;
+    n.kind = kind;
+    ++pos_;  // '['
+    while (error_.empty()) {
+      n.alts.push_back(Seq(true));
+      if (!error_.empty()) break;
+      if (src_[pos_] == '|') {
+        ++pos_;
+        continue;
+      }
+      ++pos_;  // ']'
+      break;
+    }
+    return n;
+  }
+
+  Node Slot() {
+    Node n;
+    n.kind = Node::kSlot;
+    ++pos_;  // '{'
+    std::size_t close = src_.find('}', pos_);
+    if (close == std::string_view::npos) {
+      error_ = "unterminated '{'";
+      return n;
+    }
+    std::string_view body = src_.substr(pos_, close - pos_);
+    pos_ = close + 1;
+    while (!body.empty() && IsSpace(body.back())) body.remove_suffix(1);
+    while (!body.empty() && IsSpace(body.front())) body.remove_prefix(1);
+    if (!body.empty() && body[0] == '?') {
+      n.kind = Node::kCond;
+      body.remove_prefix(1);
+    }
+    std::size_t last_space = body.rfind(' ');
+    std::string_view name = body;
+    if (last_space != std::string_view::npos) {
+      n.word = std::string(body.substr(0, last_space));
+      name = body.substr(last_space + 1);
+    }
+    if (name.size() > 2 && name.substr(name.size() - 2) == ":o") {
+      n.object_case = true;
+      name.remove_suffix(2);
+    }
+    n.fact = lookup_(name);
+    if (n.fact < 0 || n.fact > 63) {
+      error_ = "unknown fact '" + std::string(name) + "'";
+      return n;
+    }
+    *needs_ |= std::uint64_t{1} << n.fact;
+    return n;
+  }
+
+  std::string_view src_;
+  FactLookup lookup_;
+  std::size_t pos_ = 0;
+  std::string error_;
+  std::uint64_t* needs_ = nullptr;
+};
+
+// Replacement forms (MCI markers are shifts in how often these are used).
+constexpr std::string_view kThingForms[] = {
+    "it", "that", "the thing", "that thing", "something", "stuff", "that stuff", "those things",
+};
+constexpr std::string_view kPlaceDropForms[] = {"there", "over there", "somewhere", "out there"};
+constexpr std::string_view kPlaceNounForms[] = {"that place", "the place"};
+constexpr std::string_view kYearForms[] = {
+    "a long time ago", "back then", "way back", "years ago", "i don't know what year",
+    "a long, long time ago",
+};
+constexpr std::string_view kWhenForms[] = {"the other day", "sometime", "a while back",
+                                           "recently", "one day"};
+constexpr std::string_view kDurationForms[] = {"a while", "a little while", "for a bit",
+                                               "quite a while", "some time"};
+constexpr std::string_view kCountForms[] = {"a few", "some", "a couple of", "several",
+                                            "a lot of", "so many"};
+constexpr std::string_view kAgeForms[] = {"young", "pretty young", "real young", "just a kid"};
+constexpr std::string_view kCorrections[] = {", no,", ", i mean,", ", or no,", ", no wait,"};
+
+template <std::size_t N>
+std::string_view PickOf(Rng* rng, const std::string_view (&v)[N]) {
+  return v[rng->Index(N)];
+}
+
+}  // namespace
+
+bool CompileTemplate(std::string_view source, FactLookup lookup, Template* out,
+                     std::string* error) {
+  Parser p(source, lookup);
+  return p.Parse(out, error);
+}
+
+void Writer::Emit(std::string_view word, double filler_weight) {
+  if (IsPunctOnly(word)) {
+    if (!out_->empty() && !IsPunct(out_->back())) out_->append(word);
+    return;
+  }
+  if (filler_weight > 0.0 && rng_->Bernoulli(rates_.filler * filler_weight)) Filler();
+  if (!out_->empty()) out_->push_back(' ');
+  if (clause_words_ == 0) clause_start_ = out_->size();
+  last_word_ = out_->size();
+  out_->append(word);
+  ++words_;
+  ++clause_words_;
+}
+
+void Writer::EmitWords(std::string_view words, double filler_weight) {
+  std::size_t i = 0;
+  bool first = true;
+  while (i < words.size()) {
+    while (i < words.size() && IsSpace(words[i])) ++i;
+    std::size_t start = i;
+    while (i < words.size() && !IsSpace(words[i])) ++i;
+    if (i > start) {
+      Emit(words.substr(start, i - start), first ? filler_weight : 0.3);
+      first = false;
+    }
+  }
+}
+
+void Writer::Filler() {
+  std::string_view f;
+  if (rng_->Bernoulli(0.06)) {
+    f = rng_->Bernoulli(0.5) ? "er" : "ah";
+  } else {
+    f = rng_->Bernoulli(rates_.um_share) ? "um" : "uh";
+  }
+  if (!out_->empty()) out_->push_back(' ');
+  out_->append(f);
+  ++words_;
+}
+
+void Writer::Literal(std::string_view words) {
+  std::size_t i = 0;
+  while (i < words.size()) {
+    while (i < words.size() && IsSpace(words[i])) ++i;
+    std::size_t start = i;
+    while (i < words.size() && !IsSpace(words[i])) ++i;
+    if (i > start) {
+      std::string_view w = words.substr(start, i - start);
+      if (IsPunctOnly(w)) {
+        if (!out_->empty() && !IsPunct(out_->back())) out_->append(w);
+        continue;
+      }
+      if (!out_->empty()) out_->push_back(' ');
+      last_word_ = out_->size();
+      out_->append(w);
+      ++words_;
+    }
+  }
+}
+
+void Writer::EndSentence(char punct) {
+  if (out_->empty()) return;
+  if (IsPunct(out_->back())) {
+    // "," followed by a sentence end: upgrade it.
+    if (out_->back() == ',' && punct != ',') out_->back() = punct;
+    return;
+  }
+  out_->push_back(punct);
+}
+
+void Writer::BeforeContent() {
+  if (out_->empty()) return;
+  if (rng_->Bernoulli(rates_.pause)) {
+    char last = out_->back();
+    if (!IsPunct(last)) out_->append("...");
+  }
+  if (rng_->Bernoulli(rates_.repetition)) {
+    if (clause_words_ >= 2 && clause_words_ <= 5 && rng_->Bernoulli(0.35)) {
+      // Restart the phrase: "we went to, we went to the store".
+      std::string again = out_->substr(clause_start_);
+      while (!again.empty() && IsPunct(again.back())) again.pop_back();
+      if (!again.empty()) {
+        if (!IsPunct(out_->back())) out_->push_back(',');
+        out_->push_back(' ');
+        last_word_ = out_->size() + again.rfind(' ') + 1;
+        if (again.rfind(' ') == std::string::npos) last_word_ = out_->size();
+        out_->append(again);
+        words_ += clause_words_;
+      }
+    } else {
+      // Repeat the last word: "to the, the store".
+      std::string word = out_->substr(last_word_);
+      while (!word.empty() && (IsPunct(word.back()))) word.pop_back();
+      if (!word.empty() && word != "uh" && word != "um") {
+        if (!IsPunct(out_->back())) out_->push_back(',');
+        out_->push_back(' ');
+        last_word_ = out_->size();
+        out_->append(word);
+        ++words_;
+      }
+    }
+  }
+}
+
+void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const FactValue* v) {
+  switch (cls) {
+    case ValueClass::kPerson: {
+      const bool plural = v && v->plural;
+      const bool female = v && v->female;
+      const double u = rng_->Uniform();
+      if (u < 0.12) {
+        EmitWords(plural ? "uh, what's their names" : (female ? "uh, what's her name" : "uh, what's his name"),
+                  0.0);
+      } else if (object_case) {
+        EmitWords(plural ? "them" : (female ? "her" : "him"), 1.0);
+      } else {
+        EmitWords(plural ? "they" : (female ? "she" : "he"), 1.0);
+      }
+      return;
+    }
+    case ValueClass::kThing:
+      EmitWords(PickOf(rng_, kThingForms), 1.0);
+      return;
+    case ValueClass::kPlace:
+      if (has_prefix && rng_->Bernoulli(0.7)) {
+        EmitWords(PickOf(rng_, kPlaceDropForms), 1.0);
+      } else {
+        EmitWords(PickOf(rng_, kPlaceNounForms), 1.0);
+      }
+      return;
+    case ValueClass::kYear:
+      EmitWords(PickOf(rng_, kYearForms), 1.0);
+      return;
+    case ValueClass::kWhen:
+      EmitWords(PickOf(rng_, kWhenForms), 1.0);
+      return;
+    case ValueClass::kDuration:
+      EmitWords(PickOf(rng_, kDurationForms), 1.0);
+      return;
+    case ValueClass::kCount:
+      EmitWords(PickOf(rng_, kCountForms), 1.0);
+      return;
+    case ValueClass::kAge:
+      EmitWords(PickOf(rng_, kAgeForms), 1.0);
+      return;
+    case ValueClass::kPlain:
+      return;
+  }
+}
+
+void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
+  for (const Node& n : seq) {
+    switch (n.kind) {
+      case Node::kWord:
+        Emit(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+        break;
+      case Node::kAlt: {
+        const auto& alt = n.alts[rng_->Index(n.alts.size())];
+        Seq(alt, facts);
+        break;
+      }
+      case Node::kSyn: {
+        // Skewed towards the frequent (front) synonyms: index = n * u^alpha.
+        const double u = rng_->Uniform();
+        auto k = static_cast<std::size_t>(static_cast<double>(n.alts.size()) *
+                                          std::pow(u, rates_.syn_alpha));
+        if (k >= n.alts.size()) k = n.alts.size() - 1;
+        Seq(n.alts[k], facts);
+        break;
+      }
+      case Node::kIndef: {
+        const auto& alt = n.alts[rng_->Index(n.alts.size())];
+        BeforeContent();
+        if (rng_->Bernoulli(rates_.indefinite)) {
+          Indefinite(ValueClass::kThing, false, false, nullptr);
+        } else {
+          Seq(alt, facts);
+        }
+        break;
+      }
+      case Node::kCond:
+        break;
+      case Node::kSlot: {
+        FactValue v = facts->Get(n.fact);
+        if (v.text.empty()) break;
+        const bool has_prefix = !n.word.empty();
+        if (v.cls == ValueClass::kPlain) {
+          if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+          EmitWords(v.text, 1.5);
+          break;
+        }
+        BeforeContent();
+        double p = rates_.vague;
+        if (v.cls == ValueClass::kPerson) p = rates_.pronoun;
+        if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace) p = rates_.indefinite;
+        if (rng_->Bernoulli(p)) {
+          const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
+                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration;
+          if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+          Indefinite(v.cls, has_prefix, n.object_case, &v);
+          break;
+        }
+        if (rng_->Bernoulli(rates_.self_correction)) {
+          std::string_view wrong = facts->Distractor(n.fact);
+          if (!wrong.empty() && wrong != v.text) {
+            if (has_prefix) EmitWords(n.word, 0.6);
+            EmitWords(wrong, 1.0);
+            Literal(PickOf(rng_, kCorrections));
+          }
+        }
+        if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+        EmitWords(v.text, 1.5);
+        break;
+      }
+    }
+  }
+}
+
+void Writer::Clause(const Template& t, FactSource* facts) {
+  clause_words_ = 0;
+  clause_start_ = out_->size();
+  Seq(t.nodes, facts);
+}
+
+std::string NumberWords(int n) {
+  static constexpr std::string_view kOnes[] = {
+      "zero",    "one",     "two",       "three",    "four",     "five",    "six",
+      "seven",   "eight",   "nine",      "ten",      "eleven",   "twelve",  "thirteen",
+      "fourteen", "fifteen", "sixteen",  "seventeen", "eighteen", "nineteen"};
+  static constexpr std::string_view kTens[] = {"",      "",      "twenty",  "thirty", "forty",
+                                               "fifty", "sixty", "seventy", "eighty", "ninety"};
+  if (n < 0) return "minus " + NumberWords(-n);
+  if (n < 20) return std::string(kOnes[n]);
+  if (n < 100) {
+    std::string s(kTens[n / 10]);
+    if (n % 10) {
+      s.push_back(' ');
+      s.append(kOnes[n % 10]);
+    }
+    return s;
+  }
+  if (n < 1000) {
+    std::string s = std::string(kOnes[n / 100]) + " hundred";
+    if (n % 100) s += " " + NumberWords(n % 100);
+    return s;
+  }
+  std::string s = NumberWords(n / 1000) + " thousand";
+  if (n % 1000) s += " " + NumberWords(n % 1000);
+  return s;
+}
+
+std::string YearWords(int year) {
+  if (year >= 2000 && year < 2010) return year == 2000 ? "two thousand" : "two thousand " + NumberWords(year % 10);
+  if (year >= 1100 && year < 2100) {
+    const int hi = year / 100;
+    const int lo = year % 100;
+    if (lo == 0) return NumberWords(hi) + " hundred";
+    if (lo < 10) return NumberWords(hi) + " oh " + NumberWords(lo);
+    return NumberWords(hi) + " " + NumberWords(lo);
+  }
+  return NumberWords(year);
+}
+
+}  // namespace screener::synth

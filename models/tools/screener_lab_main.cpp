@@ -1,0 +1,3 @@
+#include "screener/models/lab_cli.h"
+
+int main(int argc, char** argv) { return screener::RunLab(argc, argv); }

@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# One unit-test executable per library; tests mirror sources
+# (tests/unit/<library>/<source>_test.cpp).
+foreach(lib common models)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${lib}/*_test.cpp)
+  if(_srcs)
+    add_executable(unit_${lib} ${_srcs})
+    target_link_libraries(unit_${lib} PRIVATE screener_${lib} GTest::gtest GTest::gtest_main
+                                              GTest::gmock)
+    target_compile_definitions(unit_${lib} PRIVATE
+      SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      SCREENER_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+    gtest_discover_tests(unit_${lib} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+# Integration tests: drive the real executables (build/bin) on real files.
+file(GLOB _itests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.sh)
+foreach(t ${_itests})
+  get_filename_component(_name ${t} NAME_WE)
+  add_test(NAME integration.${_name}
+           COMMAND bash ${t} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(integration.${_name} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()
+
+if(SCREENER_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

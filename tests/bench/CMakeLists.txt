@@ -1,0 +1,7 @@
+# Benchmarks (Google Benchmark). Not part of ctest; run with scripts/bench.
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(b ${_benches})
+  get_filename_component(_name ${b} NAME_WE)
+  add_executable(${_name} ${b})
+  target_link_libraries(${_name} PRIVATE screener_models screener_common benchmark::benchmark)
+endforeach()
