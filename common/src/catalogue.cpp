@@ -13,10 +13,9 @@ namespace screener {
 namespace {
 
 constexpr std::array<std::string_view, kCategoryCount> kCategoryNames = {
-    "greetings", "activity_check", "living_situation", "travel",       "entertainment",
-    "social",    "picture",        "tech",             "occupation",   "hobbies",
-    "family",    "pets",           "confirmation",     "clarification", "goodbye",
-    "unspecified"};
+    "greetings",    "activity_check", "living_situation", "travel",     "entertainment", "social",
+    "picture",      "tech",           "occupation",       "hobbies",    "family",        "pets",
+    "confirmation", "clarification",  "goodbye",          "unspecified"};
 
 bool IsSlotNameChar(char c) { return (c >= 'a' && c <= 'z') || c == '_'; }
 
@@ -147,7 +146,8 @@ Result<QuestionCatalogue> QuestionCatalogue::FromJson(std::string_view json_text
     if (!q.contains("category") || !q["category"].is_string())
       return fail(where + ": needs a string \"category\"");
     auto category = ParseCategory(q["category"].get<std::string>());
-    if (!category) return fail(where + ": unknown category \"" + q["category"].get<std::string>() + "\"");
+    if (!category)
+      return fail(where + ": unknown category \"" + q["category"].get<std::string>() + "\"");
     out.category = *category;
     if (!q.contains("text") || !q["text"].is_string() || q["text"].get<std::string>().empty())
       return fail(where + ": needs a non-empty string \"text\"");
@@ -185,7 +185,8 @@ Result<QuestionCatalogue> QuestionCatalogue::FromJson(std::string_view json_text
       if (found != out.slots)
         return fail(where + ": \"slots\" does not list the placeholders of the text in order");
       for (const auto& s : found)
-        if (!slot_index.count(s)) return fail(where + ": slot <" + s + "> is not declared in \"slots\"");
+        if (!slot_index.count(s))
+          return fail(where + ": slot <" + s + "> is not declared in \"slots\"");
       for (std::size_t p = 0; p < out.paraphrases.size(); ++p) {
         std::vector<std::string> ps;
         err = ExtractSlots(out.paraphrases[p], &ps);
@@ -222,7 +223,8 @@ std::vector<std::size_t> QuestionCatalogue::IndicesOf(Category category) const {
 
 std::optional<std::size_t> QuestionCatalogue::UnspecifiedFor(std::string_view topic) const {
   for (std::size_t i = 0; i < questions_.size(); ++i)
-    if (questions_[i].category == Category::kUnspecified && questions_[i].unspecified_topic == topic)
+    if (questions_[i].category == Category::kUnspecified &&
+        questions_[i].unspecified_topic == topic)
       return i;
   return std::nullopt;
 }

@@ -46,10 +46,14 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
   bool string(string_t& val) override {
     if (depth_ != 1) return Fail("nested values are not allowed");
     switch (key_) {
-      case Key::kParticipant: return Set(&seen_participant_, &out_->participant, val);
-      case Key::kConversation: return Set(&seen_conversation_, &out_->conversation, val);
-      case Key::kText: return Set(&seen_text_, &out_->text, val);
-      case Key::kQuestionId: return Set(&seen_question_id_, &out_->question_id, val);
+      case Key::kParticipant:
+        return Set(&seen_participant_, &out_->participant, val);
+      case Key::kConversation:
+        return Set(&seen_conversation_, &out_->conversation, val);
+      case Key::kText:
+        return Set(&seen_text_, &out_->text, val);
+      case Key::kQuestionId:
+        return Set(&seen_question_id_, &out_->question_id, val);
       case Key::kSpeaker:
         if (seen_speaker_) return Fail("duplicate field \"speaker\"");
         seen_speaker_ = true;
@@ -61,7 +65,8 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
           return Fail("unknown speaker \"" + val + "\" (expected interviewer or participant)");
         }
         return true;
-      case Key::kTurn: return Fail("field \"turn\" must be an integer, got a string");
+      case Key::kTurn:
+        return Fail("field \"turn\" must be an integer, got a string");
     }
     return true;
   }
@@ -78,13 +83,20 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
   }
   bool end_array() override { return true; }
   bool key(string_t& val) override {
-    if (val == "participant") key_ = Key::kParticipant;
-    else if (val == "conversation") key_ = Key::kConversation;
-    else if (val == "turn") key_ = Key::kTurn;
-    else if (val == "speaker") key_ = Key::kSpeaker;
-    else if (val == "text") key_ = Key::kText;
-    else if (val == "question_id") key_ = Key::kQuestionId;
-    else return Fail("unknown field \"" + val + "\"");
+    if (val == "participant")
+      key_ = Key::kParticipant;
+    else if (val == "conversation")
+      key_ = Key::kConversation;
+    else if (val == "turn")
+      key_ = Key::kTurn;
+    else if (val == "speaker")
+      key_ = Key::kSpeaker;
+    else if (val == "text")
+      key_ = Key::kText;
+    else if (val == "question_id")
+      key_ = Key::kQuestionId;
+    else
+      return Fail("unknown field \"" + val + "\"");
     return true;
   }
   bool parse_error(std::size_t position, const std::string&,

@@ -98,14 +98,15 @@ Status ExpandInputs(const std::vector<std::string>& inputs, std::vector<std::str
     if (!fs::exists(in, ec)) return Status::NotFound(in + ": no such file or directory");
     if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
-      for (auto it = fs::recursive_directory_iterator(in, ec); it != fs::recursive_directory_iterator();
-           it.increment(ec)) {
+      for (auto it = fs::recursive_directory_iterator(in, ec);
+           it != fs::recursive_directory_iterator(); it.increment(ec)) {
         if (ec) return Status::IOError(in + ": " + ec.message());
         if (!it->is_regular_file()) continue;
         const std::string ext = it->path().extension().string();
         if (ext == ".jsonl" || ext == ".cha") found.push_back(it->path().string());
       }
-      if (found.empty()) return Status::InvalidArgument(in + ": directory holds no .jsonl or .cha files");
+      if (found.empty())
+        return Status::InvalidArgument(in + ": directory holds no .jsonl or .cha files");
       std::sort(found.begin(), found.end());
       files->insert(files->end(), found.begin(), found.end());
     } else {
@@ -173,10 +174,10 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
     ++report->lines_read;
     auto role = options.speakers.find(u.speaker);
     if (role == options.speakers.end()) {
-      SCREENER_RETURN_IF_ERROR(c->Problem(
-          path, u.line,
-          "unknown speaker \"" + u.speaker + "\" (map it with --speakers " + u.speaker +
-              "=interviewer|participant|other)"));
+      SCREENER_RETURN_IF_ERROR(c->Problem(path, u.line,
+                                          "unknown speaker \"" + u.speaker +
+                                              "\" (map it with --speakers " + u.speaker +
+                                              "=interviewer|participant|other)"));
       continue;
     }
     if (role->second == SpeakerRole::kOther) {
@@ -188,8 +189,8 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
     l.participant = participant;
     l.conversation = stem;
     l.turn = ++turn;
-    l.speaker = role->second == SpeakerRole::kInterviewer ? Speaker::kInterviewer
-                                                          : Speaker::kParticipant;
+    l.speaker =
+        role->second == SpeakerRole::kInterviewer ? Speaker::kInterviewer : Speaker::kParticipant;
     l.text = u.text;
     SCREENER_RETURN_IF_ERROR(c->Add({std::move(l), file_index, u.line}, path));
   }
@@ -209,7 +210,8 @@ Status CheckOutputDir(const std::string& out_dir) {
   for (const auto& entry : fs::directory_iterator(out_dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (!kOurs.count(name) && name.rfind('.', 0) != 0)
-      return Status::FailedPrecondition(out_dir + ": not empty and not an earlier import's output (found \"" +
+      return Status::FailedPrecondition(out_dir +
+                                        ": not empty and not an earlier import's output (found \"" +
                                         name + "\"); choose another --out");
   }
   return Status::Ok();
@@ -234,9 +236,12 @@ Status ParseSpeakerRoles(const std::string& spec, std::map<std::string, SpeakerR
       return Status::InvalidArgument("--speakers: \"" + item + "\" is not CODE=role");
     std::string code = item.substr(0, eq), role = item.substr(eq + 1);
     SpeakerRole r;
-    if (role == "interviewer") r = SpeakerRole::kInterviewer;
-    else if (role == "participant") r = SpeakerRole::kParticipant;
-    else if (role == "other") r = SpeakerRole::kOther;
+    if (role == "interviewer")
+      r = SpeakerRole::kInterviewer;
+    else if (role == "participant")
+      r = SpeakerRole::kParticipant;
+    else if (role == "other")
+      r = SpeakerRole::kOther;
     else
       return Status::InvalidArgument("--speakers: unknown role \"" + role + "\" for " + code +
                                      " (expected interviewer, participant or other)");
@@ -266,16 +271,14 @@ std::string ImportReport::ToJson(const ImportOptions& options,
                  {"turns", turns},
                  {"answered_turns", answered_turns},
                  {"unprompted_responses", unprompted_responses}};
-  j["mapping"] = {{"given_question_ids", given_question_ids},
-                  {"mapped", mapped},
-                  {"below_threshold", below_threshold},
-                  {"mean_score", mean_score},
-                  {"score_histogram", score_histogram},
-                  {"per_category", per_category}};
+  j["mapping"] = {{"given_question_ids", given_question_ids}, {"mapped", mapped},
+                  {"below_threshold", below_threshold},       {"mean_score", mean_score},
+                  {"score_histogram", score_histogram},       {"per_category", per_category}};
   j["labels"] = labels;
   j["labels_without_transcripts"] = labels_without_transcripts;
   nlohmann::ordered_json skips = nlohmann::ordered_json::array();
-  for (const auto& p : skipped) skips.push_back({{"file", p.file}, {"line", p.line}, {"problem", p.problem}});
+  for (const auto& p : skipped)
+    skips.push_back({{"file", p.file}, {"line", p.line}, {"problem", p.problem}});
   j["skipped"] = skips;
   return j.dump(2) + "\n";
 }
@@ -291,7 +294,8 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     try {
       pattern.emplace(options.participant_pattern, std::regex::ECMAScript);
     } catch (const std::regex_error& e) {
-      return Status::InvalidArgument("--participant-pattern: invalid regex: " + std::string(e.what()));
+      return Status::InvalidArgument("--participant-pattern: invalid regex: " +
+                                     std::string(e.what()));
     }
   }
 
@@ -301,7 +305,8 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
     ++report.files;
     if (fs::path(path).extension() == ".cha") {
-      SCREENER_RETURN_IF_ERROR(ReadChat(path, f, text, options, pattern ? &*pattern : nullptr, &c, &report));
+      SCREENER_RETURN_IF_ERROR(
+          ReadChat(path, f, text, options, pattern ? &*pattern : nullptr, &c, &report));
     } else {
       SCREENER_RETURN_IF_ERROR(ReadJsonl(path, f, text, &c, &report));
     }
@@ -316,8 +321,8 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     for (const Conversation& conv : c.conversations_) {
       if (!seen.insert(conv.participant).second) continue;
       if (!labels.count(conv.participant)) {
-        SCREENER_RETURN_IF_ERROR(c.Problem(options.labels_path, 0,
-                                           "missing label for participant \"" + conv.participant + "\""));
+        SCREENER_RETURN_IF_ERROR(c.Problem(
+            options.labels_path, 0, "missing label for participant \"" + conv.participant + "\""));
         dropped_participants.insert(conv.participant);
       }
     }
@@ -372,8 +377,10 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
           ++scored;
           int bin = std::clamp(static_cast<int>(m.score * 10), 0, 9);
           ++report.score_histogram[bin];
-          if (m.below_threshold) ++report.below_threshold;
-          else ++report.mapped;
+          if (m.below_threshold)
+            ++report.below_threshold;
+          else
+            ++report.mapped;
           l.question_id = catalogue.question(q).id;
         }
         ++report.per_category[std::string(CategoryName(catalogue.question(q).category))];

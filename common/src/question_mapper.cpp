@@ -87,17 +87,17 @@ void Tokens(std::string_view s, std::vector<std::string_view>* out) {
 bool IsInterrogative(std::string_view raw, const std::vector<std::string_view>& tokens) {
   if (raw.find('?') != std::string_view::npos) return true;
   static const std::unordered_map<std::string_view, bool> kCue = {
-      {"what", true},  {"when", true},   {"where", true}, {"who", true},    {"whom", true},
-      {"why", true},   {"how", true},    {"which", true}, {"whose", true},  {"did", true},
-      {"do", true},    {"does", true},   {"are", true},   {"is", true},     {"was", true},
-      {"were", true},  {"have", true},   {"has", true},   {"had", true},    {"can", true},
-      {"could", true}, {"would", true},  {"will", true},  {"shall", true},  {"should", true},
-      {"may", true},   {"tell", true},   {"describe", true}, {"anyone", true}, {"anything", true},
-      {"any", true},   {"so", false},    {"and", false},  {"okay", false},  {"ok", false},
-      {"um", false},   {"uh", false},    {"well", false}, {"oh", false},    {"alright", false},
-      {"now", false},  {"mm", false},    {"hmm", false},  {"then", false},  {"right", false},
-      {"hi", false},   {"hello", false}, {"yeah", false}, {"alright", false}, {"mhm", false},
-      {"but", false},  {"also", false},  {"let's", false}, {"see", false}};
+      {"what", true},  {"when", true},   {"where", true},    {"who", true},      {"whom", true},
+      {"why", true},   {"how", true},    {"which", true},    {"whose", true},    {"did", true},
+      {"do", true},    {"does", true},   {"are", true},      {"is", true},       {"was", true},
+      {"were", true},  {"have", true},   {"has", true},      {"had", true},      {"can", true},
+      {"could", true}, {"would", true},  {"will", true},     {"shall", true},    {"should", true},
+      {"may", true},   {"tell", true},   {"describe", true}, {"anyone", true},   {"anything", true},
+      {"any", true},   {"so", false},    {"and", false},     {"okay", false},    {"ok", false},
+      {"um", false},   {"uh", false},    {"well", false},    {"oh", false},      {"alright", false},
+      {"now", false},  {"mm", false},    {"hmm", false},     {"then", false},    {"right", false},
+      {"hi", false},   {"hello", false}, {"yeah", false},    {"alright", false}, {"mhm", false},
+      {"but", false},  {"also", false},  {"let's", false},   {"see", false}};
   for (std::string_view t : tokens) {
     auto it = kCue.find(t);
     if (it == kCue.end()) return false;
@@ -110,18 +110,30 @@ bool IsInterrogative(std::string_view raw, const std::vector<std::string_view>& 
 
 std::string_view QuestionMapper::TopicOf(Category category) {
   switch (category) {
-    case Category::kActivityCheck: return "activity";
-    case Category::kLivingSituation: return "living";
-    case Category::kTravel: return "travel";
-    case Category::kEntertainment: return "entertainment";
-    case Category::kSocial: return "social";
-    case Category::kPicture: return "picture";
-    case Category::kTech: return "tech";
-    case Category::kOccupation: return "occupational";
-    case Category::kHobbies: return "hobby";
-    case Category::kFamily: return "family";
-    case Category::kPets: return "pet";
-    default: return "";
+    case Category::kActivityCheck:
+      return "activity";
+    case Category::kLivingSituation:
+      return "living";
+    case Category::kTravel:
+      return "travel";
+    case Category::kEntertainment:
+      return "entertainment";
+    case Category::kSocial:
+      return "social";
+    case Category::kPicture:
+      return "picture";
+    case Category::kTech:
+      return "tech";
+    case Category::kOccupation:
+      return "occupational";
+    case Category::kHobbies:
+      return "hobby";
+    case Category::kFamily:
+      return "family";
+    case Category::kPets:
+      return "pet";
+    default:
+      return "";
   }
 }
 
@@ -237,7 +249,8 @@ QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMappe
     }
     posting_start_.push_back(static_cast<std::uint32_t>(posting_doc_.size()));
   }
-  if (options_.cache_capacity > 0) cache_.reserve(std::min<std::size_t>(options_.cache_capacity, 1 << 16));
+  if (options_.cache_capacity > 0)
+    cache_.reserve(std::min<std::size_t>(options_.cache_capacity, 1 << 16));
 }
 
 std::string QuestionMapper::Delexicalise(std::string_view utterance) const {

@@ -68,9 +68,10 @@ int RunImport(const ImportArgs& a) {
   std::printf("  participants %d, conversations %d, questions %lld (answered %lld)\n",
               r.participants, r.conversations, static_cast<long long>(r.turns),
               static_cast<long long>(r.answered_turns));
-  std::printf("  mapped %lld, below threshold -> unspecified %lld, ids given %lld, mean score %.3f\n",
-              static_cast<long long>(r.mapped), static_cast<long long>(r.below_threshold),
-              static_cast<long long>(r.given_question_ids), r.mean_score);
+  std::printf(
+      "  mapped %lld, below threshold -> unspecified %lld, ids given %lld, mean score %.3f\n",
+      static_cast<long long>(r.mapped), static_cast<long long>(r.below_threshold),
+      static_cast<long long>(r.given_question_ids), r.mean_score);
   if (!r.labels.empty()) {
     std::printf("  labels:");
     for (const auto& [l, n] : r.labels) std::printf(" %s %d", l.c_str(), n);
@@ -138,9 +139,12 @@ int RunSummary(const std::string& dir, const std::string& catalogue, bool json) 
   std::vector<std::size_t> per_conv;
   std::vector<long long> per_category(kCategoryCount, 0);
   for (const auto& p : corpus->participants) {
-    if (!p.label) ++unlabelled;
-    else if (*p.label == Label::kMCI) ++mci;
-    else ++nl;
+    if (!p.label)
+      ++unlabelled;
+    else if (*p.label == Label::kMCI)
+      ++mci;
+    else
+      ++nl;
     for (const auto& c : p.conversations) {
       ++conversations;
       per_conv.push_back(c.turns.size());
@@ -162,18 +166,19 @@ int RunSummary(const std::string& dir, const std::string& catalogue, bool json) 
   const std::size_t median = per_conv.empty() ? 0 : per_conv[per_conv.size() / 2];
   const int n = static_cast<int>(corpus->participants.size());
   if (json) {
-    nlohmann::ordered_json j = {{"corpus", dir},
-                                {"transcripts_sha256", corpus->transcripts_sha256},
-                                {"participants", n},
-                                {"mci", mci},
-                                {"nl", nl},
-                                {"unlabelled", unlabelled},
-                                {"conversations", conversations},
-                                {"turns", turns},
-                                {"answered_turns", answered},
-                                {"median_turns_per_conversation", median},
-                                {"max_turns_per_conversation", per_conv.empty() ? 0 : per_conv.back()},
-                                {"mean_words_per_answer", answered ? double(words) / answered : 0.0}};
+    nlohmann::ordered_json j = {
+        {"corpus", dir},
+        {"transcripts_sha256", corpus->transcripts_sha256},
+        {"participants", n},
+        {"mci", mci},
+        {"nl", nl},
+        {"unlabelled", unlabelled},
+        {"conversations", conversations},
+        {"turns", turns},
+        {"answered_turns", answered},
+        {"median_turns_per_conversation", median},
+        {"max_turns_per_conversation", per_conv.empty() ? 0 : per_conv.back()},
+        {"mean_words_per_answer", answered ? double(words) / answered : 0.0}};
     nlohmann::ordered_json cats;
     for (std::size_t c = 0; c < kCategoryCount; ++c)
       cats[std::string(CategoryName(static_cast<Category>(c)))] = per_category[c];
@@ -186,12 +191,14 @@ int RunSummary(const std::string& dir, const std::string& catalogue, bool json) 
   std::printf("  participants %d: MCI %d, NL %d, unlabelled %d\n", n, mci, nl, unlabelled);
   std::printf("  conversations %d (%.2f per participant), turns %lld (answered %lld)\n",
               conversations, n ? double(conversations) / n : 0.0, turns, answered);
-  std::printf("  turns per conversation: median %zu, max %zu; words per answer: mean %.1f\n", median,
-              per_conv.empty() ? std::size_t{0} : per_conv.back(),
+  std::printf("  turns per conversation: median %zu, max %zu; words per answer: mean %.1f\n",
+              median, per_conv.empty() ? std::size_t{0} : per_conv.back(),
               answered ? double(words) / answered : 0.0);
   std::printf("  turns by category:");
   for (std::size_t c = 0; c < kCategoryCount; ++c)
-    if (per_category[c]) std::printf(" %s %lld", std::string(CategoryName(static_cast<Category>(c))).c_str(), per_category[c]);
+    if (per_category[c])
+      std::printf(" %s %lld", std::string(CategoryName(static_cast<Category>(c))).c_str(),
+                  per_category[c]);
   std::printf("\n");
   return kExitOk;
 }
@@ -216,7 +223,8 @@ int RunMappingEval(const std::string& labelled, const std::string& catalogue, do
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("text") || !j.contains("question_id") ||
         !j["text"].is_string() || !j["question_id"].is_string())
-      return Fail(Status::InvalidArgument(where + "expected {\"text\": ..., \"question_id\": ...}"));
+      return Fail(
+          Status::InvalidArgument(where + "expected {\"text\": ..., \"question_id\": ...}"));
     auto q = cat->IndexOf(j["question_id"].get<std::string>());
     if (!q) return Fail(Status::InvalidArgument(where + "unknown question_id"));
     items.emplace_back(j["text"].get<std::string>(), *q);
@@ -263,7 +271,8 @@ int RunLab(int argc, char** argv) {
   app.add_option("--catalogue", catalogue, "question catalogue (default: schema/questions.json)");
 
   ImportArgs ia;
-  auto* imp = app.add_subcommand("import", "import JSONL / CHAT transcripts into a corpus directory");
+  auto* imp =
+      app.add_subcommand("import", "import JSONL / CHAT transcripts into a corpus directory");
   imp->add_option("inputs", ia.inputs, "JSONL or .cha files, or directories of them")->required();
   imp->add_option("--out", ia.out, "corpus directory to write")->required();
   imp->add_option("--labels", ia.labels, "labels.csv (participant,label with MCI or NL)");

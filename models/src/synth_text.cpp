@@ -19,7 +19,7 @@ class Parser {
   Parser(std::string_view src, FactLookup lookup) : src_(src), lookup_(lookup) {}
 
   bool Parse(Template* out, std::string* error) {
-    out->needs = 0;
+    out->needs = FactMask();
     needs_ = &out->needs;
     out->nodes = Seq(false);
     if (error_.empty() && pos_ < src_.size())
@@ -102,6 +102,9 @@ class Parser {
     if (!body.empty() && body[0] == '?') {
       n.kind = Node::kCond;
       body.remove_prefix(1);
+    } else if (!body.empty() && body[0] == '!') {
+      n.keep = true;
+      body.remove_prefix(1);
     }
     std::size_t last_space = body.rfind(' ');
     std::string_view name = body;
@@ -114,11 +117,11 @@ class Parser {
       name.remove_suffix(2);
     }
     n.fact = lookup_(name);
-    if (n.fact < 0 || n.fact > 63) {
+    if (n.fact < 0 || n.fact > 127) {
       error_ = "unknown fact '" + std::string(name) + "'";
       return n;
     }
-    *needs_ |= std::uint64_t{1} << n.fact;
+    needs_->Set(n.fact);
     return n;
   }
 
@@ -126,7 +129,7 @@ class Parser {
   FactLookup lookup_;
   std::size_t pos_ = 0;
   std::string error_;
-  std::uint64_t* needs_ = nullptr;
+  FactMask* needs_ = nullptr;
 };
 
 // Replacement forms (MCI markers are shifts in how often these are used).
@@ -146,6 +149,14 @@ constexpr std::string_view kDurationForms[] = {"a while", "a little while", "for
 constexpr std::string_view kCountForms[] = {"a few", "some", "a couple of", "several",
                                             "a lot of", "so many"};
 constexpr std::string_view kAgeForms[] = {"young", "pretty young", "real young", "just a kid"};
+constexpr std::string_view kThingAfterSome[] = {"stuff", "things", "of that stuff", "of those things"};
+constexpr std::string_view kThingAfterDet[] = {"thing", "stuff", "whatchamacallit"};
+constexpr std::string_view kActivityForms[] = {"out", "out and about", "and did some stuff",
+                                               "and did my thing", "to do that thing"};
+constexpr std::string_view kMoneyForms[] = {"next to nothing", "hardly anything", "not much",
+                                            "whatever it was"};
+constexpr std::string_view kClockForms[] = {"early", "whenever i wake up", "at the usual time",
+                                            "sometime in the morning"};
 constexpr std::string_view kCorrections[] = {", no,", ", i mean,", ", or no,", ", no wait,"};
 
 template <std::size_t N>
@@ -164,6 +175,10 @@ bool CompileTemplate(std::string_view source, FactLookup lookup, Template* out,
 void Writer::Emit(std::string_view word, double filler_weight) {
   if (IsPunctOnly(word)) {
     if (!out_->empty() && !IsPunct(out_->back())) out_->append(word);
+    return;
+  }
+  if (word[0] == '\'' && !out_->empty()) {  // "he" + "'s"
+    out_->append(word);
     return;
   }
   if (filler_weight > 0.0 && rng_->Bernoulli(rates_.filler * filler_weight)) Filler();
@@ -245,15 +260,16 @@ void Writer::BeforeContent() {
       if (!again.empty()) {
         if (!IsPunct(out_->back())) out_->push_back(',');
         out_->push_back(' ');
-        last_word_ = out_->size() + again.rfind(' ') + 1;
-        if (again.rfind(' ') == std::string::npos) last_word_ = out_->size();
+        const std::size_t space = again.rfind(' ');
+        last_word_ = out_->size() + (space == std::string::npos ? 0 : space + 1);
+        int n = 1;
+        for (char ch : again) n += ch == ' ';
         out_->append(again);
-        words_ += clause_words_;
+        words_ += n;
       }
     } else {
       // Repeat the last word: "to the, the store".
-      std::string word = out_->substr(last_word_);
-      while (!word.empty() && (IsPunct(word.back()))) word.pop_back();
+      std::string word(LastWord());
       if (!word.empty() && word != "uh" && word != "um") {
         if (!IsPunct(out_->back())) out_->push_back(',');
         out_->push_back(' ');
@@ -263,6 +279,14 @@ void Writer::BeforeContent() {
       }
     }
   }
+}
+
+std::string_view Writer::LastWord() const {
+  if (out_->empty()) return {};
+  std::string_view w = std::string_view(*out_).substr(last_word_);
+  w = w.substr(0, w.find(' '));
+  while (!w.empty() && IsPunct(w.back())) w.remove_suffix(1);
+  return w;
 }
 
 void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const FactValue* v) {
@@ -281,8 +305,26 @@ void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const
       }
       return;
     }
-    case ValueClass::kThing:
-      EmitWords(PickOf(rng_, kThingForms), 1.0);
+    case ValueClass::kThing: {
+      const std::string_view last = LastWord();
+      if (last == "some") {
+        EmitWords(PickOf(rng_, kThingAfterSome), 1.0);
+      } else if (last == "the" || last == "a" || last == "my" || last == "that" ||
+                 last == "this" || last == "his" || last == "her" || last == "our") {
+        EmitWords(PickOf(rng_, kThingAfterDet), 1.0);
+      } else {
+        EmitWords(PickOf(rng_, kThingForms), 1.0);
+      }
+      return;
+    }
+    case ValueClass::kActivity:
+      EmitWords(PickOf(rng_, kActivityForms), 1.0);
+      return;
+    case ValueClass::kMoney:
+      EmitWords(PickOf(rng_, kMoneyForms), 1.0);
+      return;
+    case ValueClass::kClock:
+      EmitWords(PickOf(rng_, kClockForms), 1.0);
       return;
     case ValueClass::kPlace:
       if (has_prefix && rng_->Bernoulli(0.7)) {
@@ -347,7 +389,7 @@ void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
         FactValue v = facts->Get(n.fact);
         if (v.text.empty()) break;
         const bool has_prefix = !n.word.empty();
-        if (v.cls == ValueClass::kPlain) {
+        if (v.cls == ValueClass::kPlain || n.keep) {
           if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
           EmitWords(v.text, 1.5);
           break;
@@ -358,7 +400,8 @@ void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
         if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace) p = rates_.indefinite;
         if (rng_->Bernoulli(p)) {
           const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
-                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration;
+                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration ||
+                                   v.cls == ValueClass::kClock;
           if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
           Indefinite(v.cls, has_prefix, n.object_case, &v);
           break;

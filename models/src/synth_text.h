@@ -15,7 +15,9 @@
 //                   dropped when the value is replaced by a vague form
 //                   ("in nineteen fifty two" -> "a long time ago");
 //                   {spouse:o} object case for person pronouns ("him").
+//   {!fact}         the value is never replaced (e.g. a pet's name after "named")
 //   {?cond}         emits nothing; the template needs condition `cond`.
+// A word starting with an apostrophe attaches to the previous one ({pet_he}'s).
 //
 // Thread-safety: compiled templates are immutable; the Writer is per answer.
 #pragma once
@@ -39,7 +41,10 @@ enum class ValueClass : std::uint8_t {
   kDuration,  // "about two hours" -> "a while"
   kWhen,      // "on tuesday" -> "the other day"
   kPlace,     // "albertsons" -> "there", "that place"
-  kThing,     // "jeopardy" -> "that show", "the thing", "it"
+  kThing,     // "jeopardy" -> "the thing", "that stuff", "it"
+  kActivity,  // "walking" (after "went") -> "out", "out and about"
+  kMoney,     // "fifty cents an hour" -> "next to nothing"
+  kClock,     // "seven" (written {at clock}) -> "early"
 };
 
 struct FactValue {
@@ -64,17 +69,36 @@ struct Node {
   enum Kind : std::uint8_t { kWord, kAlt, kSyn, kIndef, kSlot, kCond };
   Kind kind = kWord;
   bool object_case = false;            // kSlot: {x:o}
+  bool keep = false;                   // kSlot: {!x}
   int fact = -1;                       // kSlot / kCond
   std::string word;                    // kWord: the word; kSlot: prefix ("in")
   std::vector<std::vector<Node>> alts;  // kAlt / kSyn / kIndef
 };
 
-struct Template {
-  std::vector<Node> nodes;
-  std::uint64_t needs = 0;  // bit i set: fact/condition i must be available
+// Set of fact/condition ids (0..127).
+struct FactMask {
+  std::uint64_t bits[2] = {0, 0};
+  void Set(int i, bool on = true) {
+    const std::uint64_t b = std::uint64_t{1} << (i & 63);
+    if (on) {
+      bits[i >> 6] |= b;
+    } else {
+      bits[i >> 6] &= ~b;
+    }
+  }
+  bool Has(int i) const { return (bits[i >> 6] >> (i & 63)) & 1; }
+  // True when every id of `needs` is in this mask.
+  bool Covers(const FactMask& needs) const {
+    return (needs.bits[0] & ~bits[0]) == 0 && (needs.bits[1] & ~bits[1]) == 0;
+  }
 };
 
-// Resolves a fact or condition name to its id (0..63) or -1.
+struct Template {
+  std::vector<Node> nodes;
+  FactMask needs;  // facts/conditions that must be available
+};
+
+// Resolves a fact or condition name to its id (0..127) or -1.
 using FactLookup = int (*)(std::string_view name);
 
 // Compiles `source`; on error returns false and sets *error.
@@ -114,8 +138,16 @@ class Writer {
 
   int words() const { return words_; }
   bool empty() const { return out_->empty(); }
-  // Position after the last complete clause, for truncation.
   std::size_t size() const { return out_->size(); }
+  // Cuts the text back to a state saved with size() and words().
+  void Truncate(std::size_t size, int words) {
+    out_->resize(size);
+    words_ = words;
+  }
+  // Text of the current clause so far (for the speaker's memory).
+  std::string_view ClauseText() const {
+    return std::string_view(*out_).substr(clause_start_ < out_->size() ? clause_start_ : out_->size());
+  }
 
  private:
   void Seq(const std::vector<Node>& seq, FactSource* facts);
@@ -123,6 +155,7 @@ class Writer {
   void EmitWords(std::string_view words, double filler_weight);
   void BeforeContent();
   void Indefinite(ValueClass cls, bool has_prefix, bool object_case, const FactValue* v);
+  std::string_view LastWord() const;
 
   Rng* rng_;
   std::string* out_;

@@ -31,9 +31,9 @@ TEST(CatalogueShipped, ContainsThePapersQuotedQuestions) {
   ASSERT_TRUE(cat.ok());
   std::set<std::string> texts;
   for (const Question& q : cat->questions()) texts.insert(q.text);
-  for (const char* t : {"when did you start working?", "so how long did you go out for?",
-                        "how many people do you think can fit in this?",
-                        "what is your opinion on <social_topic>?"})
+  for (const char* t :
+       {"when did you start working?", "so how long did you go out for?",
+        "how many people do you think can fit in this?", "what is your opinion on <social_topic>?"})
     EXPECT_TRUE(texts.count(t)) << t;
   for (const char* topic : {"occupational", "picture", "tech", "general"})
     EXPECT_TRUE(cat->UnspecifiedFor(topic).has_value()) << topic;
@@ -79,48 +79,58 @@ const std::string kHobby =
 INSTANTIATE_TEST_SUITE_P(
     Cases, CatalogueValidation,
     ::testing::Values(
-        BadCase{"duplicate_id", kHobby + "," + kHobby + "," + kGoodbye, "(hobbies.kind): duplicate id"},
-        BadCase{"unknown_category",
-                R"({"id":"x.y","category":"weather","text":"t","slots":[],"paraphrases":["a","b"]},)" +
-                    std::string(kGoodbye),
-                "(x.y): unknown category \"weather\""},
+        BadCase{"duplicate_id", kHobby + "," + kHobby + "," + kGoodbye,
+                "(hobbies.kind): duplicate id"},
+        BadCase{
+            "unknown_category",
+            R"({"id":"x.y","category":"weather","text":"t","slots":[],"paraphrases":["a","b"]},)" +
+                std::string(kGoodbye),
+            "(x.y): unknown category \"weather\""},
         BadCase{"no_goodbye", kHobby, "exactly one goodbye entry, found 0"},
-        BadCase{"two_goodbyes",
-                std::string(kGoodbye) + "," +
-                    R"({"id":"goodbye.two","category":"goodbye","text":"bye","slots":[],"paraphrases":["a","b"]})",
-                "exactly one goodbye entry, found 2"},
-        BadCase{"unbalanced_slot",
-                R"({"id":"h.a","category":"hobbies","text":"do you <hobby often?","slots":["hobby"],"paraphrases":["a","b"]},)" +
-                    std::string(kGoodbye),
-                "(h.a): text: '<' without closing '>'"},
-        BadCase{"slot_list_mismatch",
-                R"({"id":"h.a","category":"hobbies","text":"do you <hobby>?","slots":[],"paraphrases":["a <hobby>","b <hobby>"]},)" +
-                    std::string(kGoodbye),
-                "(h.a): \"slots\" does not list"},
-        BadCase{"undeclared_slot",
-                R"({"id":"h.a","category":"hobbies","text":"do you <pet>?","slots":["pet"],"paraphrases":["a <pet>","b <pet>"]},)" +
-                    std::string(kGoodbye),
-                "(h.a): slot <pet> is not declared"},
-        BadCase{"paraphrase_slots",
-                R"({"id":"h.a","category":"hobbies","text":"do you <hobby>?","slots":["hobby"],"paraphrases":["a <hobby>","b"]},)" +
-                    std::string(kGoodbye),
-                "(h.a): paraphrases[1] uses other slots"},
+        BadCase{
+            "two_goodbyes",
+            std::string(kGoodbye) + "," +
+                R"({"id":"goodbye.two","category":"goodbye","text":"bye","slots":[],"paraphrases":["a","b"]})",
+            "exactly one goodbye entry, found 2"},
+        BadCase{
+            "unbalanced_slot",
+            R"({"id":"h.a","category":"hobbies","text":"do you <hobby often?","slots":["hobby"],"paraphrases":["a","b"]},)" +
+                std::string(kGoodbye),
+            "(h.a): text: '<' without closing '>'"},
+        BadCase{
+            "slot_list_mismatch",
+            R"({"id":"h.a","category":"hobbies","text":"do you <hobby>?","slots":[],"paraphrases":["a <hobby>","b <hobby>"]},)" +
+                std::string(kGoodbye),
+            "(h.a): \"slots\" does not list"},
+        BadCase{
+            "undeclared_slot",
+            R"({"id":"h.a","category":"hobbies","text":"do you <pet>?","slots":["pet"],"paraphrases":["a <pet>","b <pet>"]},)" +
+                std::string(kGoodbye),
+            "(h.a): slot <pet> is not declared"},
+        BadCase{
+            "paraphrase_slots",
+            R"({"id":"h.a","category":"hobbies","text":"do you <hobby>?","slots":["hobby"],"paraphrases":["a <hobby>","b"]},)" +
+                std::string(kGoodbye),
+            "(h.a): paraphrases[1] uses other slots"},
         BadCase{"one_paraphrase",
                 R"({"id":"h.a","category":"hobbies","text":"t","slots":[],"paraphrases":["a"]},)" +
                     std::string(kGoodbye),
                 "(h.a): needs at least two paraphrases"},
-        BadCase{"bad_id",
-                R"({"id":"Hobbies.A","category":"hobbies","text":"t","slots":[],"paraphrases":["a","b"]},)" +
-                    std::string(kGoodbye),
-                "(Hobbies.A): id must match"},
-        BadCase{"unspecified_text",
-                R"({"id":"u.x","category":"unspecified","topic":"pet","text":"<pet comment>","slots":[],"paraphrases":["a","b"]},)" +
-                    std::string(kGoodbye),
-                "(u.x): text must be \"<unspecified pet comment>\""},
-        BadCase{"unknown_field",
-                R"({"id":"h.a","category":"hobbies","text":"t","slots":[],"paraphrases":["a","b"],"colour":1},)" +
-                    std::string(kGoodbye),
-                "(h.a): unknown field \"colour\""}),
+        BadCase{
+            "bad_id",
+            R"({"id":"Hobbies.A","category":"hobbies","text":"t","slots":[],"paraphrases":["a","b"]},)" +
+                std::string(kGoodbye),
+            "(Hobbies.A): id must match"},
+        BadCase{
+            "unspecified_text",
+            R"({"id":"u.x","category":"unspecified","topic":"pet","text":"<pet comment>","slots":[],"paraphrases":["a","b"]},)" +
+                std::string(kGoodbye),
+            "(u.x): text must be \"<unspecified pet comment>\""},
+        BadCase{
+            "unknown_field",
+            R"({"id":"h.a","category":"hobbies","text":"t","slots":[],"paraphrases":["a","b"],"colour":1},)" +
+                std::string(kGoodbye),
+            "(h.a): unknown field \"colour\""}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(CatalogueValidation, AcceptsTheMinimalCatalogue) {

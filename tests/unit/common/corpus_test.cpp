@@ -63,27 +63,33 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"unknown_speaker",
                 R"({"participant":"P","conversation":"C","turn":1,"speaker":"doctor","text":"x"})",
                 "unknown speaker \"doctor\""},
-        BadLine{"unknown_field",
-                R"({"participant":"P","conversation":"C","turn":1,"speaker":"interviewer","text":"x","mood":"ok"})",
-                "unknown field \"mood\""},
-        BadLine{"turn_string",
-                R"({"participant":"P","conversation":"C","turn":"1","speaker":"interviewer","text":"x"})",
-                "\"turn\" must be an integer"},
-        BadLine{"turn_negative",
-                R"({"participant":"P","conversation":"C","turn":-1,"speaker":"interviewer","text":"x"})",
-                "\"turn\" must be >= 0"},
+        BadLine{
+            "unknown_field",
+            R"({"participant":"P","conversation":"C","turn":1,"speaker":"interviewer","text":"x","mood":"ok"})",
+            "unknown field \"mood\""},
+        BadLine{
+            "turn_string",
+            R"({"participant":"P","conversation":"C","turn":"1","speaker":"interviewer","text":"x"})",
+            "\"turn\" must be an integer"},
+        BadLine{
+            "turn_negative",
+            R"({"participant":"P","conversation":"C","turn":-1,"speaker":"interviewer","text":"x"})",
+            "\"turn\" must be >= 0"},
         BadLine{"missing_text",
                 R"({"participant":"P","conversation":"C","turn":1,"speaker":"interviewer"})",
                 "missing field \"text\""},
-        BadLine{"text_number",
-                R"({"participant":"P","conversation":"C","turn":1,"speaker":"interviewer","text":5})",
-                "only \"turn\" may be a number"},
-        BadLine{"id_on_participant",
-                R"({"participant":"P","conversation":"C","turn":1,"speaker":"participant","text":"x","question_id":"goodbye"})",
-                "only allowed on interviewer lines"},
-        BadLine{"empty_participant",
-                R"({"participant":"","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
-                "empty \"participant\""},
+        BadLine{
+            "text_number",
+            R"({"participant":"P","conversation":"C","turn":1,"speaker":"interviewer","text":5})",
+            "only \"turn\" may be a number"},
+        BadLine{
+            "id_on_participant",
+            R"({"participant":"P","conversation":"C","turn":1,"speaker":"participant","text":"x","question_id":"goodbye"})",
+            "only allowed on interviewer lines"},
+        BadLine{
+            "empty_participant",
+            R"({"participant":"","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
+            "empty \"participant\""},
         BadLine{"nested", R"({"participant":{"a":1}})", "nested"}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -143,8 +149,8 @@ TEST(AtomicWrite, FailureLeavesEveryTargetUntouched) {
   testing::TempDir dir;
   ASSERT_TRUE(WriteFileAtomically(dir.File("keep.txt"), "original").ok());
   // The second target's directory does not exist: nothing may be replaced.
-  Status s = WriteFilesAtomically(
-      {{dir.File("keep.txt"), "new"}, {dir.File("missing/other.txt"), "x"}});
+  Status s =
+      WriteFilesAtomically({{dir.File("keep.txt"), "new"}, {dir.File("missing/other.txt"), "x"}});
   EXPECT_FALSE(s.ok());
   EXPECT_EQ(s.code(), StatusCode::kIOError);
   EXPECT_EQ(*ReadFile(dir.File("keep.txt")), "original");
@@ -158,14 +164,12 @@ TEST(LoadCorpus, PairsQuestionsWithResponses) {
   ASSERT_TRUE(cat.ok());
   const std::string greet = cat->question(0).id;
   testing::TempDir dir;
-  WriteText(dir.File("transcripts.jsonl"),
-            FormatTranscriptLine({"P1", "P1-C1", 1, Speaker::kInterviewer, "hi", greet}) + "\n" +
-                FormatTranscriptLine({"P1", "P1-C1", 2, Speaker::kParticipant, "hello", ""}) +
-                "\n" +
-                FormatTranscriptLine({"P1", "P1-C1", 3, Speaker::kInterviewer, "bye", "goodbye"}) +
-                "\n" +
-                FormatTranscriptLine({"P2", "P2-C1", 1, Speaker::kInterviewer, "hi", greet}) +
-                "\n");
+  WriteText(
+      dir.File("transcripts.jsonl"),
+      FormatTranscriptLine({"P1", "P1-C1", 1, Speaker::kInterviewer, "hi", greet}) + "\n" +
+          FormatTranscriptLine({"P1", "P1-C1", 2, Speaker::kParticipant, "hello", ""}) + "\n" +
+          FormatTranscriptLine({"P1", "P1-C1", 3, Speaker::kInterviewer, "bye", "goodbye"}) + "\n" +
+          FormatTranscriptLine({"P2", "P2-C1", 1, Speaker::kInterviewer, "hi", greet}) + "\n");
   WriteText(dir.File("labels.csv"), "participant,label\nP1,MCI\n");
   auto corpus = LoadCorpus(dir.path(), *cat);
   ASSERT_TRUE(corpus.ok()) << corpus.status().ToString();
@@ -189,7 +193,8 @@ TEST(LoadCorpus, RefusesUnmappedInterviewerLines) {
             FormatTranscriptLine({"P1", "P1-C1", 1, Speaker::kInterviewer, "hi", ""}) + "\n");
   auto corpus = LoadCorpus(dir.path(), *cat);
   ASSERT_FALSE(corpus.ok());
-  EXPECT_THAT(corpus.status().message(), HasSubstr("transcripts.jsonl:1: interviewer line without question_id"));
+  EXPECT_THAT(corpus.status().message(),
+              HasSubstr("transcripts.jsonl:1: interviewer line without question_id"));
 }
 
 }  // namespace

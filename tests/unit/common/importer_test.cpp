@@ -129,18 +129,25 @@ const std::string kP1 = Line("P1", "X-C1", 1, "interviewer", "hello");
 INSTANTIATE_TEST_SUITE_P(
     Cases, ImporterBadInput,
     ::testing::Values(
-        BadInput{"malformed_json", kP1 + "{\"participant\": \"P1\", \n", "bad.jsonl:2: malformed JSON"},
-        BadInput{"unknown_speaker",
-                 kP1 + R"({"participant":"P1","conversation":"X-C1","turn":2,"speaker":"nurse","text":"hi"})" "\n",
-                 "bad.jsonl:2: unknown speaker \"nurse\""},
+        BadInput{"malformed_json", kP1 + "{\"participant\": \"P1\", \n",
+                 "bad.jsonl:2: malformed JSON"},
+        BadInput{
+            "unknown_speaker",
+            kP1 +
+                R"({"participant":"P1","conversation":"X-C1","turn":2,"speaker":"nurse","text":"hi"})"
+                "\n",
+            "bad.jsonl:2: unknown speaker \"nurse\""},
         BadInput{"duplicate_turn", kP1 + Line("P1", "X-C1", 1, "participant", "hi"),
                  "bad.jsonl:2: duplicate turn 1 in conversation \"X-C1\""},
         BadInput{"non_utf8", kP1 + Line("P1", "X-C1", 2, "participant", "caf\xE9"),
                  "bad.jsonl:2: invalid UTF-8 at column"},
         BadInput{"empty_file", "", "bad.jsonl: empty file"},
-        BadInput{"unknown_question_id",
-                 kP1 + R"({"participant":"P1","conversation":"X-C1","turn":2,"speaker":"interviewer","text":"hi","question_id":"nope"})" "\n",
-                 "bad.jsonl:2: unknown question_id \"nope\""},
+        BadInput{
+            "unknown_question_id",
+            kP1 +
+                R"({"participant":"P1","conversation":"X-C1","turn":2,"speaker":"interviewer","text":"hi","question_id":"nope"})"
+                "\n",
+            "bad.jsonl:2: unknown question_id \"nope\""},
         BadInput{"conversation_owner", kP1 + Line("P9", "X-C1", 2, "participant", "hi"),
                  "bad.jsonl:2: conversation \"X-C1\" belongs to participant \"P1\""}),
     [](const auto& info) { return std::string(info.param.name); });
@@ -149,7 +156,8 @@ TEST_F(ImporterTest, MissingLabelFailsOrDropsTheParticipant) {
   WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\n");
   auto report = ImportCorpus(*cat_, Options("in.jsonl"), Out());
   ASSERT_FALSE(report.ok());
-  EXPECT_THAT(report.status().message(), HasSubstr("labels.csv: missing label for participant \"P2\""));
+  EXPECT_THAT(report.status().message(),
+              HasSubstr("labels.csv: missing label for participant \"P2\""));
   EXPECT_FALSE(OutputExists());
   ImportOptions o = Options("in.jsonl");
   o.skip_bad = true;
@@ -250,7 +258,8 @@ TEST_F(ImporterTest, ChatUnknownSpeakerAndMissingBeginNameFileAndLine) {
 TEST_F(ImporterTest, EveImportsWithZeroErrorsUnderAChosenSpeakerMapping) {
   ImportOptions o;
   o.inputs = {testing::SourcePath("tests/fixtures/chat/eve.cha")};
-  ASSERT_TRUE(ParseSpeakerRoles("MOT=interviewer,CHI=participant,COL=other,RIC=other", &o.speakers).ok());
+  ASSERT_TRUE(
+      ParseSpeakerRoles("MOT=interviewer,CHI=participant,COL=other,RIC=other", &o.speakers).ok());
   auto r = ImportCorpus(*cat_, o, Out());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->skipped.empty());
@@ -265,9 +274,11 @@ TEST(SpeakerRoles, ParsesAndRejects) {
   ASSERT_TRUE(ParseSpeakerRoles("MOT=interviewer,CHI=participant,COL=other", &roles).ok());
   EXPECT_EQ(roles.size(), 3u);
   EXPECT_EQ(roles["COL"], SpeakerRole::kOther);
-  EXPECT_THAT(ParseSpeakerRoles("MOT=doctor", &roles).message(), HasSubstr("unknown role \"doctor\""));
+  EXPECT_THAT(ParseSpeakerRoles("MOT=doctor", &roles).message(),
+              HasSubstr("unknown role \"doctor\""));
   EXPECT_THAT(ParseSpeakerRoles("MOT", &roles).message(), HasSubstr("is not CODE=role"));
-  EXPECT_THAT(ParseSpeakerRoles("A=other,A=participant", &roles).message(), HasSubstr("given twice"));
+  EXPECT_THAT(ParseSpeakerRoles("A=other,A=participant", &roles).message(),
+              HasSubstr("given twice"));
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ struct SlotType {
 };
 
 struct Question {
-  std::string id;                        // stable, e.g. "occupation.start_working"
+  std::string id;  // stable, e.g. "occupation.start_working"
   Category category = Category::kUnspecified;
   std::string text;                      // canonical, delexicalised
   std::vector<std::string> slots;        // slot names used in `text`, in order

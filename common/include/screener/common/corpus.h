@@ -78,7 +78,7 @@ class QuestionCatalogue;
 
 // An imported corpus in memory: participants -> conversations -> turns.
 struct CorpusTurn {
-  std::size_t question = 0;  // catalogue index
+  std::size_t question = 0;   // catalogue index
   std::string question_text;  // interviewer's words
   std::string response;       // participant's words; empty when unanswered
   bool answered = false;

@@ -60,15 +60,15 @@ struct ImportProblem {
 
 struct ImportReport {
   int files = 0;
-  std::int64_t lines_read = 0;        // JSONL lines and CHAT main tiers read
-  std::int64_t utterances = 0;        // after merging consecutive same-speaker lines
-  std::int64_t merged = 0;            // lines merged into a previous one
+  std::int64_t lines_read = 0;           // JSONL lines and CHAT main tiers read
+  std::int64_t utterances = 0;           // after merging consecutive same-speaker lines
+  std::int64_t merged = 0;               // lines merged into a previous one
   std::int64_t other_speaker_lines = 0;  // CHAT lines of speakers mapped to "other"
-  std::int64_t excluded_lines = 0;    // CHAT lines with [+ exc] (kept, counted)
+  std::int64_t excluded_lines = 0;       // CHAT lines with [+ exc] (kept, counted)
   int participants = 0;
   int conversations = 0;
-  std::int64_t turns = 0;             // interviewer utterances (questions)
-  std::int64_t answered_turns = 0;    // questions followed by a participant response
+  std::int64_t turns = 0;                 // interviewer utterances (questions)
+  std::int64_t answered_turns = 0;        // questions followed by a participant response
   std::int64_t unprompted_responses = 0;  // participant utterances with no question before
   std::int64_t given_question_ids = 0;    // interviewer lines that already had an id
   std::int64_t mapped = 0;                // mapped to an entry directly
@@ -76,7 +76,7 @@ struct ImportReport {
   std::map<std::string, std::int64_t> per_category;  // category -> questions
   std::vector<std::int64_t> score_histogram;         // 10 bins over [0, 1]
   double mean_score = 0.0;
-  std::map<std::string, int> labels;                 // "MCI"/"NL" -> participants
+  std::map<std::string, int> labels;  // "MCI"/"NL" -> participants
   std::vector<std::string> labels_without_transcripts;
   std::vector<ImportProblem> skipped;
 

@@ -34,7 +34,7 @@ namespace screener {
 struct QuestionMapperOptions {
   // Minimum cosine similarity for a direct mapping. Default tuned on
   // tests/fixtures/mapping/dev.jsonl (never on test.jsonl); see docs/formats.md.
-  double threshold = 0.30;
+  double threshold = 0.35;
   // Minimum similarity for the nearest entry's category to set the topic of an
   // unspecified comment. Default 0.15.
   double topic_threshold = 0.15;
@@ -44,9 +44,9 @@ struct QuestionMapperOptions {
 };
 
 struct QuestionMapping {
-  std::size_t question = 0;   // catalogue index of the result
-  double score = 0.0;         // similarity of the nearest entry
-  std::size_t nearest = 0;    // catalogue index of the nearest entry
+  std::size_t question = 0;      // catalogue index of the result
+  double score = 0.0;            // similarity of the nearest entry
+  std::size_t nearest = 0;       // catalogue index of the nearest entry
   bool below_threshold = false;  // true: `question` is an unspecified fallback
 };
 
@@ -103,8 +103,8 @@ class QuestionMapper {
   std::vector<std::uint32_t> posting_doc_;
   std::vector<float> posting_weight_;
   float unseen_idf_ = 1.0f;
-  std::vector<std::size_t> doc_question_;  // document -> catalogue index
-  std::size_t real_docs_ = 0;              // number of documents
+  std::vector<std::size_t> doc_question_;    // document -> catalogue index
+  std::size_t real_docs_ = 0;                // number of documents
   std::vector<std::string_view> doc_topic_;  // document -> topic it sets ("" if none)
   // Placeholder ("<hobby>") -> the topic of the entries that use that slot most.
   std::unordered_map<std::string, std::string_view> slot_topic_;

@@ -75,7 +75,7 @@ template <typename T>
 class [[nodiscard]] Result {
  public:
   Result(T value) : data_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
-  Result(Status status)                          // NOLINT(google-explicit-constructor)
+  Result(Status status)                         // NOLINT(google-explicit-constructor)
       : data_(status.ok() ? Status::Internal("Result constructed from OK status")
                           : std::move(status)) {}
 
@@ -99,17 +99,16 @@ class [[nodiscard]] Result {
 }  // namespace screener
 
 // Propagates a non-OK Status from an expression returning Status.
-#define SCREENER_RETURN_IF_ERROR(expr)       \
-  do {                                       \
-    ::screener::Status _st = (expr);         \
-    if (!_st.ok()) return _st;               \
+#define SCREENER_RETURN_IF_ERROR(expr) \
+  do {                                 \
+    ::screener::Status _st = (expr);   \
+    if (!_st.ok()) return _st;         \
   } while (false)
 
 #define SCREENER_CONCAT_INNER_(a, b) a##b
 #define SCREENER_CONCAT_(a, b) SCREENER_CONCAT_INNER_(a, b)
 // `SCREENER_ASSIGN_OR_RETURN(auto x, F());` assigns the value or returns the error.
-#define SCREENER_ASSIGN_OR_RETURN(lhs, expr)                          \
-  auto SCREENER_CONCAT_(_res_, __LINE__) = (expr);                    \
-  if (!SCREENER_CONCAT_(_res_, __LINE__).ok())                        \
-    return SCREENER_CONCAT_(_res_, __LINE__).status();                \
+#define SCREENER_ASSIGN_OR_RETURN(lhs, expr)                                                      \
+  auto SCREENER_CONCAT_(_res_, __LINE__) = (expr);                                                \
+  if (!SCREENER_CONCAT_(_res_, __LINE__).ok()) return SCREENER_CONCAT_(_res_, __LINE__).status(); \
   lhs = std::move(SCREENER_CONCAT_(_res_, __LINE__)).value()
