@@ -2,8 +2,13 @@ include(GoogleTest)
 
 # One unit-test executable per library; tests mirror sources
 # (tests/unit/<library>/<source>_test.cpp).
+# SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
+set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
 foreach(lib common models)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${lib}/*_test.cpp)
+  if(SCREENER_UNIT_FILTER)
+    list(FILTER _srcs INCLUDE REGEX "${SCREENER_UNIT_FILTER}")
+  endif()
   if(_srcs)
     add_executable(unit_${lib} ${_srcs})
     target_link_libraries(unit_${lib} PRIVATE screener_${lib} GTest::gtest GTest::gtest_main

@@ -57,7 +57,7 @@ enum Fact : int {
   kAskedPlace,  // the place the interviewer asked about
   kTripYear,
   kTripDays,
-  kStore,       // a local place the participant goes (place)
+  kStore,  // a local place the participant goes (place)
   kMealPlace,
   // Daily life.
   kFriend,
@@ -122,10 +122,10 @@ int LookupFact(std::string_view name);
 // for a category (key = "category:<name>").
 struct IntentSource {
   std::string_view key;
-  double weight;     // how strongly cognitive status shows in the answer (0..1)
-  bool recall;       // episodic / autobiographical recall
-  bool description;  // picture description (content units)
-  double length;     // median number of clauses for an average speaker
+  double weight;          // how strongly cognitive status shows in the answer (0..1)
+  bool recall;            // episodic / autobiographical recall
+  bool description;       // picture description (content units)
+  double length;          // median number of clauses for an average speaker
   std::string_view like;  // borrow `more` clauses from this key too ("" = none)
   std::vector<std::string_view> main;
   std::vector<std::string_view> more;
@@ -133,12 +133,13 @@ struct IntentSource {
 const std::vector<IntentSource>& IntentSources();
 
 // Clause pools shared by all answers.
-const std::vector<std::string_view>& DriftClauses();       // off-topic digressions
-const std::vector<std::string_view>& ForgetClauses();      // "i don't remember"
+const std::vector<std::string_view>& DriftClauses();         // off-topic digressions
+const std::vector<std::string_view>& ForgetClauses();        // "i don't remember"
 const std::vector<std::string_view>& EmptyPictureClauses();  // low-information description
-const std::vector<std::string_view>& ShortTags();          // pads very short answers
-const std::vector<std::string_view>& Openers();            // "well,", "oh," ...
-const std::vector<std::string_view>& Closers();            // "so yeah." ...
+const std::vector<std::string_view>& ShortTags();            // pads very short answers
+const std::vector<std::string_view>& ForgetTags();           // pads "i don't remember"
+const std::vector<std::string_view>& Openers();              // "well,", "oh," ...
+const std::vector<std::string_view>& Closers();              // "so yeah." ...
 
 // Word lists for personal facts.
 struct Occupation {

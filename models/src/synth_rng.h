@@ -5,9 +5,9 @@
 // splitmix64. Every distribution is implemented here from 64-bit integer
 // output so the streams do not depend on the standard library's
 // implementation-defined <random> distributions. Continuous draws use
-// std::log/std::sqrt/std::cos/std::exp, which glibc computes identically on
-// every x86-64 and aarch64 build (see docs/synthetic-cohort.md,
-// "Determinism").
+// std::log/std::sqrt/std::cos/std::exp/std::pow; their results are fixed for a
+// given libm (glibc here), so output is byte-identical across runs and
+// machines with the same libm (see docs/synthetic-cohort.md, "Determinism").
 //
 // Thread-safety: none; one engine per generation call.
 #pragma once

@@ -139,17 +139,18 @@ constexpr std::string_view kThingForms[] = {
 constexpr std::string_view kPlaceDropForms[] = {"there", "over there", "somewhere", "out there"};
 constexpr std::string_view kPlaceNounForms[] = {"that place", "the place"};
 constexpr std::string_view kYearForms[] = {
-    "a long time ago", "back then", "way back", "years ago", "i don't know what year",
+    "a long time ago",       "back then", "way back", "years ago", "i don't know what year",
     "a long, long time ago",
 };
-constexpr std::string_view kWhenForms[] = {"the other day", "sometime", "a while back",
-                                           "recently", "one day"};
+constexpr std::string_view kWhenForms[] = {"the other day", "sometime", "a while back", "recently",
+                                           "one day"};
 constexpr std::string_view kDurationForms[] = {"a while", "a little while", "for a bit",
                                                "quite a while", "some time"};
-constexpr std::string_view kCountForms[] = {"a few", "some", "a couple of", "several",
-                                            "a lot of", "so many"};
+constexpr std::string_view kCountForms[] = {"a few",   "some",     "a couple of",
+                                            "several", "a lot of", "so many"};
 constexpr std::string_view kAgeForms[] = {"young", "pretty young", "real young", "just a kid"};
-constexpr std::string_view kThingAfterSome[] = {"stuff", "things", "of that stuff", "of those things"};
+constexpr std::string_view kThingAfterSome[] = {"stuff", "things", "of that stuff",
+                                                "of those things"};
 constexpr std::string_view kThingAfterDet[] = {"thing", "stuff", "whatchamacallit"};
 constexpr std::string_view kActivityForms[] = {"out", "out and about", "and did some stuff",
                                                "and did my thing", "to do that thing"};
@@ -157,6 +158,8 @@ constexpr std::string_view kMoneyForms[] = {"next to nothing", "hardly anything"
                                             "whatever it was"};
 constexpr std::string_view kClockForms[] = {"early", "whenever i wake up", "at the usual time",
                                             "sometime in the morning"};
+constexpr std::string_view kDoingForms[] = {"doing stuff", "doing this and that",
+                                            "doing all kinds of things", "doing that stuff"};
 constexpr std::string_view kCorrections[] = {", no,", ", i mean,", ", or no,", ", no wait,"};
 
 template <std::size_t N>
@@ -216,6 +219,23 @@ void Writer::Filler() {
   ++words_;
 }
 
+void Writer::Echo() {
+  if (clause_words_ < 3) return;
+  std::string_view clause = std::string_view(*out_).substr(clause_start_);
+  while (!clause.empty() && IsPunct(clause.back())) clause.remove_suffix(1);
+  // The last 2-3 words, skipping fillers at the start of the echoed part.
+  const int n = 2 + static_cast<int>(rng_->Index(2));
+  std::size_t pos = clause.size();
+  for (int k = 0; k < n && pos != std::string_view::npos && pos > 0; ++k)
+    pos = clause.rfind(' ', pos - 1);
+  std::string_view tail = pos == std::string_view::npos ? clause : clause.substr(pos + 1);
+  if (tail.starts_with("uh ") || tail.starts_with("um ")) tail.remove_prefix(3);
+  if (tail.empty() || tail.size() == clause.size()) return;
+  const std::string copy(tail);
+  EndSentence(',');
+  Literal(copy);
+}
+
 void Writer::Literal(std::string_view words) {
   std::size_t i = 0;
   while (i < words.size()) {
@@ -252,7 +272,7 @@ void Writer::BeforeContent() {
     char last = out_->back();
     if (!IsPunct(last)) out_->append("...");
   }
-  if (rng_->Bernoulli(rates_.repetition)) {
+  if (clause_words_ > 0 && rng_->Bernoulli(rates_.repetition)) {
     if (clause_words_ >= 2 && clause_words_ <= 5 && rng_->Bernoulli(0.35)) {
       // Restart the phrase: "we went to, we went to the store".
       std::string again = out_->substr(clause_start_);
@@ -289,14 +309,17 @@ std::string_view Writer::LastWord() const {
   return w;
 }
 
-void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const FactValue* v) {
+void Writer::Indefinite(ValueClass cls, std::string_view prefix, bool object_case,
+                        const FactValue* v) {
+  const bool has_prefix = !prefix.empty();
   switch (cls) {
     case ValueClass::kPerson: {
       const bool plural = v && v->plural;
       const bool female = v && v->female;
       const double u = rng_->Uniform();
       if (u < 0.12) {
-        EmitWords(plural ? "uh, what's their names" : (female ? "uh, what's her name" : "uh, what's his name"),
+        EmitWords(plural ? "uh, what's their names"
+                         : (female ? "uh, what's her name" : "uh, what's his name"),
                   0.0);
       } else if (object_case) {
         EmitWords(plural ? "them" : (female ? "her" : "him"), 1.0);
@@ -309,8 +332,8 @@ void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const
       const std::string_view last = LastWord();
       if (last == "some") {
         EmitWords(PickOf(rng_, kThingAfterSome), 1.0);
-      } else if (last == "the" || last == "a" || last == "my" || last == "that" ||
-                 last == "this" || last == "his" || last == "her" || last == "our") {
+      } else if (last == "the" || last == "a" || last == "my" || last == "that" || last == "this" ||
+                 last == "his" || last == "her" || last == "our") {
         EmitWords(PickOf(rng_, kThingAfterDet), 1.0);
       } else {
         EmitWords(PickOf(rng_, kThingForms), 1.0);
@@ -326,10 +349,15 @@ void Writer::Indefinite(ValueClass cls, bool has_prefix, bool object_case, const
     case ValueClass::kClock:
       EmitWords(PickOf(rng_, kClockForms), 1.0);
       return;
+    case ValueClass::kDoing:
+      EmitWords(PickOf(rng_, kDoingForms), 1.0);
+      return;
     case ValueClass::kPlace:
+      // With a preposition: "there" (dropping it) or "to that place" (keeping it).
       if (has_prefix && rng_->Bernoulli(0.7)) {
         EmitWords(PickOf(rng_, kPlaceDropForms), 1.0);
       } else {
+        if (!prefix.empty()) EmitWords(prefix, 0.6);
         EmitWords(PickOf(rng_, kPlaceNounForms), 1.0);
       }
       return;
@@ -357,11 +385,20 @@ void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
   for (const Node& n : seq) {
     switch (n.kind) {
       case Node::kWord:
-        Emit(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+        Emit(n.word, clause_words_ == 0 ? 2.5 : 0.35);
         break;
       case Node::kAlt: {
-        const auto& alt = n.alts[rng_->Index(n.alts.size())];
-        Seq(alt, facts);
+        // A speaker's habitual phrasings: skewed towards the front by alt_alpha.
+        std::size_t k = n.alts.size() == 1 ? 0 : rng_->Index(n.alts.size());
+        if (rates_.alt_alpha != 1.0 && n.alts.size() > 1) {
+          // Re-map the uniform index through u^alpha (keeps one draw per node).
+          const double u =
+              (static_cast<double>(k) + rng_->Uniform()) / static_cast<double>(n.alts.size());
+          k = static_cast<std::size_t>(static_cast<double>(n.alts.size()) *
+                                       std::pow(u, rates_.alt_alpha));
+          if (k >= n.alts.size()) k = n.alts.size() - 1;
+        }
+        Seq(n.alts[k], facts);
         break;
       }
       case Node::kSyn: {
@@ -377,7 +414,7 @@ void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
         const auto& alt = n.alts[rng_->Index(n.alts.size())];
         BeforeContent();
         if (rng_->Bernoulli(rates_.indefinite)) {
-          Indefinite(ValueClass::kThing, false, false, nullptr);
+          Indefinite(ValueClass::kThing, {}, false, nullptr);
         } else {
           Seq(alt, facts);
         }
@@ -395,24 +432,31 @@ void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
           break;
         }
         BeforeContent();
-        double p = rates_.vague;
-        if (v.cls == ValueClass::kPerson) p = rates_.pronoun;
-        if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace) p = rates_.indefinite;
-        if (rng_->Bernoulli(p)) {
-          const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
-                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration ||
-                                   v.cls == ValueClass::kClock;
-          if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
-          Indefinite(v.cls, has_prefix, n.object_case, &v);
-          break;
-        }
+        // Self-correction: a wrong value first, then the right one
+        // ("on tuesday, no, on wednesday").
         if (rng_->Bernoulli(rates_.self_correction)) {
           std::string_view wrong = facts->Distractor(n.fact);
           if (!wrong.empty() && wrong != v.text) {
             if (has_prefix) EmitWords(n.word, 0.6);
             EmitWords(wrong, 1.0);
             Literal(PickOf(rng_, kCorrections));
+            if (has_prefix) EmitWords(n.word, 0.3);
+            EmitWords(v.text, 0.3);
+            break;
           }
+        }
+        double p = rates_.vague;
+        if (v.cls == ValueClass::kPerson) p = rates_.pronoun;
+        if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace ||
+            v.cls == ValueClass::kActivity || v.cls == ValueClass::kDoing)
+          p = rates_.indefinite;
+        if (rng_->Bernoulli(p)) {
+          const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
+                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration ||
+                                   v.cls == ValueClass::kClock;
+          if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+          Indefinite(v.cls, n.word, n.object_case, &v);
+          break;
         }
         if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
         EmitWords(v.text, 1.5);
@@ -428,43 +472,79 @@ void Writer::Clause(const Template& t, FactSource* facts) {
   Seq(t.nodes, facts);
 }
 
-std::string NumberWords(int n) {
+namespace {
+
+void AppendNumberWords(int n, std::string* out) {
   static constexpr std::string_view kOnes[] = {
-      "zero",    "one",     "two",       "three",    "four",     "five",    "six",
-      "seven",   "eight",   "nine",      "ten",      "eleven",   "twelve",  "thirteen",
-      "fourteen", "fifteen", "sixteen",  "seventeen", "eighteen", "nineteen"};
+      "zero",     "one",     "two",     "three",     "four",     "five",    "six",
+      "seven",    "eight",   "nine",    "ten",       "eleven",   "twelve",  "thirteen",
+      "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
   static constexpr std::string_view kTens[] = {"",      "",      "twenty",  "thirty", "forty",
                                                "fifty", "sixty", "seventy", "eighty", "ninety"};
-  if (n < 0) return "minus " + NumberWords(-n);
-  if (n < 20) return std::string(kOnes[n]);
-  if (n < 100) {
-    std::string s(kTens[n / 10]);
-    if (n % 10) {
-      s.push_back(' ');
-      s.append(kOnes[n % 10]);
-    }
-    return s;
+  auto sep = [out] {
+    if (!out->empty() && out->back() != ' ') out->push_back(' ');
+  };
+  if (n < 0) {
+    sep();
+    out->append("minus");
+    n = -n;
   }
-  if (n < 1000) {
-    std::string s = std::string(kOnes[n / 100]) + " hundred";
-    if (n % 100) s += " " + NumberWords(n % 100);
-    return s;
+  if (n >= 1000) {
+    AppendNumberWords(n / 1000, out);
+    out->append(" thousand");
+    n %= 1000;
+    if (n == 0) return;
   }
-  std::string s = NumberWords(n / 1000) + " thousand";
-  if (n % 1000) s += " " + NumberWords(n % 1000);
-  return s;
+  if (n >= 100) {
+    sep();
+    out->append(kOnes[n / 100]);
+    out->append(" hundred");
+    n %= 100;
+    if (n == 0) return;
+  }
+  sep();
+  if (n < 20) {
+    out->append(kOnes[n]);
+    return;
+  }
+  out->append(kTens[n / 10]);
+  if (n % 10) {
+    out->push_back(' ');
+    out->append(kOnes[n % 10]);
+  }
+}
+
+}  // namespace
+
+std::string NumberWords(int n) {
+  std::string out;
+  AppendNumberWords(n, &out);
+  return out;
 }
 
 std::string YearWords(int year) {
-  if (year >= 2000 && year < 2010) return year == 2000 ? "two thousand" : "two thousand " + NumberWords(year % 10);
+  std::string out;
+  if (year >= 2000 && year < 2010) {
+    out = "two thousand";
+    if (year > 2000) AppendNumberWords(year % 10, &out);
+    return out;
+  }
   if (year >= 1100 && year < 2100) {
     const int hi = year / 100;
     const int lo = year % 100;
-    if (lo == 0) return NumberWords(hi) + " hundred";
-    if (lo < 10) return NumberWords(hi) + " oh " + NumberWords(lo);
-    return NumberWords(hi) + " " + NumberWords(lo);
+    AppendNumberWords(hi, &out);
+    if (lo == 0) {
+      out.append(" hundred");
+    } else if (lo < 10) {
+      out.append(" oh");
+      AppendNumberWords(lo, &out);
+    } else {
+      AppendNumberWords(lo, &out);
+    }
+    return out;
   }
-  return NumberWords(year);
+  AppendNumberWords(year, &out);
+  return out;
 }
 
 }  // namespace screener::synth

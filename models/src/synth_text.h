@@ -45,6 +45,7 @@ enum class ValueClass : std::uint8_t {
   kActivity,  // "walking" (after "went") -> "out", "out and about"
   kMoney,     // "fifty cents an hour" -> "next to nothing"
   kClock,     // "seven" (written {at clock}) -> "early"
+  kDoing,     // "grading papers" -> "doing stuff", "doing this and that"
 };
 
 struct FactValue {
@@ -68,10 +69,10 @@ class FactSource {
 struct Node {
   enum Kind : std::uint8_t { kWord, kAlt, kSyn, kIndef, kSlot, kCond };
   Kind kind = kWord;
-  bool object_case = false;            // kSlot: {x:o}
-  bool keep = false;                   // kSlot: {!x}
-  int fact = -1;                       // kSlot / kCond
-  std::string word;                    // kWord: the word; kSlot: prefix ("in")
+  bool object_case = false;             // kSlot: {x:o}
+  bool keep = false;                    // kSlot: {!x}
+  int fact = -1;                        // kSlot / kCond
+  std::string word;                     // kWord: the word; kSlot: prefix ("in")
   std::vector<std::vector<Node>> alts;  // kAlt / kSyn / kIndef
 };
 
@@ -102,20 +103,20 @@ struct Template {
 using FactLookup = int (*)(std::string_view name);
 
 // Compiles `source`; on error returns false and sets *error.
-bool CompileTemplate(std::string_view source, FactLookup lookup, Template* out,
-                     std::string* error);
+bool CompileTemplate(std::string_view source, FactLookup lookup, Template* out, std::string* error);
 
 // Marker rates for one answer (probabilities per opportunity).
 struct MarkerRates {
-  double filler = 0.03;        // per word position (weighted by position)
-  double um_share = 0.5;       // P(um | um-or-uh filler)
-  double pause = 0.01;         // "..." before a content item
-  double indefinite = 0.08;    // specific noun phrase -> indefinite
-  double pronoun = 0.12;       // person name -> pronoun / kin term
-  double vague = 0.10;         // number, date, place -> vague form
-  double repetition = 0.03;    // repeat a word / restart a phrase before content
+  double filler = 0.03;      // per word position (weighted by position)
+  double um_share = 0.5;     // P(um | um-or-uh filler)
+  double pause = 0.01;       // "..." before a content item
+  double indefinite = 0.08;  // specific noun phrase -> indefinite
+  double pronoun = 0.12;     // person name -> pronoun / kin term
+  double vague = 0.10;       // number, date, place -> vague form
+  double repetition = 0.03;  // repeat a word / restart a phrase before content
   double self_correction = 0.01;
-  double syn_alpha = 1.5;      // >1: prefers frequent synonyms (lower diversity)
+  double syn_alpha = 1.5;  // >1: prefers frequent synonyms (lower diversity)
+  double alt_alpha = 1.0;  // same for [a|b] phrasing alternatives (1: uniform)
 };
 
 // Builds one answer string.
@@ -133,6 +134,8 @@ class Writer {
   // Ends the current sentence with `punct` ('.', ',', '?') unless the text
   // already ends with punctuation.
   void EndSentence(char punct);
+  // Restates the end of the current clause: "we went to the store, the store".
+  void Echo();
   // Inserts a filler ("uh", "um", rarely "er"/"ah") now.
   void Filler();
 
@@ -146,7 +149,8 @@ class Writer {
   }
   // Text of the current clause so far (for the speaker's memory).
   std::string_view ClauseText() const {
-    return std::string_view(*out_).substr(clause_start_ < out_->size() ? clause_start_ : out_->size());
+    return std::string_view(*out_).substr(clause_start_ < out_->size() ? clause_start_
+                                                                       : out_->size());
   }
 
  private:
@@ -154,14 +158,16 @@ class Writer {
   void Emit(std::string_view word, double filler_weight);
   void EmitWords(std::string_view words, double filler_weight);
   void BeforeContent();
-  void Indefinite(ValueClass cls, bool has_prefix, bool object_case, const FactValue* v);
+  // Emits the vague/generic form of a value; `prefix` is the slot's
+  // preposition ("in"), re-emitted where the form needs it.
+  void Indefinite(ValueClass cls, std::string_view prefix, bool object_case, const FactValue* v);
   std::string_view LastWord() const;
 
   Rng* rng_;
   std::string* out_;
   MarkerRates rates_;
   int words_ = 0;
-  std::size_t last_word_ = 0;    // offset of the last word
+  std::size_t last_word_ = 0;     // offset of the last word
   std::size_t clause_start_ = 0;  // offset of the clause's first word
   int clause_words_ = 0;
 };

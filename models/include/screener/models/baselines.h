@@ -1,0 +1,59 @@
+// The supervised-baselines harness (the method's Table 1 protocol).
+//
+// For every split of StratifiedShuffleSplits (default 10 x 65/35 by
+// participant), every encoder and every classifier: encoders that fit are
+// fitted on the training participants' responses only; a participant is the
+// mean of its response vectors over all its conversations (answered turns);
+// features are standardised with training statistics; the classifier chooses
+// its hyper-parameters by inner cross-validation on the training side; AUC,
+// sensitivity, specificity and F1 (MCI positive) are measured on the test
+// side. Results are reported per split and as mean and sd over splits.
+//
+// Thread-safety: RunBaselines is a pure function of its inputs; it runs
+// splits on `threads` worker threads, each split seeded independently, so the
+// numbers do not depend on the thread count.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "screener/common/catalogue.h"
+#include "screener/common/corpus.h"
+#include "screener/models/classifier.h"
+#include "screener/models/encoder_factory.h"
+#include "screener/models/splits.h"
+
+namespace screener {
+
+// Participant-level data of a labelled corpus.
+struct ParticipantTexts {
+  std::vector<std::string> ids;
+  std::vector<int> labels;                      // 1 = MCI, 0 = NL
+  std::vector<std::vector<std::string>> texts;  // answered responses, all conversations
+};
+
+// Labelled participants with at least one answered turn, in corpus order.
+// Errors: no labels in the corpus; an unlabelled participant is skipped and
+// counted in *unlabelled when given.
+Result<ParticipantTexts> CollectParticipantTexts(const Corpus& corpus, int* unlabelled = nullptr);
+
+// Mean response vector of each participant (rows) from an encoder.
+Result<Matrix> ParticipantMeans(const ParticipantTexts& data, const Encoder& encoder,
+                                const std::vector<std::size_t>& participants);
+
+struct BaselinesOptions {
+  std::vector<EncoderSpec> encoders;  // default: counts, lexical, fasttext
+  std::vector<std::string> classifiers = ClassifierNames();
+  SplitOptions splits;
+  int threads = 2;  // worker threads over splits
+  // Called after each finished (split, encoder) with (done, total).
+  std::function<void(int, int)> progress;
+};
+
+// Runs the harness and returns the results document (schema/baselines.schema.json).
+Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                 const BaselinesOptions& options);
+
+}  // namespace screener
