@@ -160,9 +160,117 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
   std::string error_;
 };
 
+// Fast path for the common shape of a line: one flat object whose string
+// values have no escapes or control bytes and whose "turn" is a plain
+// non-negative integer. Returns false on anything else (including every
+// error), and the caller then runs the exact nlohmann-based reader, which
+// stays the authority on what is valid and on error messages. About 10x
+// faster than the SAX reader on typical lines (docs/benchmarks.md).
+bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
+  std::size_t i = 0;
+  const std::size_t n = s.size();
+  auto ws = [&] {
+    while (i < n && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\n')) ++i;
+  };
+  auto str = [&](std::string_view* v) {
+    if (i >= n || s[i] != '"') return false;
+    const std::size_t start = ++i;
+    while (i < n) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      if (c == '"') break;
+      if (c == '\\' || c < 0x20) return false;
+      ++i;
+    }
+    if (i >= n) return false;
+    *v = s.substr(start, i - start);
+    ++i;
+    return true;
+  };
+  ws();
+  if (i >= n || s[i] != '{') return false;
+  ++i;
+  unsigned seen = 0;  // bit per field
+  std::string_view speaker;
+  for (bool first = true;; first = false) {
+    ws();
+    if (i < n && s[i] == '}' && first) return false;  // empty object: let the exact path explain
+    std::string_view key;
+    if (!str(&key)) return false;
+    ws();
+    if (i >= n || s[i] != ':') return false;
+    ++i;
+    ws();
+    unsigned bit;
+    if (key == "turn") {
+      bit = 1u << 2;
+      if (i >= n || s[i] < '0' || s[i] > '9') return false;
+      if (s[i] == '0' && i + 1 < n && s[i + 1] >= '0' && s[i + 1] <= '9') return false;
+      std::int64_t v = 0;
+      std::size_t digits = 0;
+      while (i < n && s[i] >= '0' && s[i] <= '9') {
+        v = v * 10 + (s[i] - '0');
+        ++i;
+        if (++digits > 17) return false;
+      }
+      if (i < n && (s[i] == '.' || s[i] == 'e' || s[i] == 'E')) return false;
+      out->turn = v;
+    } else {
+      std::string_view v;
+      if (!str(&v)) return false;
+      if (key == "participant") {
+        bit = 1u << 0;
+        out->participant.assign(v);
+      } else if (key == "conversation") {
+        bit = 1u << 1;
+        out->conversation.assign(v);
+      } else if (key == "speaker") {
+        bit = 1u << 3;
+        speaker = v;
+      } else if (key == "text") {
+        bit = 1u << 4;
+        out->text.assign(v);
+      } else if (key == "question_id") {
+        bit = 1u << 5;
+        out->question_id.assign(v);
+      } else {
+        return false;
+      }
+    }
+    if (seen & bit) return false;
+    seen |= bit;
+    ws();
+    if (i < n && s[i] == ',') {
+      ++i;
+      continue;
+    }
+    if (i < n && s[i] == '}') {
+      ++i;
+      break;
+    }
+    return false;
+  }
+  ws();
+  if (i != n || (seen & 0x1f) != 0x1f) return false;
+  if (speaker == "interviewer") {
+    out->speaker = Speaker::kInterviewer;
+  } else if (speaker == "participant") {
+    out->speaker = Speaker::kParticipant;
+  } else {
+    return false;
+  }
+  if (out->participant.empty() || out->conversation.empty()) return false;
+  if (!IsValidUtf8(s)) return false;
+  if ((seen & (1u << 5)) && out->speaker != Speaker::kInterviewer) return false;
+  return true;
+}
+
 }  // namespace
 
 Result<TranscriptLine> ParseTranscriptLine(std::string_view line) {
+  {
+    TranscriptLine fast;
+    if (FastParseTranscriptLine(line, &fast)) return fast;
+  }
   TranscriptLine out;
   TranscriptLineSax sax(&out);
   bool ok = false;

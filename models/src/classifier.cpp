@@ -29,7 +29,9 @@ Matrix Matrix::Rows(const std::vector<std::size_t>& indices) const {
 void Standardizer::Fit(const Matrix& x) {
   mean_.assign(x.cols, 0.0);
   sd_.assign(x.cols, 0.0);
-  if (x.rows == 0) return;
+  if (x.rows == 0) {
+    return;
+  }
   const double n = static_cast<double>(x.rows);
   for (std::size_t j = 0; j < x.cols; ++j) {
     // An exactly constant column gets sd 0 (the two-pass sums below could
@@ -56,7 +58,9 @@ void Standardizer::Fit(const Matrix& x) {
 }
 
 Matrix Standardizer::Transform(const Matrix& x) const {
-  if (x.cols != mean_.size() || x.data.size() != x.rows * x.cols) return Matrix();
+  if (x.cols != mean_.size() || x.data.size() != x.rows * x.cols) {
+    return Matrix();
+  }
   Matrix out(x.rows, x.cols);
   for (std::size_t i = 0; i < x.rows; ++i) {
     for (std::size_t j = 0; j < x.cols; ++j) {
@@ -83,7 +87,9 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
 
 Rng::Rng(std::uint64_t seed) {
   std::uint64_t s = seed;
-  for (auto& word : state_) word = SplitMix64(&s);
+  for (auto& word : state_) {
+    word = SplitMix64(&s);
+  }
 }
 
 std::uint64_t Rng::Next() {
@@ -103,13 +109,17 @@ std::size_t Rng::Below(std::size_t n) {
   const std::uint64_t bound = n;
   const std::uint64_t threshold = (0 - bound) % bound;  // 2^64 mod n
   std::uint64_t r = Next();
-  while (r < threshold) r = Next();
+  while (r < threshold) {
+    r = Next();
+  }
   return static_cast<std::size_t>(r % bound);
 }
 
 Result<int> EffectiveFolds(const std::vector<int>& y, int requested, std::string_view what) {
   std::size_t counts[2] = {0, 0};
-  for (int label : y) ++counts[label == 1 ? 1 : 0];
+  for (int label : y) {
+    ++counts[label == 1 ? 1 : 0];
+  }
   const std::size_t minority = std::min(counts[0], counts[1]);
   const int k =
       static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(requested), minority));
@@ -128,7 +138,9 @@ std::vector<Fold> StratifiedFolds(const std::vector<int>& y, int k, std::uint64_
   for (int label : {0, 1}) {
     std::vector<std::size_t> members;
     for (std::size_t i = 0; i < y.size(); ++i) {
-      if (y[i] == label) members.push_back(i);
+      if (y[i] == label) {
+        members.push_back(i);
+      }
     }
     rng.Shuffle(&members);
     for (std::size_t m : members) {
@@ -139,7 +151,9 @@ std::vector<Fold> StratifiedFolds(const std::vector<int>& y, int k, std::uint64_
   std::vector<Fold> folds(test.size());
   std::vector<int> fold_of(y.size(), 0);
   for (std::size_t f = 0; f < test.size(); ++f) {
-    for (std::size_t i : test[f]) fold_of[i] = static_cast<int>(f);
+    for (std::size_t i : test[f]) {
+      fold_of[i] = static_cast<int>(f);
+    }
   }
   for (std::size_t f = 0; f < test.size(); ++f) {
     for (std::size_t i = 0; i < y.size(); ++i) {
@@ -151,7 +165,9 @@ std::vector<Fold> StratifiedFolds(const std::vector<int>& y, int k, std::uint64_
 
 double Auc(const std::vector<double>& scores, const std::vector<int>& y) {
   std::vector<std::size_t> order(scores.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    order[i] = i;
+  }
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
   // Sum of the (mid-)ranks of the positives.
@@ -159,7 +175,9 @@ double Auc(const std::vector<double>& scores, const std::vector<int>& y) {
   double positives = 0.0;
   for (std::size_t start = 0; start < order.size();) {
     std::size_t end = start;
-    while (end < order.size() && scores[order[end]] == scores[order[start]]) ++end;
+    while (end < order.size() && scores[order[end]] == scores[order[start]]) {
+      ++end;
+    }
     const double mid_rank = 0.5 * static_cast<double>(start + 1 + end);  // ranks start+1..end
     for (std::size_t k = start; k < end; ++k) {
       if (y[order[k]] == 1) {
@@ -170,14 +188,18 @@ double Auc(const std::vector<double>& scores, const std::vector<int>& y) {
     start = end;
   }
   const double negatives = static_cast<double>(scores.size()) - positives;
-  if (positives == 0.0 || negatives == 0.0) return 0.5;
+  if (positives == 0.0 || negatives == 0.0) {
+    return 0.5;
+  }
   return (positive_rank_sum - positives * (positives + 1.0) / 2.0) / (positives * negatives);
 }
 
 std::vector<int> Select(const std::vector<int>& v, const std::vector<std::size_t>& indices) {
   std::vector<int> out;
   out.reserve(indices.size());
-  for (std::size_t i : indices) out.push_back(v[i]);
+  for (std::size_t i : indices) {
+    out.push_back(v[i]);
+  }
   return out;
 }
 
@@ -242,7 +264,9 @@ Result<double> MeanFoldAuc(const std::vector<Fold>& folds, const std::vector<int
   double total = 0.0;
   for (const Fold& fold : folds) {
     Result<std::vector<double>> scores = fit_and_score(fold);
-    if (!scores.ok()) return scores.status();
+    if (!scores.ok()) {
+      return scores.status();
+    }
     total += Auc(*scores, Select(y, fold.test));
   }
   return total / static_cast<double>(folds.size());
@@ -251,7 +275,9 @@ Result<double> MeanFoldAuc(const std::vector<Fold>& folds, const std::vector<int
 std::string JsonNumber(double v) {
   char buf[64];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  if (ec != std::errc()) return "null";
+  if (ec != std::errc()) {
+    return "null";
+  }
   return std::string(buf, end);
 }
 
@@ -263,7 +289,9 @@ using classifier_internal::LinearKind;
 
 std::vector<double> DefaultCGrid() {
   std::vector<double> grid;
-  for (int e = -10; e <= 6; ++e) grid.push_back(std::ldexp(1.0, e));
+  for (int e = -10; e <= 6; ++e) {
+    grid.push_back(std::ldexp(1.0, e));
+  }
   return grid;
 }
 
@@ -278,7 +306,9 @@ Status CheckFolds(std::string_view field, int folds) {
 // Fills empty grids with the defaults, sorts them and checks every value.
 Result<ClassifierOptions> Normalize(ClassifierOptions o) {
   auto& lin = o.linear;
-  if (lin.c_grid.empty()) lin.c_grid = DefaultCGrid();
+  if (lin.c_grid.empty()) {
+    lin.c_grid = DefaultCGrid();
+  }
   for (double c : lin.c_grid) {
     if (!std::isfinite(c) || c <= 0) {
       return Status::InvalidArgument("classifier options: C grid value " +
@@ -294,10 +324,16 @@ Result<ClassifierOptions> Normalize(ClassifierOptions o) {
   }
 
   auto& rf = o.forest;
-  if (rf.trees_grid.empty()) rf.trees_grid = {100, 300};
-  if (rf.max_depth_grid.empty()) rf.max_depth_grid = {0, 5};
+  if (rf.trees_grid.empty()) {
+    rf.trees_grid = {100, 300};
+  }
+  if (rf.max_depth_grid.empty()) {
+    rf.max_depth_grid = {0, 5};
+  }
   for (int t : rf.trees_grid) {
-    if (t <= 0) return Status::InvalidArgument("classifier options: forest trees must be > 0");
+    if (t <= 0) {
+      return Status::InvalidArgument("classifier options: forest trees must be > 0");
+    }
   }
   for (int d : rf.max_depth_grid) {
     if (d < 0) {
@@ -321,14 +357,20 @@ Result<ClassifierOptions> Normalize(ClassifierOptions o) {
   SCREENER_RETURN_IF_ERROR(CheckFolds("forest.inner_folds", rf.inner_folds));
 
   auto& mlp = o.mlp;
-  if (mlp.hidden_grid.empty()) mlp.hidden_grid = {16, 64};
+  if (mlp.hidden_grid.empty()) {
+    mlp.hidden_grid = {16, 64};
+  }
   for (int h : mlp.hidden_grid) {
-    if (h <= 0) return Status::InvalidArgument("classifier options: mlp hidden sizes must be > 0");
+    if (h <= 0) {
+      return Status::InvalidArgument("classifier options: mlp hidden sizes must be > 0");
+    }
   }
   std::sort(mlp.hidden_grid.begin(), mlp.hidden_grid.end());
   mlp.hidden_grid.erase(std::unique(mlp.hidden_grid.begin(), mlp.hidden_grid.end()),
                         mlp.hidden_grid.end());
-  if (mlp.epochs < 1) return Status::InvalidArgument("classifier options: mlp epochs must be >= 1");
+  if (mlp.epochs < 1) {
+    return Status::InvalidArgument("classifier options: mlp epochs must be >= 1");
+  }
   if (!std::isfinite(mlp.learning_rate) || mlp.learning_rate <= 0) {
     return Status::InvalidArgument("classifier options: mlp learning_rate must be positive");
   }
@@ -368,10 +410,16 @@ Result<std::unique_ptr<Classifier>> MakeClassifier(std::string_view name,
   if (name == "svm_l2") {
     return classifier_internal::MakeLinearClassifier(LinearKind::kSvmL2, o.linear);
   }
-  if (name == "rf") return classifier_internal::MakeRandomForestClassifier(o.forest);
-  if (name == "mlp") return classifier_internal::MakeMlpClassifier(o.mlp);
+  if (name == "rf") {
+    return classifier_internal::MakeRandomForestClassifier(o.forest);
+  }
+  if (name == "mlp") {
+    return classifier_internal::MakeMlpClassifier(o.mlp);
+  }
   std::string known;
-  for (const std::string& n : ClassifierNames()) known += (known.empty() ? "" : ", ") + n;
+  for (const std::string& n : ClassifierNames()) {
+    known += (known.empty() ? "" : ", ") + n;
+  }
   return Status::InvalidArgument("unknown classifier '" + std::string(name) + "' (known: " + known +
                                  ")");
 }

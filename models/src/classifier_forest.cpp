@@ -81,7 +81,9 @@ class DecisionTree {
     int Build(std::vector<std::size_t>* samples, int depth) {
       const std::size_t n = samples->size();
       std::size_t positives = 0;
-      for (std::size_t s : *samples) positives += static_cast<std::size_t>(y[s]);
+      for (std::size_t s : *samples) {
+        positives += static_cast<std::size_t>(y[s]);
+      }
       const int index = static_cast<int>(nodes->size());
       nodes->push_back(Node{});
       (*nodes)[index].value = static_cast<double>(positives) / static_cast<double>(n);
@@ -89,16 +91,22 @@ class DecisionTree {
       const std::size_t min_leaf = static_cast<std::size_t>(params.min_samples_leaf);
       const bool pure = positives == 0 || positives == n;
       const bool at_depth = params.max_depth > 0 && depth >= params.max_depth;
-      if (pure || at_depth || n < 2 * min_leaf || n < 2) return index;
+      if (pure || at_depth || n < 2 * min_leaf || n < 2) {
+        return index;
+      }
 
       const Split split = FindSplit(*samples);
-      if (split.feature < 0) return index;
+      if (split.feature < 0) {
+        return index;
+      }
 
       const auto goes_left = [&](std::size_t s) {
         return x.at(s, static_cast<std::size_t>(split.feature)) <= split.threshold;
       };
       std::vector<std::size_t> left, right;
-      for (std::size_t s : *samples) (goes_left(s) ? left : right).push_back(s);
+      for (std::size_t s : *samples) {
+        (goes_left(s) ? left : right).push_back(s);
+      }
       samples->clear();
       samples->shrink_to_fit();
       const int l = Build(&left, depth + 1);
@@ -115,10 +123,14 @@ class DecisionTree {
       const std::size_t n = samples.size();
       const std::size_t min_leaf = static_cast<std::size_t>(params.min_samples_leaf);
       double total_positives = 0;
-      for (std::size_t s : samples) total_positives += y[s];
+      for (std::size_t s : samples) {
+        total_positives += y[s];
+      }
 
       std::vector<std::size_t> features(x.cols);
-      for (std::size_t j = 0; j < x.cols; ++j) features[j] = j;
+      for (std::size_t j = 0; j < x.cols; ++j) {
+        features[j] = j;
+      }
       std::vector<std::pair<double, int>> column(n);
       Split best;
       for (std::size_t visited = 0; visited < x.cols; ++visited) {
@@ -129,14 +141,20 @@ class DecisionTree {
         std::swap(features[visited], features[visited + rng->Below(x.cols - visited)]);
         const std::size_t j = features[visited];
 
-        for (std::size_t k = 0; k < n; ++k) column[k] = {x.at(samples[k], j), y[samples[k]]};
+        for (std::size_t k = 0; k < n; ++k) {
+          column[k] = {x.at(samples[k], j), y[samples[k]]};
+        }
         std::sort(column.begin(), column.end());
         double left_positives = 0;
         for (std::size_t k = 0; k + 1 < n; ++k) {  // left = column[0..k]
           left_positives += column[k].second;
           const std::size_t n_left = k + 1, n_right = n - n_left;
-          if (n_left < min_leaf || n_right < min_leaf) continue;
-          if (!(column[k].first < column[k + 1].first)) continue;
+          if (n_left < min_leaf || n_right < min_leaf) {
+            continue;
+          }
+          if (!(column[k].first < column[k + 1].first)) {
+            continue;
+          }
           const double nl = static_cast<double>(n_left), nr = static_cast<double>(n_right);
           const double pl = left_positives / nl;
           const double pr = (total_positives - left_positives) / nr;
@@ -146,7 +164,9 @@ class DecisionTree {
             best.impurity = impurity;
             best.feature = static_cast<int>(j);
             double t = 0.5 * (column[k].first + column[k + 1].first);
-            if (!(t < column[k + 1].first)) t = column[k].first;  // rounding guard
+            if (!(t < column[k + 1].first)) {
+              t = column[k].first;  // rounding guard
+            }
             best.threshold = t;
           }
         }
@@ -167,7 +187,9 @@ std::vector<DecisionTree> GrowForest(const Matrix& x, const std::vector<int>& y,
   for (int t = 0; t < trees; ++t) {
     Rng rng(DeriveSeed(seed, static_cast<std::uint64_t>(t)));
     std::vector<std::size_t> bootstrap(rows.size());
-    for (auto& s : bootstrap) s = rows[rng.Below(rows.size())];
+    for (auto& s : bootstrap) {
+      s = rows[rng.Below(rows.size())];
+    }
     forest.push_back(DecisionTree::Grow(x, y, std::move(bootstrap), params, &rng));
   }
   return forest;
@@ -224,7 +246,9 @@ class RandomForestClassifier final : public Classifier {
     }
 
     std::vector<std::size_t> all(x.rows);
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      all[i] = i;
+    }
     trees_ = options_.trees_grid[best_t];
     params_ = Params(x.cols, options_.max_depth_grid[best_d]);
     inner_auc_ = auc[best_t][best_d] / static_cast<double>(folds.size());
@@ -234,19 +258,25 @@ class RandomForestClassifier final : public Classifier {
   }
 
   Result<std::vector<double>> PredictProba(const Matrix& x) const override {
-    if (forest_.empty()) return Status::FailedPrecondition(name_ + ": PredictProba() before Fit()");
+    if (forest_.empty()) {
+      return Status::FailedPrecondition(name_ + ": PredictProba() before Fit()");
+    }
     SCREENER_RETURN_IF_ERROR(ValidatePredictInput(name_, x, cols_));
     std::vector<double> out(x.rows, 0.0);
     for (std::size_t i = 0; i < x.rows; ++i) {
       double sum = 0.0;
-      for (const DecisionTree& tree : forest_) sum += tree.Predict(x.row(i));
+      for (const DecisionTree& tree : forest_) {
+        sum += tree.Predict(x.row(i));
+      }
       out[i] = std::clamp(sum / static_cast<double>(forest_.size()), 0.0, 1.0);
     }
     return out;
   }
 
   std::string HyperparametersJson() const override {
-    if (forest_.empty()) return "{}";
+    if (forest_.empty()) {
+      return "{}";
+    }
     const std::string depth =
         params_.max_depth == 0 ? std::string("null") : std::to_string(params_.max_depth);
     return "{\"trees\": " + std::to_string(trees_) + ", \"max_depth\": " + depth +

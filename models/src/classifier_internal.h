@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "screener/common/status.h"
@@ -43,7 +44,9 @@ class Rng {
   // Fisher-Yates shuffle.
   template <typename T>
   void Shuffle(std::vector<T>* v) {
-    for (std::size_t i = v->size(); i > 1; --i) std::swap((*v)[i - 1], (*v)[Below(i)]);
+    for (std::size_t i = v->size(); i > 1; --i) {
+      std::swap((*v)[i - 1], (*v)[Below(i)]);
+    }
   }
 
  private:

@@ -101,7 +101,9 @@ class LinearModel {
       std::srand(static_cast<unsigned>(seed ^ (seed >> 32)));
       m.reset(train(&prob, &param));
     }
-    if (!m) return Status::Internal("liblinear train() returned no model");
+    if (!m) {
+      return Status::Internal("liblinear train() returned no model");
+    }
     LinearModel out;
     out.cols_ = x.cols;
     out.mci_is_first_ = m->label[0] == 1;
@@ -139,12 +141,16 @@ std::vector<double> Decisions(const LinearModel& m, const Matrix& x,
   std::vector<double> out;
   out.reserve(rows.size());
   std::vector<feature_node> nodes;
-  for (std::size_t r : rows) out.push_back(m.Decision(x, r, &nodes));
+  for (std::size_t r : rows) {
+    out.push_back(m.Decision(x, r, &nodes));
+  }
   return out;
 }
 
 double Clamp01(double p) {
-  if (!std::isfinite(p)) return 0.5;
+  if (!std::isfinite(p)) {
+    return 0.5;
+  }
   return std::clamp(p, 0.0, 1.0);
 }
 
@@ -173,11 +179,13 @@ class LinearClassifier final : public Classifier {
   Status Fit(const Matrix& x, const std::vector<int>& y, std::uint64_t seed) override {
     model_.reset();
     SCREENER_RETURN_IF_ERROR(ValidateFitInput(name_, x, y));
-    if (kind_ == LinearKind::kSvmL2) solver_ = SvmL2Solver(x);
+    if (kind_ == LinearKind::kSvmL2) {
+      solver_ = SvmL2Solver(x);
+    }
     SCREENER_ASSIGN_OR_RETURN(const int inner_k, EffectiveFolds(y, options_.inner_folds,
                                                                 name_ + " inner cross-validation"));
     int platt_k = 0;
-    if (uses_platt()) {
+    if (UsesPlatt()) {
       SCREENER_ASSIGN_OR_RETURN(
           platt_k, EffectiveFolds(y, options_.platt_folds, name_ + " Platt cross-validation"));
     }
@@ -199,13 +207,15 @@ class LinearClassifier final : public Classifier {
     }
 
     std::vector<std::size_t> all(x.rows);
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      all[i] = i;
+    }
     SCREENER_ASSIGN_OR_RETURN(
         LinearModel final_model,
         LinearModel::Train(x, y, all, solver_, best_c, options_.tolerance, model_seed));
 
     PlattSigmoid sigmoid;
-    if (uses_platt()) {
+    if (UsesPlatt()) {
       // As libsvm's svm_binary_svc_probability: out-of-fold decision values
       // of the chosen C on fresh folds of the training data, then the sigmoid.
       std::vector<double> decisions(x.rows, 0.0);
@@ -214,7 +224,9 @@ class LinearClassifier final : public Classifier {
             LinearModel m,
             LinearModel::Train(x, y, fold.train, solver_, best_c, options_.tolerance, model_seed));
         const std::vector<double> d = Decisions(m, x, fold.test);
-        for (std::size_t k = 0; k < fold.test.size(); ++k) decisions[fold.test[k]] = d[k];
+        for (std::size_t k = 0; k < fold.test.size(); ++k) {
+          decisions[fold.test[k]] = d[k];
+        }
       }
       SCREENER_ASSIGN_OR_RETURN(sigmoid, FitPlattSigmoid(decisions, y));
     }
@@ -227,26 +239,30 @@ class LinearClassifier final : public Classifier {
   }
 
   Result<std::vector<double>> PredictProba(const Matrix& x) const override {
-    if (!model_) return Status::FailedPrecondition(name_ + ": PredictProba() before Fit()");
+    if (!model_) {
+      return Status::FailedPrecondition(name_ + ": PredictProba() before Fit()");
+    }
     SCREENER_RETURN_IF_ERROR(ValidatePredictInput(name_, x, model_->cols()));
     std::vector<double> out(x.rows);
     std::vector<feature_node> nodes;
     for (std::size_t i = 0; i < x.rows; ++i) {
-      out[i] = Clamp01(uses_platt() ? sigmoid_.Probability(model_->Decision(x, i, &nodes))
-                                    : model_->Probability(x, i, &nodes));
+      out[i] = Clamp01(UsesPlatt() ? sigmoid_.Probability(model_->Decision(x, i, &nodes))
+                                   : model_->Probability(x, i, &nodes));
     }
     return out;
   }
 
   std::string HyperparametersJson() const override {
-    if (!model_) return "{}";
+    if (!model_) {
+      return "{}";
+    }
     std::string json =
         "{\"C\": " + JsonNumber(c_) + ", \"inner_cv_auc\": " + JsonNumber(inner_auc_);
     if (kind_ == LinearKind::kSvmL2) {
       json += std::string(", \"solver\": ") +
               (solver_ == L2R_L2LOSS_SVC_DUAL ? "\"dual\"" : "\"primal\"");
     }
-    if (uses_platt()) {
+    if (UsesPlatt()) {
       json +=
           ", \"platt_a\": " + JsonNumber(sigmoid_.a) + ", \"platt_b\": " + JsonNumber(sigmoid_.b);
     }
@@ -254,7 +270,7 @@ class LinearClassifier final : public Classifier {
   }
 
  private:
-  bool uses_platt() const { return kind_ != LinearKind::kLogisticL1; }
+  bool UsesPlatt() const { return kind_ != LinearKind::kLogisticL1; }
 
   // L2-penalised squared hinge has two liblinear solvers for the same
   // optimum: dual coordinate descent (scikit-learn LinearSVC's historical
@@ -273,7 +289,9 @@ class LinearClassifier final : public Classifier {
     return MeanFoldAuc(folds, y, [&](const Fold& fold) -> Result<std::vector<double>> {
       Result<LinearModel> m =
           LinearModel::Train(x, y, fold.train, solver_, c, options_.tolerance, seed);
-      if (!m.ok()) return m.status();
+      if (!m.ok()) {
+        return m.status();
+      }
       return Decisions(*m, x, fold.test);
     });
   }

@@ -33,10 +33,9 @@ Status CheckUtf8(std::string_view text, std::string_view what) {
   return Status::Ok();
 }
 
-std::string CanonicalVocabularyText(const std::vector<std::string>& words,
-                                    const CountsOptions& o) {
-  std::string text = "min_df=" + std::to_string(o.min_df) +
-                     ";max_vocab=" + std::to_string(o.max_vocab) + "\n";
+std::string CanonicalVocabularyText(const std::vector<std::string>& words, const CountsOptions& o) {
+  std::string text =
+      "min_df=" + std::to_string(o.min_df) + ";max_vocab=" + std::to_string(o.max_vocab) + "\n";
   for (const auto& w : words) {
     text += w;
     text += '\n';
@@ -71,9 +70,9 @@ Result<std::unique_ptr<CountsEncoder>> CountsEncoder::Fit(
   for (auto& [word, n] : df)
     if (n >= options.min_df) kept.emplace_back(word, n);
   if (kept.empty())
-    return Status::InvalidArgument("counts: no word occurs in at least min_df=" +
-                                   std::to_string(options.min_df) + " of the " +
-                                   std::to_string(training_texts.size()) + " training texts");
+    return Status::InvalidArgument(
+        "counts: no word occurs in at least min_df=" + std::to_string(options.min_df) + " of the " +
+        std::to_string(training_texts.size()) + " training texts");
   // Highest document frequency first, ties by the word's bytes.
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
     return a.second != b.second ? a.second > b.second : a.first < b.first;
@@ -132,8 +131,8 @@ Result<std::unique_ptr<CountsEncoder>> CountsEncoder::LoadFromString(std::string
   const auto& arr = j["words"];
   if (arr.empty()) return bad("\"words\" is empty");
   if (arr.size() > static_cast<std::size_t>(o.max_vocab))
-    return bad("\"words\" has " + std::to_string(arr.size()) + " entries, more than max_vocab=" +
-               std::to_string(o.max_vocab));
+    return bad("\"words\" has " + std::to_string(arr.size()) +
+               " entries, more than max_vocab=" + std::to_string(o.max_vocab));
   std::vector<std::string> words;
   words.reserve(arr.size());
   std::vector<std::string> tokens;

@@ -151,10 +151,10 @@ struct EncodingCache::State {
   std::string header;  // expected header bytes
   std::size_t dim = 0;
   std::size_t record_bytes = 0;
-  std::vector<Key> keys;      // row -> key
-  std::vector<float> rows;    // row-major, keys.size() x dim
+  std::vector<Key> keys;                                // row -> key
+  std::vector<float> rows;                              // row-major, keys.size() x dim
   std::unordered_map<Key, std::size_t, KeyHash> index;  // key -> row
-  std::size_t flushed_rows = 0;  // rows [0, flushed_rows) are on disk
+  std::size_t flushed_rows = 0;                         // rows [0, flushed_rows) are on disk
   std::size_t hits = 0, misses = 0;
   std::string warning;
 
@@ -387,10 +387,10 @@ Status EncodingCache::Flush() {
   if (size < st.header.size()) {
     // Deleted or emptied since Open(): start it again.
     SCREENER_RETURN_IF_ERROR(Repair(fd.get(), 0, st.header, st.path));
+    SCREENER_RETURN_IF_ERROR(SyncDirectory(std::filesystem::path(st.path).parent_path().string()));
   } else if ((size - st.header.size()) % st.record_bytes != 0) {
     // A partial record (a writer died mid-append): cut it so ours stay aligned.
-    const std::size_t aligned =
-        size - (size - st.header.size()) % st.record_bytes;
+    const std::size_t aligned = size - (size - st.header.size()) % st.record_bytes;
     SCREENER_RETURN_IF_ERROR(Repair(fd.get(), aligned, st.header, st.path));
   }
   if (::lseek(fd.get(), 0, SEEK_END) < 0) return Status::IOError(Errno("seek failed", st.path));

@@ -105,15 +105,16 @@ Status ValidateFasttextBin(std::string_view bytes) {
   const std::int32_t dim = a[0], loss = a[6], model = a[7], bucket = a[8], minn = a[9],
                      maxn = a[10];
   if (model == kModelSupervised)
-    return bad("a supervised (classification) model; the fasttext encoder needs word vectors "
-               "trained with -skipgram or -cbow");
+    return bad(
+        "a supervised (classification) model; the fasttext encoder needs word vectors "
+        "trained with -skipgram or -cbow");
   if (model != kModelCbow && model != kModelSkipgram)
     return bad("unknown model kind " + std::to_string(model));
   if (loss < 1 || loss > 4) return bad("unknown loss " + std::to_string(loss));
   if (dim < 1 || dim > kMaxDim) return bad("dimension " + std::to_string(dim) + " out of range");
   if (bucket < 0 || minn < 0 || maxn < 0)
-    return bad("negative bucket/minn/maxn (" + std::to_string(bucket) + "/" +
-               std::to_string(minn) + "/" + std::to_string(maxn) + ")");
+    return bad("negative bucket/minn/maxn (" + std::to_string(bucket) + "/" + std::to_string(minn) +
+               "/" + std::to_string(maxn) + ")");
   if (maxn > 0 && (bucket == 0 || minn == 0))
     return bad("character n-grams enabled (maxn > 0) with bucket or minn 0");
 
@@ -133,8 +134,7 @@ Status ValidateFasttextBin(std::string_view bytes) {
     std::string_view word;
     std::int64_t count = 0;
     std::int8_t type = 0;
-    if (!c.ReadCString(&word) || !c.Read(&count) || !c.Read(&type))
-      return truncated("dictionary");
+    if (!c.ReadCString(&word) || !c.Read(&count) || !c.Read(&type)) return truncated("dictionary");
     const std::int8_t expected = i < nwords ? 0 : 1;  // words first, then labels
     if (type != expected) return bad("dictionary entry " + std::to_string(i) + " has bad type");
     if (count < 1) return bad("dictionary entry " + std::to_string(i) + " has count < 1");
@@ -193,9 +193,9 @@ class InMemoryFastText : public fasttext::FastText {
   }
 };
 
-int FoldSeed(std::uint64_t seed) {
-  return static_cast<int>((seed ^ (seed >> 32)) & 0x7fffffffULL);
-}
+// 30 bits, so fastText's per-thread and per-block seeds (seed + thread index)
+// cannot overflow an int.
+int FoldSeed(std::uint64_t seed) { return static_cast<int>((seed ^ (seed >> 32)) & 0x3fffffffULL); }
 
 Status CheckTrainOptions(const FasttextTrainOptions& o) {
   auto range = [](const char* name, double v, double lo, double hi) {

@@ -377,6 +377,8 @@ Result<std::unique_ptr<LexicalEncoder>> LexicalEncoder::FromJson(std::string_vie
     if (std::string k = UnknownKey(doc, {"format", "version", "description", "categories"});
         !k.empty())
       return fail("unknown field \"" + k + "\"");
+    if (doc.contains("description") && !doc["description"].is_string())
+      return fail("\"description\" must be a string");
     if (!doc.contains("format") || !doc["format"].is_string() ||
         doc["format"].get<std::string>() != kFormat)
       return fail("\"format\" must be \"" + std::string(kFormat) + "\"");

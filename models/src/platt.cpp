@@ -36,7 +36,9 @@ double Objective(const std::vector<double>& f, const std::vector<double>& t, dou
 
 double PlattSigmoid::Probability(double decision_value) const {
   const double p = LogisticOfMinus(a * decision_value + b);
-  if (!std::isfinite(p)) return 0.5;  // only for non-finite input
+  if (!std::isfinite(p)) {
+    return 0.5;  // only for non-finite input
+  }
   return p;
 }
 
@@ -47,7 +49,9 @@ Result<PlattSigmoid> FitPlattSigmoid(const std::vector<double>& decision_values,
     return Status::InvalidArgument("platt: " + std::to_string(n) + " decision values but " +
                                    std::to_string(labels.size()) + " labels");
   }
-  if (n == 0) return Status::InvalidArgument("platt: no decision values");
+  if (n == 0) {
+    return Status::InvalidArgument("platt: no decision values");
+  }
   double positives = 0, negatives = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (labels[i] != 0 && labels[i] != 1) {
@@ -118,7 +122,9 @@ Result<PlattSigmoid> FitPlattSigmoid(const std::vector<double>& decision_values,
       }
       step /= 2.0;
     }
-    if (!moved) break;  // line search failed: keep the current point
+    if (!moved) {
+      break;  // line search failed: keep the current point
+    }
   }
   return s;
 }

@@ -9,7 +9,6 @@
 #include <exception>
 #include <mutex>
 #include <numeric>
-#include <optional>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -91,13 +90,14 @@ std::string CheckForwardSchema(const torch::jit::Method& forward) {
   const std::string expected =
       "; expected forward(self, input_ids: Tensor, attention_mask: Tensor)";
   // args[0] is self.
+  const std::size_t inputs = args.empty() ? 0 : args.size() - 1;
   std::size_t required = 0;
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (!args[i].default_value().has_value()) ++required;
   }
-  if (args.size() < 3 || required > 2) {
-    return "forward takes " + std::to_string(args.size() - 1) + " input(s) (" + signature.str() +
-           ")" + expected;
+  if (inputs < 2 || required > 2) {
+    return "forward takes " + std::to_string(inputs) + " input(s) (" + signature.str() + ")" +
+           expected;
   }
   for (std::size_t i = 1; i <= 2; ++i) {
     if (!args[i].type()->isSubtypeOf(*c10::TensorType::get())) {
@@ -252,23 +252,27 @@ Result<std::unique_ptr<TorchscriptEncoder>> TorchscriptEncoder::Load(const std::
     if (!out.ok()) return error("load probe (1 row, \"[CLS] [SEP]\"): " + out.status().message());
     encoder->dim_ = static_cast<std::size_t>(out->size(1));
   }
-  // Probe 2: two rows of different lengths, the second with the highest id.
-  if (options.batch_size > 1) {
-    WordpieceEncoding highest;
-    highest.input_ids = {encoder->tokenizer_.cls_id(),
-                         static_cast<std::int64_t>(encoder->tokenizer_.vocab_size()) - 1,
-                         encoder->tokenizer_.sep_id()};
-    if (highest.input_ids.size() > options.max_len)
-      highest.input_ids.erase(highest.input_ids.begin() + 1);
-    highest.attention_mask.assign(highest.input_ids.size(), 1);
-    encoder->tokenizer_.PackBatch({&empty, &highest}, options.max_len, padding, &batch);
+  // Probe 2: max_len ids of the highest vocab id, after the empty text as a
+  // second, shorter row (alone when batch_size is 1).
+  {
+    const std::int64_t highest_id = static_cast<std::int64_t>(encoder->tokenizer_.vocab_size()) - 1;
+    WordpieceEncoding full;
+    full.input_ids.assign(options.max_len, highest_id);
+    full.input_ids.front() = encoder->tokenizer_.cls_id();
+    full.input_ids.back() = encoder->tokenizer_.sep_id();
+    full.attention_mask.assign(full.input_ids.size(), 1);
+    std::vector<const WordpieceEncoding*> rows = {&full};
+    if (options.batch_size > 1) rows.insert(rows.begin(), &empty);
+    encoder->tokenizer_.PackBatch(rows, options.max_len, padding, &batch);
     Result<torch::Tensor> out = encoder->model_->Forward(batch, encoder->dim_);
     if (!out.ok()) {
-      return error("load probe (2 rows, one with the highest vocab id " +
-                   std::to_string(encoder->tokenizer_.vocab_size() - 1) +
-                   "): " + out.status().message() +
-                   " (does the vocab belong to this model? a module that only accepts batch "
-                   "size 1 needs batch_size 1)");
+      return error(
+          "load probe (" + std::to_string(rows.size()) + " row(s), the last of max_len " +
+          std::to_string(options.max_len) + " ids, highest vocab id " + std::to_string(highest_id) +
+          "): " + out.status().message() +
+          " (does the vocab belong to this model? is max_len within the model's limit?" +
+          (rows.size() > 1 ? " a module that only accepts batch size 1 needs batch_size 1" : "") +
+          ")");
     }
   }
 

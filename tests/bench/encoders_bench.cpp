@@ -122,9 +122,7 @@ void RunCacheHits(benchmark::State& state, const Encoder& enc, const char* sub) 
 void BM_CacheHitsCounts(benchmark::State& state) { RunCacheHits(state, Counts(), "counts"); }
 BENCHMARK(BM_CacheHitsCounts)->Unit(benchmark::kMillisecond);
 
-void BM_CacheHitsFasttext(benchmark::State& state) {
-  RunCacheHits(state, Fasttext(), "fasttext");
-}
+void BM_CacheHitsFasttext(benchmark::State& state) { RunCacheHits(state, Fasttext(), "fasttext"); }
 BENCHMARK(BM_CacheHitsFasttext)->Unit(benchmark::kMillisecond);
 
 // Open() of a cache holding kResponses fastText vectors (read + verify).

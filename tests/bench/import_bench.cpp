@@ -72,13 +72,15 @@ void RunImport(benchmark::State& state, std::size_t cache_capacity) {
       state.SkipWithError(r.status().ToString().c_str());
       break;
     }
-    turns += r->turns;
-    lines += r->lines_read;
+    turns = r->turns;
+    lines = r->lines_read;
   }
+  // Per-import counts; the rates divide by the CPU time of one import.
   state.counters["turns_per_s"] =
-      benchmark::Counter(static_cast<double>(turns), benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(turns), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["lines_per_s"] =
-      benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["turns"] = static_cast<double>(turns);
 }
 
 void BM_ImportCached(benchmark::State& state) { RunImport(state, 1 << 16); }

@@ -21,6 +21,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "screener/models/torchscript_encoder.h"
@@ -57,15 +58,20 @@ const char* const kWords[] = {
 // Not in the vocab as whole words: split into pieces, some into [UNK].
 const char* const kRareWords[] = {"remembering", "walked", "Gardening", "café", "zyxq"};
 
+// Generated files live here; removed when the program exits.
+struct TempDirectory {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("screener_torchscript_bench_" + std::to_string(::getpid()));
+  TempDirectory() { std::filesystem::create_directories(path); }
+  ~TempDirectory() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 std::string TempDir() {
-  static const std::string dir = [] {
-    const std::filesystem::path p = std::filesystem::temp_directory_path() /
-                                    ("screener_torchscript_bench_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    std::atexit([] { std::filesystem::remove_all(TempDir()); });
-    return p.string();
-  }();
-  return dir;
+  static const TempDirectory dir;
+  return dir.path.string();
 }
 
 std::string VocabPath() {

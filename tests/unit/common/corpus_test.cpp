@@ -43,6 +43,28 @@ TEST(TranscriptLine, FormatRoundTripsEscapesAndUnicode) {
   EXPECT_EQ(FormatTranscriptLine(*back), text);
 }
 
+TEST(TranscriptLine, FastAndExactReadersAgreeOnValidLines) {
+  // Lines of the common shape take the fast path; escapes, spacing and key
+  // order variants exercise both paths. All must read the same.
+  const char* lines[] = {
+      R"({"participant":"P1","conversation":"C1","turn":0,"speaker":"participant","text":""})",
+      R"( { "text" : "so, um, what?" , "turn" : 12 , "speaker" : "interviewer" , "conversation" : "C1" , "participant" : "P1" } )",
+      R"({"participant":"P1","conversation":"C1","turn":3,"speaker":"interviewer","text":"a \"quoted\" word\n","question_id":"goodbye"})",
+      R"({"participant":"P1","conversation":"C1","turn":3,"speaker":"participant","text":"caf\u00e9 ☕"})",
+  };
+  for (const char* l : lines) {
+    auto a = ParseTranscriptLine(l);
+    ASSERT_TRUE(a.ok()) << l << ": " << a.status().ToString();
+    auto b = ParseTranscriptLine(FormatTranscriptLine(*a));
+    ASSERT_TRUE(b.ok());
+    EXPECT_EQ(FormatTranscriptLine(*a), FormatTranscriptLine(*b)) << l;
+  }
+  auto esc = ParseTranscriptLine(lines[2]);
+  EXPECT_EQ(esc->text, "a \"quoted\" word\n");
+  EXPECT_EQ(ParseTranscriptLine(lines[3])->text, "caf\xC3\xA9 \xE2\x98\x95");
+  EXPECT_EQ(ParseTranscriptLine(lines[1])->turn, 12);
+}
+
 struct BadLine {
   const char* name;
   const char* line;
@@ -90,7 +112,16 @@ INSTANTIATE_TEST_SUITE_P(
             "empty_participant",
             R"({"participant":"","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
             "empty \"participant\""},
-        BadLine{"nested", R"({"participant":{"a":1}})", "nested"}),
+        BadLine{"nested", R"({"participant":{"a":1}})", "nested"},
+        BadLine{"duplicate_key",
+                R"({"participant":"P","participant":"Q","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
+                "duplicate field"},
+        BadLine{"fraction_turn",
+                R"({"participant":"P","conversation":"C","turn":1.5,"speaker":"participant","text":"x"})",
+                "wrong type"},
+        BadLine{"trailing_garbage",
+                R"({"participant":"P","conversation":"C","turn":1,"speaker":"participant","text":"x"} x)",
+                "malformed JSON"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Utf8, AcceptsValidAndFindsTheFirstBadByte) {

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -131,6 +130,17 @@ std::unique_ptr<Classifier> Make(const std::string& name) {
   return std::move(c).value();
 }
 
+// Default options except a shorter MLP training (60 epochs): for the tests of
+// determinism and error paths, which do not depend on the epoch count. The
+// default 200 epochs are exercised by the AUC tests and the JSON test.
+std::unique_ptr<Classifier> MakeQuick(const std::string& name) {
+  ClassifierOptions o;
+  o.mlp.epochs = 60;
+  Result<std::unique_ptr<Classifier>> c = MakeClassifier(name, o);
+  EXPECT_TRUE(c.ok()) << c.status().ToString();
+  return std::move(c).value();
+}
+
 // Standardises with training statistics, fits, and returns the test AUC.
 double HeldOutAuc(Classifier& clf, const Dataset& d, const Split& s, std::uint64_t seed) {
   Standardizer st;
@@ -236,16 +246,12 @@ TEST(ClassifierFactoryTest, RejectsBadOptions) {
 class ClassifierKindTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ClassifierKindTest, LearnsLinearlySeparableData) {
-  const auto start = std::chrono::steady_clock::now();
   const Dataset d = Separable(200, 10, 11);
   const Split s = StratifiedSplit(d.y, 0.35, 12);
   const auto clf = Make(GetParam());
   const double auc = HeldOutAuc(*clf, d, s, 7);
   EXPECT_GE(auc, 0.95) << clf->HyperparametersJson();
-  RecordProperty(
-      "seconds",
-      std::to_string(
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+  RecordProperty("auc", std::to_string(auc));
 }
 
 TEST_P(ClassifierKindTest, RandomLabelsGiveChanceAuc) {
@@ -259,6 +265,7 @@ TEST_P(ClassifierKindTest, RandomLabelsGiveChanceAuc) {
     total += HeldOutAuc(*clf, d, StratifiedSplit(d.y, 0.35, 100 + r), 1000 + r);
   }
   const double mean = total / splits;
+  RecordProperty("mean_auc", std::to_string(mean));
   EXPECT_GE(mean, 0.35);
   EXPECT_LE(mean, 0.65);
 }
@@ -274,8 +281,8 @@ TEST_P(ClassifierKindTest, SameSeedSameProbabilities) {
   const std::vector<int> y = Labels(d.y, s.train);
   ASSERT_EQ(std::count(y.begin(), y.end(), 1), 9);
 
-  const auto a = Make(GetParam());
-  const auto b = Make(GetParam());
+  const auto a = MakeQuick(GetParam());
+  const auto b = MakeQuick(GetParam());
   ASSERT_TRUE(a->Fit(train, y, 42).ok());
   ASSERT_TRUE(b->Fit(train, y, 42).ok());
   const auto pa = a->PredictProba(test);
@@ -298,12 +305,12 @@ TEST_P(ClassifierKindTest, SameSeedSameProbabilities) {
 // two threads at once must still equal a fit alone.
 TEST_P(ClassifierKindTest, ConcurrentFitsMatchSequential) {
   const Dataset d = SmallCohort(20, 7, 6, 91);
-  const auto alone = Make(GetParam());
+  const auto alone = MakeQuick(GetParam());
   ASSERT_TRUE(alone->Fit(d.x, d.y, 5).ok());
   const std::vector<double> expected = *alone->PredictProba(d.x);
 
-  const auto a = Make(GetParam());
-  const auto b = Make(GetParam());
+  const auto a = MakeQuick(GetParam());
+  const auto b = MakeQuick(GetParam());
   Status sa, sb;
   std::thread ta([&] { sa = a->Fit(d.x, d.y, 5); });
   std::thread tb([&] { sb = b->Fit(d.x, d.y, 5); });
@@ -345,7 +352,7 @@ TEST_P(ClassifierKindTest, RefusesClassWithOneMember) {
 
 TEST_P(ClassifierKindTest, TwoPerClassUsesTwoFolds) {
   Dataset d = SmallCohort(12, 2, 4, 52);
-  const auto clf = Make(GetParam());
+  const auto clf = MakeQuick(GetParam());
   const Status st = clf->Fit(d.x, d.y, 1);
   EXPECT_TRUE(st.ok()) << st.ToString();
   EXPECT_TRUE(clf->PredictProba(d.x).ok());
@@ -353,7 +360,7 @@ TEST_P(ClassifierKindTest, TwoPerClassUsesTwoFolds) {
 
 TEST_P(ClassifierKindTest, RejectsBadShapesAndLabels) {
   const Dataset d = SmallCohort(20, 8, 4, 53);
-  const auto clf = Make(GetParam());
+  const auto clf = MakeQuick(GetParam());
   std::vector<int> short_y(d.y.begin(), d.y.end() - 1);
   Status st = clf->Fit(d.x, short_y, 1);
   EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
@@ -388,7 +395,7 @@ TEST_P(ClassifierKindTest, RejectsBadShapesAndLabels) {
 
 TEST_P(ClassifierKindTest, RejectsNonFiniteFeatures) {
   Dataset d = SmallCohort(20, 8, 4, 54);
-  const auto clf = Make(GetParam());
+  const auto clf = MakeQuick(GetParam());
   Matrix nan = d.x;
   nan.at(5, 2) = std::nan("");
   Status st = clf->Fit(nan, d.y, 1);
@@ -411,7 +418,7 @@ TEST_P(ClassifierKindTest, PredictBeforeFitFails) {
 
 TEST_P(ClassifierKindTest, FailedFitForgetsPreviousModel) {
   const Dataset d = SmallCohort(20, 8, 4, 55);
-  const auto clf = Make(GetParam());
+  const auto clf = MakeQuick(GetParam());
   ASSERT_TRUE(clf->Fit(d.x, d.y, 1).ok());
   EXPECT_FALSE(clf->Fit(d.x, std::vector<int>(20, 1), 1).ok());
   EXPECT_EQ(clf->PredictProba(d.x).status().code(), StatusCode::kFailedPrecondition);

@@ -290,6 +290,33 @@ TEST_F(EncodingCacheDamageTest, FlushAfterFileDeletedRecreatesIt) {
   EXPECT_EQ(again.size(), 1u);
 }
 
+TEST_F(EncodingCacheDamageTest, FailedFlushKeepsVectorsPendingAndRetries) {
+  // Fault injection: the cache file's path becomes a directory, so open()
+  // fails (a permission change would not stop root, who runs CI).
+  auto c = OpenOrDie(dir_.path(), enc_);
+  std::vector<float> out;
+  ASSERT_TRUE(c.EncodeAll({"one", "two"}, &out).ok());
+  fs::remove(c.path());
+  fs::create_directory(c.path());
+  Status s = c.Flush();
+  EXPECT_EQ(s.code(), StatusCode::kIOError);
+  EXPECT_THAT(s.message(), HasSubstr(c.path()));
+  fs::remove(c.path());
+  ASSERT_TRUE(c.Flush().ok());  // retried: nothing acknowledged is lost
+  auto again = OpenOrDie(dir_.path(), enc_);
+  EXPECT_THAT(again.warning(), IsEmpty());
+  EXPECT_EQ(again.size(), 2u);
+}
+
+TEST(EncodingCacheTest, OpenFailsWhenDirIsAFile) {
+  testing::TempDir dir;
+  std::ofstream(dir.File("file")) << "x";
+  FakeEncoder enc("fake/v1/a", 2, 0.0f);
+  auto r = EncodingCache::Open(dir.File("file"), enc);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kIOError);
+}
+
 TEST(EncodingCacheTest, ProgressCountsUpToTotal) {
   testing::TempDir dir;
   FakeEncoder enc("fake/v1/a", 2, 0.0f);

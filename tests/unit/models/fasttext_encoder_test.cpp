@@ -115,15 +115,15 @@ TEST_F(FasttextEncoderTest, TrainWritesBinAndIdIsItsHash) {
 }
 
 TEST_F(FasttextEncoderTest, VectorsAreFiniteAndNonZeroForWords) {
-  for (const char* t : {"my dog", "The KITTEN, the vet!", "unseenword", "café naïve 日本語",
-                        "i i i i"}) {
+  for (const char* t :
+       {"my dog", "The KITTEN, the vet!", "unseenword", "café naïve 日本語", "i i i i"}) {
     auto v = Enc(*enc_, t);
     double norm = 0;
     for (float x : v) {
       EXPECT_TRUE(std::isfinite(x)) << t;
       norm += x * x;
     }
-    EXPECT_GT(norm, 0.0) << t;  // OOV words get vectors from character n-grams
+    EXPECT_GT(norm, 0.0) << t;                    // OOV words get vectors from character n-grams
     EXPECT_LE(std::sqrt(norm), 1.0 + 1e-5) << t;  // mean of unit vectors
   }
 }
@@ -152,13 +152,6 @@ TEST_F(FasttextEncoderTest, SimilarSentencesAreCloserThanUnrelated) {
   const auto pets_b = Enc(*enc_, "the kitten went to the vet with the dog");
   const auto food = Enc(*enc_, "we bake bread in the oven with flour");
   const auto food_b = Enc(*enc_, "the stew and soup in a pan");
-  std::printf("COS %.3f %.3f | %.3f %.3f\n", Cosine(pets_a, pets_b), Cosine(pets_a, food), Cosine(food, food_b), Cosine(food, pets_b));
-  for (std::uint64_t seed = 1; seed < 8; ++seed) {
-    FasttextTrainOptions o = TinyOptions(); o.seed = seed;
-    auto e = FasttextEncoder::Train(TopicSentences(), o, dir_->File("s.bin"));
-    auto pa = Enc(**e, "my puppy has a leash and a collar"), pb = Enc(**e, "the kitten went to the vet with the dog"), fa = Enc(**e, "we bake bread in the oven with flour"), fb = Enc(**e, "the stew and soup in a pan");
-    std::printf("seed %d COS %.3f %.3f | %.3f %.3f\n", (int)seed, Cosine(pa, pb), Cosine(pa, fa), Cosine(fa, fb), Cosine(fa, pb));
-  }
   EXPECT_GT(Cosine(pets_a, pets_b), Cosine(pets_a, food));
   EXPECT_GT(Cosine(food, food_b), Cosine(food, pets_b));
 }
@@ -296,6 +289,12 @@ TEST(FasttextEncoderTrain, RejectsBadOptionsAndTexts) {
   r = FasttextEncoder::Train({"", "  ...  ", ""}, TinyOptions(), dir.File("m.bin"));
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr("no words"));
+
+  // Every word (and the end-of-line token) seen once, min_count 2: fastText
+  // throws "Empty vocabulary", which comes back as a Status.
+  r = FasttextEncoder::Train({"only once"}, TinyOptions(), dir.File("m.bin"));
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(r.status().message(), HasSubstr("Empty vocabulary"));
 
   r = FasttextEncoder::Train({"ok text", "bad \xC0\xAF"}, TinyOptions(), dir.File("m.bin"));
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);

@@ -304,7 +304,10 @@ def forward(self, input_ids, attention_mask):
   Status s = LoadError(path);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(s.message(), HasSubstr(path + ": load probe (1 row"));
-  EXPECT_THAT(s.message(), HasSubstr("forward returned Float tensor of shape [1] for a batch of 1 x 2 ids; expected 2-D"));
+  EXPECT_THAT(
+      s.message(),
+      HasSubstr(
+          "forward returned Float tensor of shape [1] for a batch of 1 x 2 ids; expected 2-D"));
 }
 
 TEST_F(TorchscriptEncoderTest, OutputWithWrongRowCount) {
@@ -317,15 +320,16 @@ def forward(self, input_ids, attention_mask):
   EXPECT_THAT(s.message(), HasSubstr("shape [3, 4] for a batch of 1 x 2 ids; expected 1 rows"));
 }
 
-TEST_F(TorchscriptEncoderTest, ModuleIgnoringBatchFailsTwoRowProbe) {
+TEST_F(TorchscriptEncoderTest, ModuleIgnoringBatchFailsSecondProbe) {
   const std::string path = SaveModule("first.pt", R"(
 def forward(self, input_ids, attention_mask):
     return self.w[0:1]
 )");
   Status s = LoadError(path);
-  EXPECT_THAT(s.message(), HasSubstr(path + ": load probe (2 rows"));
-  EXPECT_THAT(s.message(), HasSubstr("shape [1, 3] for a batch of 2 x 3 ids; expected 2 rows"));
-  // With batch_size 1 only the 1-row probe runs, so it loads.
+  EXPECT_THAT(s.message(), HasSubstr(path + ": load probe (2 row(s)"));
+  EXPECT_THAT(s.message(), HasSubstr("shape [1, 3] for a batch of 2 x 128 ids; expected 2 rows"));
+  EXPECT_THAT(s.message(), HasSubstr("needs batch_size 1"));
+  // With batch_size 1 the probes have one row, so it loads.
   TorchscriptOptions options;
   options.batch_size = 1;
   EXPECT_NE(LoadOk(path, options), nullptr);
@@ -394,24 +398,47 @@ TEST_F(TorchscriptEncoderTest, VocabLargerThanEmbeddingTable) {
   Status s = LoadError(path);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(s.message(),
-              HasSubstr(path + ": load probe (2 rows, one with the highest vocab id 10"));
+              HasSubstr(path + ": load probe (2 row(s), the last of max_len 128 ids, highest "
+                               "vocab id 10)"));
   EXPECT_THAT(s.message(), HasSubstr("does the vocab belong to this model?"));
   EXPECT_THAT(s.message(), HasSubstr("forward failed"));
 }
 
+TEST_F(TorchscriptEncoderTest, MaxLenBeyondModelLimitFailsAtLoad) {
+  const std::string path = SaveModule("short.pt", R"(
+def forward(self, input_ids, attention_mask):
+    assert input_ids.size(1) <= 64, "sequence longer than 64"
+    return torch.embedding(self.w, input_ids).mean(1)
+)");
+  Status s = LoadError(path);
+  EXPECT_THAT(s.message(), HasSubstr(path + ": load probe (2 row(s), the last of max_len 128"));
+  EXPECT_THAT(s.message(), HasSubstr("sequence longer than 64"));
+  EXPECT_THAT(s.message(), HasSubstr("is max_len within the model's limit?"));
+  TorchscriptOptions options;
+  options.batch_size = 1;
+  s = LoadError(path, options);
+  EXPECT_THAT(s.message(), HasSubstr(path + ": load probe (1 row(s), the last of max_len 128"));
+  EXPECT_THAT(s.message(), ::testing::Not(HasSubstr("needs batch_size 1")));
+  options.max_len = 64;
+  EXPECT_NE(LoadOk(path, options), nullptr);
+}
+
 TEST_F(TorchscriptEncoderTest, RuntimeFailureIsInternal) {
-  // Fails only for inputs longer than the probes (4 ids or more).
+  // Fails only on the id of "cat" (8), which the probes do not use.
   auto e = LoadOk(SaveModule("late.pt", R"(
 def forward(self, input_ids, attention_mask):
-    assert input_ids.size(1) <= 3, "too long"
+    assert int((input_ids == 8).sum()) == 0, "no cats"
     return torch.embedding(self.w, input_ids).mean(1)
 )"));
   ASSERT_NE(e, nullptr);
   std::vector<float> v(e->dim());
+  EXPECT_TRUE(e->Encode("the dog sat", v.data()).ok());
   Status s = e->Encode("the cat sat", v.data());
   EXPECT_EQ(s.code(), StatusCode::kInternal);
-  EXPECT_THAT(s.message(), HasSubstr("late.pt: forward failed"));
-  EXPECT_THAT(s.message(), HasSubstr("too long"));
+  EXPECT_THAT(s.message(), HasSubstr("late.pt: forward failed on a batch of 1 x 5 ids"));
+  EXPECT_THAT(s.message(), HasSubstr("no cats"));
+  std::vector<float> batch;
+  EXPECT_EQ(e->EncodeBatch({"the", "the cat"}, &batch).code(), StatusCode::kInternal);
 }
 
 TEST_F(TorchscriptEncoderTest, BadOptions) {

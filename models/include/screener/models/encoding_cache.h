@@ -47,7 +47,7 @@ class EncodingCache {
   // Opens (creating `dir` and the file when missing) the cache of `encoder`
   // in `dir`. Repairs a damaged file as described above (not an error).
   // Errors: kIOError when the directory or file cannot be created, read,
-  // locked or repaired.
+  // locked or repaired; kInvalidArgument for an encoder id over 4096 bytes.
   static Result<EncodingCache> Open(const std::string& dir, const Encoder& encoder);
 
   EncodingCache(EncodingCache&&) noexcept;

@@ -30,8 +30,9 @@
 // -cbow. The whole file is validated structurally (header, arguments,
 // dictionary, matrix shapes, exact length, finite input weights) before
 // libfasttext parses it, because libfasttext does not check its input: a
-// truncated file makes it loop forever or allocate without bound. Supervised
-// (classification) and quantized (.ftz) models are rejected.
+// truncated file makes it read until memory runs out, and out-of-range rows
+// trip asserts that abort. Supervised (classification) and quantized (.ftz)
+// models are rejected.
 //
 // Memory: Load() reads the whole file and then parses it, so the peak is about
 // twice the file size (a trained default model is ~40 MB; see
@@ -100,7 +101,8 @@ struct FasttextTrainOptions {
   // Sub-sampling threshold for frequent words (default 1e-4, as fastText).
   double sampling_threshold = 1e-4;
   // Seeds fastText's initialisation and sampling (folded to a non-negative
-  // 31-bit int: (seed ^ seed >> 32) & 0x7fffffff).
+  // 30-bit int: (seed ^ seed >> 32) & 0x3fffffff, so fastText's seed +
+  // thread index cannot overflow).
   std::uint64_t seed = 1;
   // Training threads. With 1 (the default) training is deterministic: the
   // same texts, options and seed give a byte-identical .bin (fastText then
@@ -121,7 +123,8 @@ class FasttextEncoder final : public Encoder {
   // removed afterwards. The returned encoder is loaded from the written
   // bytes, so it equals Load(out_bin).
   // Errors: kInvalidArgument for options out of range, a text that is not
-  // valid UTF-8 (message names its index), or texts without any word;
+  // valid UTF-8 (message names its index), texts without any word, or texts
+  // fastText refuses (e.g. "Empty vocabulary": no word reaches min_count);
   // kIOError when the temporary files or `out_bin` cannot be written;
   // kInternal when fastText fails (e.g. training diverged to NaN).
   static Result<std::unique_ptr<FasttextEncoder>> Train(
@@ -150,7 +153,8 @@ class FasttextEncoder final : public Encoder {
 
   // Lower-case hex SHA-256 of the .bin bytes.
   const std::string& bin_sha256() const;
-  // Words in the model's vocabulary (excluding the end-of-line token).
+  // Words in the model's vocabulary (fastText counts its end-of-line token
+  // "</s>" as one).
   std::size_t vocabulary_size() const;
 
   // The text fastText sees for `text`: TokenizeWords() tokens joined by ' '.

@@ -11,10 +11,11 @@
 // output dtype is accepted and converted to float32.
 //
 // Load() validates the module before it is used: it runs forward on a 1-row
-// probe batch (the empty text, "[CLS] [SEP]") to learn dim, then, unless
-// batch_size is 1, on a 2-row batch whose second row holds the highest vocab
-// id (so a vocab larger than the model's embedding table, or a module that
-// ignores the batch dimension, fails at load, not mid-run).
+// probe batch (the empty text, "[CLS] [SEP]") to learn dim, then on a batch
+// of the empty text and a row of max_len ids made of the highest vocab id
+// (only that row when batch_size is 1). So a module that ignores the batch
+// dimension, a vocab larger than the model's embedding table, or a max_len
+// beyond the model's position limit fails at load, not mid-run.
 //
 // Empty text (or text with no tokens, e.g. only control characters) encodes
 // to the module's output for "[CLS] [SEP]".
@@ -51,7 +52,7 @@ struct TorchscriptOptions {
   std::size_t max_len = 128;
   // Texts per forward call in EncodeBatch (default 32). Larger batches run
   // faster per text but hold more activations in memory. Must be >= 1; 1
-  // also skips the 2-row load probe (for modules traced at batch size 1).
+  // also keeps the load probes to one row (for modules traced at batch size 1).
   std::size_t batch_size = 32;
   // WordPiece lower-casing and accent stripping (default true). Must match
   // the model's tokenizer: true for "uncased" models.
@@ -61,7 +62,8 @@ struct TorchscriptOptions {
   bool pad_to_max_len = false;
   // > 0: call torch::set_num_threads(num_threads) at Load. This is
   // process-wide (affects every libtorch user in the process). 0 (default)
-  // leaves libtorch's default (one thread per physical core).
+  // leaves libtorch's default (torch::get_num_threads(); OMP_NUM_THREADS
+  // applies).
   int num_threads = 0;
   // Serialise forward() calls with a mutex (default true; see the class
   // comment). Set false only for a module known not to mutate its state in
