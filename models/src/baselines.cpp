@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "screener/common/random.h"
+#include "screener/models/encoding_cache.h"
 #include "screener/models/metrics.h"
 #include "screener/models/versions.h"
 
@@ -54,6 +55,31 @@ Result<Matrix> ParticipantMeans(const ParticipantTexts& data, const Encoder& enc
 }
 
 namespace {
+
+// Mean vectors of every participant, encoding each distinct text once and
+// through the disk cache when `cache_dir` is set.
+Result<Matrix> AllParticipantMeans(const ParticipantTexts& data, const Encoder& encoder,
+                                   const std::string& cache_dir) {
+  std::vector<std::size_t> all(data.ids.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  if (cache_dir.empty()) return ParticipantMeans(data, encoder, all);
+  SCREENER_ASSIGN_OR_RETURN(EncodingCache cache, EncodingCache::Open(cache_dir, encoder));
+  std::vector<std::string> texts;
+  for (const auto& t : data.texts) texts.insert(texts.end(), t.begin(), t.end());
+  std::vector<float> vectors;
+  SCREENER_RETURN_IF_ERROR(cache.EncodeAll(texts, &vectors));
+  SCREENER_RETURN_IF_ERROR(cache.Flush());
+  const std::size_t dim = encoder.dim();
+  Matrix m(all.size(), dim);
+  std::size_t k = 0;
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    const std::size_t n = data.texts[p].size();
+    for (std::size_t t = 0; t < n; ++t, ++k)
+      for (std::size_t d = 0; d < dim; ++d) m.at(p, d) += vectors[k * dim + d];
+    for (std::size_t d = 0; d < dim; ++d) m.at(p, d) /= static_cast<double>(n);
+  }
+  return m;
+}
 
 struct CellResult {
   BinaryMetrics metrics;
@@ -105,11 +131,15 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
   std::vector<std::vector<std::string>> encoder_ids(n_enc, std::vector<std::string>(n_split));
   std::vector<std::size_t> encoder_dims(n_enc, 0);
 
-  // Encoders that do not fit are built once and shared by all splits.
+  // Encoders that do not fit are built once and every participant encoded
+  // once; splits take rows of that matrix.
   std::vector<std::unique_ptr<Encoder>> shared(n_enc);
+  std::vector<Matrix> shared_means(n_enc);
   for (std::size_t e = 0; e < n_enc; ++e) {
     if (EncoderNeedsFitting(encoders[e])) continue;
     SCREENER_ASSIGN_OR_RETURN(shared[e], MakeEncoder(encoders[e], {}, options.splits.seed));
+    SCREENER_ASSIGN_OR_RETURN(shared_means[e],
+                              AllParticipantMeans(data, *shared[e], options.cache_dir));
   }
 
   const int total = static_cast<int>(n_split * n_enc);
@@ -133,8 +163,14 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
     }
     encoder_ids[e][s] = encoder->id();
     encoder_dims[e] = encoder->dim();
-    SCREENER_ASSIGN_OR_RETURN(Matrix train_x, ParticipantMeans(data, *encoder, split.train));
-    SCREENER_ASSIGN_OR_RETURN(Matrix test_x, ParticipantMeans(data, *encoder, split.test));
+    Matrix train_x, test_x;
+    if (fitted) {
+      SCREENER_ASSIGN_OR_RETURN(train_x, ParticipantMeans(data, *encoder, split.train));
+      SCREENER_ASSIGN_OR_RETURN(test_x, ParticipantMeans(data, *encoder, split.test));
+    } else {
+      train_x = shared_means[e].Rows(split.train);
+      test_x = shared_means[e].Rows(split.test);
+    }
     Standardizer standardizer;
     standardizer.Fit(train_x);
     train_x = standardizer.Transform(train_x);

@@ -5,12 +5,18 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <set>
 
 #include "screener/common/catalogue.h"
 #include "screener/common/corpus.h"
 #include "screener/common/importer.h"
 #include "screener/common/question_mapper.h"
+#include "screener/models/baselines.h"
+#include "screener/models/encoder_factory.h"
+#include "screener/models/fasttext_encoder.h"
+#include "screener/models/progress.h"
+#include "screener/models/report.h"
 #include "screener/models/synthetic_cohort.h"
 
 namespace screener {
@@ -262,6 +268,206 @@ int RunMappingEval(const std::string& labelled, const std::string& catalogue, do
   return kExitOk;
 }
 
+// ---------------------------------------------------------------- encoders
+// Flags naming the files behind an encoder, shared by baselines and features.
+struct EncoderFlags {
+  std::string fasttext_bin, model, vocab, lexical_categories;
+  EncoderSpec Spec(const std::string& kind) const {
+    EncoderSpec s;
+    s.kind = kind;
+    s.fasttext_bin = fasttext_bin;
+    s.torchscript_module = model;
+    s.torchscript_vocab = vocab;
+    s.lexical_categories = lexical_categories;
+    return s;
+  }
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--fasttext-bin", fasttext_bin,
+                    "fasttext: a trained .bin (default: train on each training split)");
+    cmd->add_option("--model", model, "torchscript: module file (.pt)");
+    cmd->add_option("--vocab", vocab, "torchscript: WordPiece vocab.txt");
+    cmd->add_option("--lexical-categories", lexical_categories,
+                    "lexical: word-category file (default schema/lexical-categories.json)");
+  }
+};
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    std::size_t c = s.find(',', pos);
+    if (c == std::string::npos) c = s.size();
+    if (c > pos) out.push_back(s.substr(pos, c - pos));
+    pos = c + 1;
+  }
+  return out;
+}
+
+Result<Corpus> LoadLabelledCorpus(const std::string& dir, const QuestionCatalogue& cat) {
+  SCREENER_ASSIGN_OR_RETURN(Corpus corpus, LoadCorpus(dir, cat));
+  if (!corpus.has_labels)
+    return Status::InvalidArgument(dir + ": no labels.csv (import with --labels)");
+  return corpus;
+}
+
+// ---------------------------------------------------------------- baselines
+struct BaselinesArgs {
+  std::string corpus, out, encoders = "counts,lexical,fasttext", classifiers, cache_dir;
+  EncoderFlags files;
+  SplitOptions splits;
+  int threads = 2;
+  bool quiet = false;
+};
+
+int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(a.corpus, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  BaselinesOptions o;
+  for (const std::string& k : SplitList(a.encoders)) o.encoders.push_back(a.files.Spec(k));
+  if (!a.classifiers.empty()) o.classifiers = SplitList(a.classifiers);
+  o.splits = a.splits;
+  o.threads = a.threads;
+  o.cache_dir = a.cache_dir;
+  ProgressBar bar("baselines", a.quiet);
+  o.progress = [&](int done, int total) { bar.Update(done, total); };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto doc = RunBaselines(*corpus, *cat, o);
+  if (!doc.ok()) return Fail(doc.status());
+  Status st = WriteFileAtomically(a.out, *doc);
+  if (!st.ok()) return Fail(st);
+  std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
+  auto md = RenderBaselinesMarkdown(*doc);
+  if (md.ok() && !a.quiet) std::cout << *md;
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- features
+int RunFeatures(const std::string& corpus_dir, const std::string& encoder, const EncoderFlags& files,
+                const std::string& out, const std::string& splits_out, const SplitOptions& splits,
+                const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(corpus_dir, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  auto data = CollectParticipantTexts(*corpus);
+  if (!data.ok()) return Fail(data.status());
+  EncoderSpec spec = files.Spec(encoder);
+  // Kinds that fit are fitted on every labelled participant here (a feature
+  // export, not an evaluation); `baselines` refits them per training split.
+  std::vector<std::string> all_texts;
+  for (const auto& t : data->texts) all_texts.insert(all_texts.end(), t.begin(), t.end());
+  std::string tmpl = (std::filesystem::temp_directory_path() / "screener-features-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) return Fail(Status::IOError("cannot create a temporary directory"));
+  spec.work_dir = tmpl;
+  auto enc = MakeEncoder(spec, all_texts, splits.seed);
+  std::error_code ec;
+  if (!enc.ok()) {
+    std::filesystem::remove_all(tmpl, ec);
+    return Fail(enc.status());
+  }
+  std::vector<std::size_t> all(data->ids.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto m = ParticipantMeans(*data, **enc, all);
+  std::filesystem::remove_all(tmpl, ec);
+  if (!m.ok()) return Fail(m.status());
+  std::string csv = "participant,label";
+  for (const std::string& n : (*enc)->dimension_names()) csv += "," + n;
+  csv += "\n";
+  char buf[32];
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    csv += data->ids[p] + (data->labels[p] ? ",MCI" : ",NL");
+    for (std::size_t d = 0; d < m->cols; ++d) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", m->at(p, d));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  Status st = WriteFileAtomically(out, csv);
+  if (!st.ok()) return Fail(st);
+  std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), all.size(),
+              m->cols, (*enc)->id().c_str());
+  if (!splits_out.empty()) {
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    nlohmann::ordered_json j;
+    j["format"] = "screener-splits";
+    j["version"] = 1;
+    j["seed"] = splits.seed;
+    j["test_fraction"] = splits.test_fraction;
+    j["participants"] = data->ids;
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const Split& s : *sp) {
+      nlohmann::ordered_json tr = nlohmann::ordered_json::array(), te = nlohmann::ordered_json::array();
+      for (std::size_t i : s.train) tr.push_back(data->ids[i]);
+      for (std::size_t i : s.test) te.push_back(data->ids[i]);
+      list.push_back({{"train", tr}, {"test", te}});
+    }
+    j["splits"] = list;
+    st = WriteFileAtomically(splits_out, j.dump(2) + "\n");
+    if (!st.ok()) return Fail(st);
+    std::printf("wrote %s: %zu splits\n", splits_out.c_str(), sp->size());
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- report
+int RunReport(const std::string& results, const std::string& out, const std::string& markdown) {
+  auto text = ReadFile(results);
+  if (!text.ok()) return Fail(text.status());
+  auto html = RenderBaselinesHtml(*text);
+  if (!html.ok()) return Fail(html.status().WithContext(results));
+  Status st = WriteFileAtomically(out, *html);
+  if (!st.ok()) return Fail(st);
+  std::printf("wrote %s\n", out.c_str());
+  if (!markdown.empty()) {
+    auto md = RenderBaselinesMarkdown(*text);
+    if (!md.ok()) return Fail(md.status());
+    st = WriteFileAtomically(markdown, *md);
+    if (!st.ok()) return Fail(st);
+    std::printf("wrote %s\n", markdown.c_str());
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- embed train
+int RunEmbedTrain(const std::string& corpus_dir, const std::string& out, int split_index,
+                  const SplitOptions& splits, bool quiet, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadCorpus(corpus_dir, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  std::vector<std::string> texts;
+  if (split_index < 0) {
+    for (const auto& p : corpus->participants)
+      for (const auto& c : p.conversations)
+        for (const auto& t : c.turns)
+          if (t.answered) texts.push_back(t.response);
+  } else {
+    if (!corpus->has_labels)
+      return Fail(Status::InvalidArgument(corpus_dir + ": --split needs labels.csv"));
+    auto data = CollectParticipantTexts(*corpus);
+    if (!data.ok()) return Fail(data.status());
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    if (split_index >= static_cast<int>(sp->size()))
+      return Fail(Status::InvalidArgument("--split " + std::to_string(split_index) +
+                                          " out of range (0.." + std::to_string(sp->size() - 1) + ")"));
+    for (std::size_t p : (*sp)[static_cast<std::size_t>(split_index)].train)
+      texts.insert(texts.end(), data->texts[p].begin(), data->texts[p].end());
+  }
+  FasttextTrainOptions o;
+  o.seed = splits.seed;
+  ProgressBar bar("fasttext", quiet);
+  o.progress = [&](double f) { bar.Update(static_cast<long long>(f * 1000), 1000); };
+  auto enc = FasttextEncoder::Train(texts, o, out);
+  if (!enc.ok()) return Fail(enc.status());
+  std::printf("wrote %s (%s, dim %zu, %zu training texts)\n", out.c_str(), (*enc)->id().c_str(),
+              (*enc)->dim(), texts.size());
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunLab(int argc, char** argv) {
@@ -315,6 +521,57 @@ int RunLab(int argc, char** argv) {
   me->add_flag("--sweep", sweep, "evaluate thresholds 0.05..0.60");
   me->add_flag("--json", eval_json, "print JSON");
 
+  auto add_split_flags = [](CLI::App* cmd, SplitOptions* o) {
+    cmd->add_option("--seed", o->seed, "seed of the splits and of all training");
+    cmd->add_option("--splits", o->splits, "number of stratified shuffle splits")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--test-fraction", o->test_fraction, "share of participants tested per split")
+        ->check(CLI::Range(0.05, 0.95));
+  };
+
+  BaselinesArgs ba;
+  auto* bl = app.add_subcommand("baselines", "the supervised baselines (the method's Table 1)");
+  bl->add_option("--corpus", ba.corpus, "imported corpus directory with labels.csv")->required();
+  bl->add_option("--out", ba.out, "results JSON to write")->required();
+  bl->add_option("--encoders", ba.encoders, "comma-separated: counts,lexical,fasttext,torchscript");
+  bl->add_option("--classifiers", ba.classifiers, "comma-separated (default lr_l1,svm_l1,svm_l2,rf,mlp)");
+  bl->add_option("--threads", ba.threads, "worker threads over splits")->check(CLI::Range(1, 64));
+  bl->add_option("--cache-dir", ba.cache_dir, "on-disk vector cache for encoders that do not fit");
+  bl->add_flag("--quiet", ba.quiet, "no progress and no table on stdout");
+  ba.files.Add(bl);
+  add_split_flags(bl, &ba.splits);
+
+  std::string f_corpus, f_encoder, f_out, f_splits_out;
+  EncoderFlags f_files;
+  SplitOptions f_splits;
+  auto* fe = app.add_subcommand("features", "participant-level feature matrix as CSV");
+  fe->add_option("--corpus", f_corpus, "imported corpus directory with labels.csv")->required();
+  fe->add_option("--encoder", f_encoder, "counts, lexical, fasttext or torchscript")->required();
+  fe->add_option("--out", f_out, "features.csv to write")->required();
+  fe->add_option("--splits-out", f_splits_out, "also write the split indices (JSON)");
+  f_files.Add(fe);
+  add_split_flags(fe, &f_splits);
+
+  std::string r_results, r_out, r_md;
+  auto* rep = app.add_subcommand("report", "render results as a self-contained HTML page");
+  rep->add_option("--results", r_results, "results JSON (from baselines)")->required();
+  rep->add_option("--out", r_out, "HTML file to write")->required();
+  rep->add_option("--markdown", r_md, "also write Markdown");
+
+  std::string e_corpus, e_out;
+  int e_split = -1;
+  bool e_quiet = false;
+  SplitOptions e_splits;
+  auto* emb = app.add_subcommand("embed", "word-vector models");
+  emb->require_subcommand(1);
+  auto* emb_train = emb->add_subcommand("train", "train fastText skipgram vectors on a corpus");
+  emb_train->add_option("--corpus", e_corpus, "imported corpus directory")->required();
+  emb_train->add_option("--out", e_out, "model .bin to write")->required();
+  emb_train->add_option("--split", e_split,
+                        "train on the training side of this split only (default: all responses)");
+  emb_train->add_flag("--quiet", e_quiet, "no progress");
+  add_split_flags(emb_train, &e_splits);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -327,6 +584,10 @@ int RunLab(int argc, char** argv) {
   if (*syn) return RunSynth(sa);
   if (*sum) return RunSummary(corpus_dir, catalogue, summary_json);
   if (*me) return RunMappingEval(labelled, catalogue, threshold, sweep, eval_json);
+  if (*bl) return RunBaselinesCommand(ba, catalogue);
+  if (*fe) return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, catalogue);
+  if (*rep) return RunReport(r_results, r_out, r_md);
+  if (*emb_train) return RunEmbedTrain(e_corpus, e_out, e_split, e_splits, e_quiet, catalogue);
   return kExitUsage;
 }
 

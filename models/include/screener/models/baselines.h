@@ -48,6 +48,9 @@ struct BaselinesOptions {
   std::vector<std::string> classifiers = ClassifierNames();
   SplitOptions splits;
   int threads = 2;  // worker threads over splits
+  // On-disk vector cache for encoders that do not fit (empty: none). Keyed by
+  // encoder id, so a changed model never reuses stale vectors.
+  std::string cache_dir;
   // Called after each finished (split, encoder) with (done, total).
   std::function<void(int, int)> progress;
 };
