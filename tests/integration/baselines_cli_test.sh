@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Integration test of the representation/baseline commands of screener-lab on
+# a small synthetic cohort: baselines, features, report, embed train.
+# Usage: baselines_cli_test.sh BIN_DIR SOURCE_DIR
+set -uo pipefail
+BIN=$1
+SRC=$2
+LAB="$BIN/screener-lab"
+V="/usr/bin/python3 $SRC/tests/integration/validate_json.py"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+check() {
+  local name=$1
+  shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
+}
+run() {  # run CODE NAME CMD...
+  local code=$1 name=$2
+  shift 2
+  "$@" >"$TMP/out" 2>"$TMP/err"
+  local got=$?
+  if [ "$got" -eq "$code" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: $name: exit $got, expected $code"; cat "$TMP/err"; fi
+}
+
+run 0 "synth" "$LAB" synth --participants 24 --mci-fraction 0.4 --seed 3 --out "$TMP/raw"
+run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/labels.csv" --out "$TMP/c"
+
+# Baselines: schema-valid, and the same seed gives byte-identical results.
+run 0 "baselines a" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/a.json" --splits 3 \
+  --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --cache-dir "$TMP/cache"
+run 0 "baselines b" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/b.json" --splits 3 \
+  --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --threads 1
+check "results match schema" $V "$SRC/schema/baselines.schema.json" "$TMP/a.json"
+check "lexical categories match schema" $V "$SRC/schema/lexical-categories.schema.json" "$SRC/schema/lexical-categories.json"
+check "same seed identical results (cache or not, 1 or 2 threads)" cmp -s "$TMP/a.json" "$TMP/b.json"
+check "cache written" bash -c "ls '$TMP/cache' | grep -q lexical"
+run 0 "baselines cached again" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/a2.json" --splits 3 \
+  --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --cache-dir "$TMP/cache"
+check "cached rerun identical" cmp -s "$TMP/a.json" "$TMP/a2.json"
+
+# Report: self-contained HTML (no external resources) and Markdown.
+run 0 "report" "$LAB" report --results "$TMP/a.json" --out "$TMP/r.html" --markdown "$TMP/r.md"
+check "html has table and chart" bash -c "grep -q '<table' '$TMP/r.html' && grep -q '<svg' '$TMP/r.html'"
+check "html is self-contained" bash -c "! grep -Eq '(src|href)=\"(http|//)' '$TMP/r.html'"
+check "markdown rows" bash -c "[ \$(grep -c '^| lexical' '$TMP/r.md') -eq 2 ]"
+run 1 "report of a non-result" "$LAB" report --results "$TMP/c/import-report.json" --out "$TMP/x.html"
+check "report error explained" grep -q "not a baselines result" "$TMP/err"
+
+# Features: one row per participant, header names the dimensions.
+run 0 "features" "$LAB" features --corpus "$TMP/c" --encoder lexical --out "$TMP/f.csv" --splits-out "$TMP/s.json"
+check "features rows" bash -c "[ \$(wc -l < '$TMP/f.csv') -eq 25 ]"
+check "features header" bash -c "head -1 '$TMP/f.csv' | grep -q '^participant,label,log_tokens'"
+check "splits written" grep -q '"splits"' "$TMP/s.json"
+
+# fastText: train on a split's training side, then use the model.
+run 0 "embed train" "$LAB" embed train --corpus "$TMP/c" --out "$TMP/ft.bin" --split 0 --quiet
+check "model written" test -s "$TMP/ft.bin"
+run 0 "baselines fasttext bin" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/ft.json" --splits 2 \
+  --encoders fasttext --fasttext-bin "$TMP/ft.bin" --classifiers lr_l1 --quiet
+
+# Bad input: missing model files, unknown encoder, unlabelled corpus.
+run 1 "missing fasttext bin" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/x.json" \
+  --encoders fasttext --fasttext-bin "$TMP/none.bin" --quiet
+check "missing bin named" grep -q "none.bin" "$TMP/err"
+run 1 "torchscript without model" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/x.json" --encoders torchscript --quiet
+check "torchscript needs --model" grep -q -- "--model" "$TMP/err"
+run 1 "unknown encoder" "$LAB" features --corpus "$TMP/c" --encoder bert --out "$TMP/x.csv"
+rm "$TMP/c/labels.csv"
+run 1 "unlabelled corpus" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/x.json" --quiet
+check "labels needed" grep -q "no labels.csv" "$TMP/err"
+check "no partial results" test ! -e "$TMP/x.json"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
