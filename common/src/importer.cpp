@@ -51,23 +51,21 @@ class Collector {
     TranscriptLine& l = raw.line;
     if (!l.question_id.empty() && !catalogue_.IndexOf(l.question_id))
       return Problem(file, raw.line_no, "unknown question_id \"" + l.question_id + "\"");
-    auto [it, inserted] = conversation_index_.emplace(l.conversation, conversations_.size());
-    if (inserted) {
-      conversations_.push_back({l.participant, {}});
-      order_.push_back(l.conversation);
+    // Lines of a conversation are usually contiguous: skip the lookup then.
+    if (last_ == SIZE_MAX || order_[last_] != l.conversation) {
+      auto [it, inserted] = conversation_index_.emplace(l.conversation, conversations_.size());
+      if (inserted) {
+        conversations_.push_back({l.participant, {}});
+        order_.push_back(l.conversation);
+      }
+      last_ = it->second;
     }
-    Conversation& conv = conversations_[it->second];
+    Conversation& conv = conversations_[last_];
     if (conv.participant != l.participant)
       return Problem(file, raw.line_no,
                      "conversation \"" + l.conversation + "\" belongs to participant \"" +
                          conv.participant + "\", not \"" + l.participant + "\"");
-    auto key = std::make_pair(it->second, l.turn);
-    auto [seen, fresh] = turn_seen_.emplace(key, std::make_pair(raw.file, raw.line_no));
-    if (!fresh)
-      return Problem(file, raw.line_no,
-                     "duplicate turn " + std::to_string(l.turn) + " in conversation \"" +
-                         l.conversation + "\" (first at " + files_[seen->second.first] + ":" +
-                         std::to_string(seen->second.second) + ")");
+    // Duplicate turns are found after sorting (FindDuplicateTurns).
     conv.lines.push_back(std::move(raw));
     return Status::Ok();
   }
@@ -77,18 +75,11 @@ class Collector {
   std::vector<std::string> order_;
 
  private:
-  struct PairHash {
-    std::size_t operator()(const std::pair<std::size_t, std::int64_t>& p) const {
-      return std::hash<std::size_t>()(p.first) * 1000003u ^ std::hash<std::int64_t>()(p.second);
-    }
-  };
   const ImportOptions& options_;
   const QuestionCatalogue& catalogue_;
   ImportReport* report_;
   std::unordered_map<std::string, std::size_t> conversation_index_;
-  std::unordered_map<std::pair<std::size_t, std::int64_t>, std::pair<std::uint32_t, std::size_t>,
-                     PairHash>
-      turn_seen_;
+  std::size_t last_ = SIZE_MAX;  // index of the conversation of the previous line
 };
 
 Status ExpandInputs(const std::vector<std::string>& inputs, std::vector<std::string>* files) {
@@ -340,6 +331,21 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     if (dropped_participants.count(conv.participant) || conv.lines.empty()) continue;
     std::stable_sort(conv.lines.begin(), conv.lines.end(),
                      [](const RawLine& a, const RawLine& b) { return a.line.turn < b.line.turn; });
+    // A turn number seen twice: the later line (in reading order) is the duplicate.
+    for (std::size_t i = 1; i < conv.lines.size();) {
+      const RawLine& prev = conv.lines[i - 1];
+      const RawLine& cur = conv.lines[i];
+      if (cur.line.turn != prev.line.turn) {
+        ++i;
+        continue;
+      }
+      SCREENER_RETURN_IF_ERROR(c.Problem(
+          c.files_[cur.file], cur.line_no,
+          "duplicate turn " + std::to_string(cur.line.turn) + " in conversation \"" +
+              cur.line.conversation + "\" (first at " + c.files_[prev.file] + ":" +
+              std::to_string(prev.line_no) + ")"));
+      conv.lines.erase(conv.lines.begin() + static_cast<std::ptrdiff_t>(i));
+    }
     // Merge consecutive utterances of one speaker.
     std::vector<TranscriptLine> merged;
     merged.reserve(conv.lines.size());
