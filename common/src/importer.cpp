@@ -339,11 +339,11 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
         ++i;
         continue;
       }
-      SCREENER_RETURN_IF_ERROR(c.Problem(
-          c.files_[cur.file], cur.line_no,
-          "duplicate turn " + std::to_string(cur.line.turn) + " in conversation \"" +
-              cur.line.conversation + "\" (first at " + c.files_[prev.file] + ":" +
-              std::to_string(prev.line_no) + ")"));
+      SCREENER_RETURN_IF_ERROR(c.Problem(c.files_[cur.file], cur.line_no,
+                                         "duplicate turn " + std::to_string(cur.line.turn) +
+                                             " in conversation \"" + cur.line.conversation +
+                                             "\" (first at " + c.files_[prev.file] + ":" +
+                                             std::to_string(prev.line_no) + ")"));
       conv.lines.erase(conv.lines.begin() + static_cast<std::ptrdiff_t>(i));
     }
     // Merge consecutive utterances of one speaker.

@@ -112,7 +112,8 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
     SCREENER_RETURN_IF_ERROR(MakeClassifier(c).status());
 
   // Fitted encoders write into a private work directory.
-  std::string tmpl = (std::filesystem::temp_directory_path() / "screener-baselines-XXXXXX").string();
+  std::string tmpl =
+      (std::filesystem::temp_directory_path() / "screener-baselines-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) return Status::IOError("cannot create a temporary directory");
   const std::string work_dir = tmpl;
   struct Cleanup {
@@ -226,14 +227,14 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
   doc["versions"] = VersionsJson();
   nlohmann::ordered_json split_json = nlohmann::ordered_json::array();
   for (const Split& s : splits) {
-    nlohmann::ordered_json tr = nlohmann::ordered_json::array(), te = nlohmann::ordered_json::array();
+    nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
+                           te = nlohmann::ordered_json::array();
     for (std::size_t p : s.train) tr.push_back(data.ids[p]);
     for (std::size_t p : s.test) te.push_back(data.ids[p]);
     split_json.push_back({{"train", tr}, {"test", te}});
   }
-  doc["splits"] = {{"count", n_split},
-                   {"test_fraction", options.splits.test_fraction},
-                   {"indices", split_json}};
+  doc["splits"] = {
+      {"count", n_split}, {"test_fraction", options.splits.test_fraction}, {"indices", split_json}};
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   static const char* kMetrics[] = {"auc", "sensitivity", "specificity", "f1"};
   for (std::size_t e = 0; e < n_enc; ++e) {

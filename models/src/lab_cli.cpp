@@ -3,9 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <filesystem>
 #include <set>
 
 #include "screener/common/catalogue.h"
@@ -344,9 +344,9 @@ int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
 }
 
 // ---------------------------------------------------------------- features
-int RunFeatures(const std::string& corpus_dir, const std::string& encoder, const EncoderFlags& files,
-                const std::string& out, const std::string& splits_out, const SplitOptions& splits,
-                const std::string& catalogue) {
+int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
+                const EncoderFlags& files, const std::string& out, const std::string& splits_out,
+                const SplitOptions& splits, const std::string& catalogue) {
   auto cat = LoadCatalogue(catalogue);
   if (!cat.ok()) return Fail(cat.status());
   auto corpus = LoadLabelledCorpus(corpus_dir, *cat);
@@ -399,7 +399,8 @@ int RunFeatures(const std::string& corpus_dir, const std::string& encoder, const
     j["participants"] = data->ids;
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const Split& s : *sp) {
-      nlohmann::ordered_json tr = nlohmann::ordered_json::array(), te = nlohmann::ordered_json::array();
+      nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
+                             te = nlohmann::ordered_json::array();
       for (std::size_t i : s.train) tr.push_back(data->ids[i]);
       for (std::size_t i : s.test) te.push_back(data->ids[i]);
       list.push_back({{"train", tr}, {"test", te}});
@@ -453,7 +454,8 @@ int RunEmbedTrain(const std::string& corpus_dir, const std::string& out, int spl
     if (!sp.ok()) return Fail(sp.status());
     if (split_index >= static_cast<int>(sp->size()))
       return Fail(Status::InvalidArgument("--split " + std::to_string(split_index) +
-                                          " out of range (0.." + std::to_string(sp->size() - 1) + ")"));
+                                          " out of range (0.." + std::to_string(sp->size() - 1) +
+                                          ")"));
     for (std::size_t p : (*sp)[static_cast<std::size_t>(split_index)].train)
       texts.insert(texts.end(), data->texts[p].begin(), data->texts[p].end());
   }
@@ -534,7 +536,8 @@ int RunLab(int argc, char** argv) {
   bl->add_option("--corpus", ba.corpus, "imported corpus directory with labels.csv")->required();
   bl->add_option("--out", ba.out, "results JSON to write")->required();
   bl->add_option("--encoders", ba.encoders, "comma-separated: counts,lexical,fasttext,torchscript");
-  bl->add_option("--classifiers", ba.classifiers, "comma-separated (default lr_l1,svm_l1,svm_l2,rf,mlp)");
+  bl->add_option("--classifiers", ba.classifiers,
+                 "comma-separated (default lr_l1,svm_l1,svm_l2,rf,mlp)");
   bl->add_option("--threads", ba.threads, "worker threads over splits")->check(CLI::Range(1, 64));
   bl->add_option("--cache-dir", ba.cache_dir, "on-disk vector cache for encoders that do not fit");
   bl->add_flag("--quiet", ba.quiet, "no progress and no table on stdout");
@@ -585,7 +588,8 @@ int RunLab(int argc, char** argv) {
   if (*sum) return RunSummary(corpus_dir, catalogue, summary_json);
   if (*me) return RunMappingEval(labelled, catalogue, threshold, sweep, eval_json);
   if (*bl) return RunBaselinesCommand(ba, catalogue);
-  if (*fe) return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, catalogue);
+  if (*fe)
+    return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, catalogue);
   if (*rep) return RunReport(r_results, r_out, r_md);
   if (*emb_train) return RunEmbedTrain(e_corpus, e_out, e_split, e_splits, e_quiet, catalogue);
   return kExitUsage;

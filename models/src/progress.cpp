@@ -26,7 +26,8 @@ void ProgressBar::Update(long long done, long long total) {
   const double rate = secs > 0 ? static_cast<double>(done) / secs : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
   constexpr int kWidth = 30;
-  const int filled = static_cast<int>(kWidth * static_cast<double>(done) / static_cast<double>(total));
+  const int filled =
+      static_cast<int>(kWidth * static_cast<double>(done) / static_cast<double>(total));
   std::string bar(static_cast<std::size_t>(filled), '=');
   if (filled < kWidth) bar += '>';
   bar.resize(kWidth, ' ');

@@ -26,7 +26,8 @@ Result<Parsed> Parse(const std::string& text) {
   try {
     p.doc = nlohmann::json::parse(text);
     if (p.doc.value("format", "") != "screener-baselines")
-      return Status::InvalidArgument("not a baselines result: \"format\" is not \"screener-baselines\"");
+      return Status::InvalidArgument(
+          "not a baselines result: \"format\" is not \"screener-baselines\"");
     for (const auto& r : p.doc.at("results")) {
       Row row;
       row.encoder = r.at("encoder").get<std::string>();
@@ -53,11 +54,16 @@ std::string Fmt(const char* f, double a, double b) {
 std::string Escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -65,9 +71,9 @@ std::string Escape(const std::string& s) {
 std::string Provenance(const nlohmann::json& doc) {
   std::string s = "seed " + std::to_string(doc.value("seed", 0ULL)) + ", " +
                   std::to_string(doc["splits"].value("count", 0)) + " stratified splits (" +
-                  Fmt("%.0f%% test", 100.0 * doc["splits"].value("test_fraction", 0.0), 0) +
-                  "), " + std::to_string(doc["corpus"].value("participants", 0)) +
-                  " participants (" + std::to_string(doc["corpus"].value("mci", 0)) + " MCI), corpus " +
+                  Fmt("%.0f%% test", 100.0 * doc["splits"].value("test_fraction", 0.0), 0) + "), " +
+                  std::to_string(doc["corpus"].value("participants", 0)) + " participants (" +
+                  std::to_string(doc["corpus"].value("mci", 0)) + " MCI), corpus " +
                   doc["corpus"].value("transcripts_sha256", "").substr(0, 12);
   return s;
 }
@@ -83,8 +89,8 @@ std::string AucChart(const std::vector<Row>& rows) {
       classifiers.push_back(r.classifier);
     by[{r.encoder, r.classifier}] = &r;
   }
-  static const char* kColours[] = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2",
-                                   "#edc948", "#b07aa1", "#9c755f"};
+  static const char* kColours[] = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
+                                   "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
   const int bar = 18, gap = 28, left = 50, top = 20, height = 240;
   const int group_w = static_cast<int>(classifiers.size()) * bar + gap;
   const int width = left + static_cast<int>(encoders.size()) * group_w + 160;
@@ -146,7 +152,8 @@ Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
       "<title>Screener baselines</title><style>"
       "body{font-family:system-ui,sans-serif;margin:2em;color:#222}"
       "table{border-collapse:collapse}th,td{padding:4px 10px;border-bottom:1px solid #ddd;"
-      "text-align:right}th:first-child,td:first-child,th:nth-child(2),td:nth-child(2){text-align:left}"
+      "text-align:right}th:first-child,td:first-child,th:nth-child(2),td:nth-child(2){text-align:"
+      "left}"
       "caption{text-align:left;font-weight:600;margin-bottom:6px}.note{color:#555;font-size:90%}"
       "</style></head><body>\n<h1>Supervised baselines</h1>\n<p class=\"note\">" +
       Escape(Provenance(p.doc)) +
@@ -156,7 +163,8 @@ Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
   html += "</tr></thead><tbody>\n";
   for (const Row& r : p.rows) {
     html += "<tr><td>" + Escape(r.encoder) + "</td><td>" + Escape(r.classifier) + "</td>";
-    for (int k = 0; k < 4; ++k) html += "<td>" + Fmt("%.3f &plusmn; %.3f", r.mean[k], r.sd[k]) + "</td>";
+    for (int k = 0; k < 4; ++k)
+      html += "<td>" + Fmt("%.3f &plusmn; %.3f", r.mean[k], r.sd[k]) + "</td>";
     html += "</tr>\n";
   }
   html += "</tbody></table>\n<h2>AUC by encoder and classifier</h2>\n" + AucChart(p.rows) +

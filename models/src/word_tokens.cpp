@@ -20,7 +20,8 @@ void TokenizeWords(std::string_view text, std::vector<std::string>* out) {
       cur.push_back(static_cast<char>(c));
     } else if (c == '\'') {
       cur.push_back('\'');
-    } else if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80 &&
+    } else if (c == 0xE2 && i + 2 < text.size() &&
+               static_cast<unsigned char>(text[i + 1]) == 0x80 &&
                static_cast<unsigned char>(text[i + 2]) == 0x99) {
       cur.push_back('\'');  // U+2019
       i += 2;

@@ -83,7 +83,9 @@ void RunImport(benchmark::State& state, std::size_t cache_capacity) {
   state.counters["turns"] = static_cast<double>(turns);
 }
 
-void BM_ImportCached(benchmark::State& state) { RunImport(state, QuestionMapperOptions{}.cache_capacity); }
+void BM_ImportCached(benchmark::State& state) {
+  RunImport(state, QuestionMapperOptions{}.cache_capacity);
+}
 void BM_ImportUncached(benchmark::State& state) { RunImport(state, 0); }
 BENCHMARK(BM_ImportCached)->Iterations(3)->Unit(benchmark::kSecond);
 BENCHMARK(BM_ImportUncached)->Iterations(1)->Unit(benchmark::kSecond);

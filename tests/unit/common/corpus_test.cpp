@@ -113,15 +113,18 @@ INSTANTIATE_TEST_SUITE_P(
             R"({"participant":"","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
             "empty \"participant\""},
         BadLine{"nested", R"({"participant":{"a":1}})", "nested"},
-        BadLine{"duplicate_key",
-                R"({"participant":"P","participant":"Q","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
-                "duplicate field"},
-        BadLine{"fraction_turn",
-                R"({"participant":"P","conversation":"C","turn":1.5,"speaker":"participant","text":"x"})",
-                "wrong type"},
-        BadLine{"trailing_garbage",
-                R"({"participant":"P","conversation":"C","turn":1,"speaker":"participant","text":"x"} x)",
-                "malformed JSON"}),
+        BadLine{
+            "duplicate_key",
+            R"({"participant":"P","participant":"Q","conversation":"C","turn":1,"speaker":"participant","text":"x"})",
+            "duplicate field"},
+        BadLine{
+            "fraction_turn",
+            R"({"participant":"P","conversation":"C","turn":1.5,"speaker":"participant","text":"x"})",
+            "wrong type"},
+        BadLine{
+            "trailing_garbage",
+            R"({"participant":"P","conversation":"C","turn":1,"speaker":"participant","text":"x"} x)",
+            "malformed JSON"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Utf8, AcceptsValidAndFindsTheFirstBadByte) {

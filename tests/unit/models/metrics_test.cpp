@@ -21,8 +21,7 @@ TEST(MetricsAuc, HandComputedValues) {
 TEST(MetricsThresholded, ConfusionCountsAndRates) {
   // labels:  1    1    1    0    0    0    0
   // preds:   1    1    0    1    0    0    0   (threshold 0.5)
-  BinaryMetrics m =
-      ComputeMetrics({0.9, 0.6, 0.4, 0.7, 0.2, 0.1, 0.3}, {1, 1, 1, 0, 0, 0, 0});
+  BinaryMetrics m = ComputeMetrics({0.9, 0.6, 0.4, 0.7, 0.2, 0.1, 0.3}, {1, 1, 1, 0, 0, 0, 0});
   EXPECT_EQ(m.tp, 2u);
   EXPECT_EQ(m.fn, 1u);
   EXPECT_EQ(m.fp, 1u);

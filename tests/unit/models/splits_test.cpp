@@ -27,8 +27,8 @@ TEST(Splits, DefaultCohortIsStratifiedAndDisjoint) {
     EXPECT_EQ(all.size(), y.size());
     int test_mci = 0;
     for (std::size_t t : s.test) test_mci += y[t];
-    EXPECT_EQ(test_mci, 5);                 // round(0.35 * 14)
-    EXPECT_EQ(s.test.size(), 5u + 9u);      // + round(0.35 * 27)
+    EXPECT_EQ(test_mci, 5);             // round(0.35 * 14)
+    EXPECT_EQ(s.test.size(), 5u + 9u);  // + round(0.35 * 27)
     distinct.insert(s.test);
   }
   EXPECT_GT(distinct.size(), 5u);  // the splits actually differ

@@ -18,7 +18,7 @@ struct Split {
 };
 
 struct SplitOptions {
-  int splits = 10;           // number of splits (default 10)
+  int splits = 10;              // number of splits (default 10)
   double test_fraction = 0.35;  // share of participants in each test side (default 0.35)
   std::uint64_t seed = 20190804;
 };
