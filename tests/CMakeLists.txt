@@ -14,8 +14,7 @@ foreach(lib common models)
     target_link_libraries(unit_${lib} PRIVATE screener_${lib} GTest::gtest GTest::gtest_main
                                               GTest::gmock)
     target_compile_definitions(unit_${lib} PRIVATE
-      SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      SCREENER_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+      SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(unit_${lib} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

@@ -85,36 +85,6 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
   return SplitMix64(&s);
 }
 
-Rng::Rng(std::uint64_t seed) {
-  std::uint64_t s = seed;
-  for (auto& word : state_) {
-    word = SplitMix64(&s);
-  }
-}
-
-std::uint64_t Rng::Next() {
-  const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-  const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
-  const std::uint64_t t = state_[1] << 17;
-  state_[2] ^= state_[0];
-  state_[3] ^= state_[1];
-  state_[1] ^= state_[2];
-  state_[0] ^= state_[3];
-  state_[2] ^= t;
-  state_[3] = rotl(state_[3], 45);
-  return result;
-}
-
-std::size_t Rng::Below(std::size_t n) {
-  const std::uint64_t bound = n;
-  const std::uint64_t threshold = (0 - bound) % bound;  // 2^64 mod n
-  std::uint64_t r = Next();
-  while (r < threshold) {
-    r = Next();
-  }
-  return static_cast<std::size_t>(r % bound);
-}
-
 Result<int> EffectiveFolds(const std::vector<int>& y, int requested, std::string_view what) {
   std::size_t counts[2] = {0, 0};
   for (int label : y) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "screener/common/status.h"
+#include "screener/common/random.h"
 #include "screener/models/classifier.h"
 
 namespace screener::classifier_internal {
@@ -30,28 +31,8 @@ inline constexpr std::uint64_t kStreamInnerFolds = 1;
 inline constexpr std::uint64_t kStreamPlattFolds = 2;
 inline constexpr std::uint64_t kStreamModel = 3;
 
-// xoshiro256** (Blackman & Vigna 2018) seeded through splitmix64. Draws are
-// built from the 64-bit output only (no std:: distributions), so streams are
-// identical on every platform.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed);
-  std::uint64_t Next();
-  // Uniform in [0, 1) with 53 random bits.
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  // Uniform integer in [0, n), unbiased (rejection). n > 0.
-  std::size_t Below(std::size_t n);
-  // Fisher-Yates shuffle.
-  template <typename T>
-  void Shuffle(std::vector<T>* v) {
-    for (std::size_t i = v->size(); i > 1; --i) {
-      std::swap((*v)[i - 1], (*v)[Below(i)]);
-    }
-  }
-
- private:
-  std::uint64_t state_[4];
-};
+// The product's random engine (common/include/screener/common/random.h).
+using Rng = ::screener::Rng;
 
 // One train/test partition of row indices.
 struct Fold {
