@@ -291,10 +291,12 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
   }
 
   // 1. Read every file.
+  std::size_t input_bytes = 0;
   for (std::uint32_t f = 0; f < c.files_.size(); ++f) {
     const std::string& path = c.files_[f];
     SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
     ++report.files;
+    input_bytes += text.size();
     if (fs::path(path).extension() == ".cha") {
       SCREENER_RETURN_IF_ERROR(
           ReadChat(path, f, text, options, pattern ? &*pattern : nullptr, &c, &report));
@@ -324,6 +326,8 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
   // 3. Turn construction and mapping, conversation by conversation in input order.
   QuestionMapper mapper(catalogue, options.mapper);
   std::string out;
+  // Output is about the input's size plus ids: one allocation, no regrowth.
+  out.reserve(input_bytes + input_bytes / 4);
   std::set<std::string> participants;
   double score_sum = 0;
   std::int64_t scored = 0;

@@ -58,16 +58,29 @@ namespace {
 
 // Mean vectors of every participant, encoding each distinct text once and
 // through the disk cache when `cache_dir` is set.
-Result<Matrix> AllParticipantMeans(const ParticipantTexts& data, const Encoder& encoder,
-                                   const std::string& cache_dir) {
+Result<Matrix> AllParticipantMeans(
+    const ParticipantTexts& data, const Encoder& encoder, const std::string& cache_dir,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<std::size_t> all(data.ids.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  if (cache_dir.empty()) return ParticipantMeans(data, encoder, all);
+  std::size_t total = 0;
+  for (const auto& t : data.texts) total += t.size();
+  if (cache_dir.empty()) {
+    Matrix m(all.size(), encoder.dim());
+    std::size_t done = 0;
+    for (std::size_t p = 0; p < all.size(); ++p) {
+      SCREENER_ASSIGN_OR_RETURN(Matrix row, ParticipantMeans(data, encoder, {p}));
+      std::copy(row.data.begin(), row.data.end(), m.row(p));
+      done += data.texts[p].size();
+      if (progress) progress(done, total);
+    }
+    return m;
+  }
   SCREENER_ASSIGN_OR_RETURN(EncodingCache cache, EncodingCache::Open(cache_dir, encoder));
   std::vector<std::string> texts;
   for (const auto& t : data.texts) texts.insert(texts.end(), t.begin(), t.end());
   std::vector<float> vectors;
-  SCREENER_RETURN_IF_ERROR(cache.EncodeAll(texts, &vectors));
+  SCREENER_RETURN_IF_ERROR(cache.EncodeAll(texts, &vectors, progress));
   SCREENER_RETURN_IF_ERROR(cache.Flush());
   const std::size_t dim = encoder.dim();
   Matrix m(all.size(), dim);
@@ -140,7 +153,8 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
     if (EncoderNeedsFitting(encoders[e])) continue;
     SCREENER_ASSIGN_OR_RETURN(shared[e], MakeEncoder(encoders[e], {}, options.splits.seed));
     SCREENER_ASSIGN_OR_RETURN(shared_means[e],
-                              AllParticipantMeans(data, *shared[e], options.cache_dir));
+                              AllParticipantMeans(data, *shared[e], options.cache_dir,
+                                                  options.encode_progress));
   }
 
   const int total = static_cast<int>(n_split * n_enc);

@@ -330,6 +330,10 @@ int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
   o.splits = a.splits;
   o.threads = a.threads;
   o.cache_dir = a.cache_dir;
+  ProgressBar encoding("encoding", a.quiet);
+  o.encode_progress = [&](std::size_t done, std::size_t total) {
+    encoding.Update(static_cast<long long>(done), static_cast<long long>(total));
+  };
   ProgressBar bar("baselines", a.quiet);
   o.progress = [&](int done, int total) { bar.Update(done, total); };
   const auto t0 = std::chrono::steady_clock::now();

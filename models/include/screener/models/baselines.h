@@ -53,6 +53,9 @@ struct BaselinesOptions {
   std::string cache_dir;
   // Called after each finished (split, encoder) with (done, total).
   std::function<void(int, int)> progress;
+  // Called while encoders that do not fit encode the corpus, with (texts
+  // done, texts total), once per participant or cache chunk.
+  std::function<void(std::size_t, std::size_t)> encode_progress;
 };
 
 // Runs the harness and returns the results document (schema/baselines.schema.json).
