@@ -176,8 +176,12 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
                                                     DeriveSeed(split_seed, 100 + e)));
       encoder = fitted.get();
     }
-    encoder_ids[e][s] = encoder->id();
-    encoder_dims[e] = encoder->dim();
+    encoder_ids[e][s] = encoder->id();  // this task's own slot
+    {
+      // Tasks of one encoder on other splits write the same slot.
+      std::lock_guard<std::mutex> lock(mu);
+      encoder_dims[e] = encoder->dim();
+    }
     Matrix train_x, test_x;
     if (fitted) {
       SCREENER_ASSIGN_OR_RETURN(train_x, ParticipantMeans(data, *encoder, split.train));
