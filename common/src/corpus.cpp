@@ -306,7 +306,8 @@ std::string FormatTranscriptLine(const TranscriptLine& line) {
   return out;
 }
 
-Result<std::map<std::string, Label>> ReadLabels(const std::string& path) {
+Result<std::map<std::string, Label>> ReadLabels(
+    const std::string& path, std::vector<std::pair<std::size_t, std::string>>* skipped_rows) {
   SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   std::map<std::string, Label> labels;
   if (text.empty()) return Status::InvalidArgument(path + ": empty labels file");
@@ -329,22 +330,45 @@ Result<std::map<std::string, Label>> ReadLabels(const std::string& path) {
       continue;
     }
     if (line.empty()) continue;
+    // A bad row fails the read, or is recorded and skipped.
+    auto bad_row = [&](const std::string& problem) -> bool {
+      if (!skipped_rows) return false;
+      skipped_rows->emplace_back(line_no, problem);
+      return true;
+    };
     std::size_t comma = line.find(',');
-    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
-      return Status::InvalidArgument(where + "expected two columns \"participant,label\"");
+    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos) {
+      const std::string problem = "expected two columns \"participant,label\"";
+      if (bad_row(problem)) continue;
+      return Status::InvalidArgument(where + problem);
+    }
     std::string participant(line.substr(0, comma));
     std::string_view label = line.substr(comma + 1);
-    if (participant.empty()) return Status::InvalidArgument(where + "empty participant id");
-    if (label.empty())
-      return Status::InvalidArgument(where + "missing label for participant " + participant);
+    if (participant.empty()) {
+      const std::string problem = "empty participant id";
+      if (bad_row(problem)) continue;
+      return Status::InvalidArgument(where + problem);
+    }
+    if (label.empty()) {
+      const std::string problem = "missing label for participant " + participant;
+      if (bad_row(problem)) continue;
+      return Status::InvalidArgument(where + problem);
+    }
     auto parsed = ParseLabel(label);
-    if (!parsed)
-      return Status::InvalidArgument(where + "unknown label \"" + std::string(label) +
-                                     "\" (expected MCI or NL)");
-    if (!labels.emplace(participant, *parsed).second)
-      return Status::InvalidArgument(where + "duplicate participant " + participant);
+    if (!parsed) {
+      const std::string problem =
+          "unknown label \"" + std::string(label) + "\" (expected MCI or NL)";
+      if (bad_row(problem)) continue;
+      return Status::InvalidArgument(where + problem);
+    }
+    if (!labels.emplace(participant, *parsed).second) {
+      const std::string problem = "duplicate participant " + participant;
+      if (bad_row(problem)) continue;
+      return Status::InvalidArgument(where + problem);
+    }
   }
-  if (labels.empty()) return Status::InvalidArgument(path + ": no labels after the header");
+  if (labels.empty() && (!skipped_rows || skipped_rows->empty()))
+    return Status::InvalidArgument(path + ": no labels after the header");
   return labels;
 }
 

@@ -143,8 +143,8 @@ Status ReadJsonl(const std::string& path, std::uint32_t file_index, const std::s
 }
 
 Status ReadChat(const std::string& path, std::uint32_t file_index, const std::string& text,
-                const ImportOptions& options, const std::regex* pattern, Collector* c,
-                ImportReport* report) {
+                const std::string& conversation, const ImportOptions& options,
+                const std::regex* pattern, Collector* c, ImportReport* report) {
   auto parsed = ParseChat(text, path, options.chat);
   if (!parsed.ok()) {
     // A CHAT file that cannot be parsed is skipped whole.
@@ -178,7 +178,7 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
     if (u.excluded) ++report->excluded_lines;
     TranscriptLine l;
     l.participant = participant;
-    l.conversation = stem;
+    l.conversation = conversation;
     l.turn = ++turn;
     l.speaker =
         role->second == SpeakerRole::kInterviewer ? Speaker::kInterviewer : Speaker::kParticipant;
@@ -186,6 +186,15 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
     SCREENER_RETURN_IF_ERROR(c->Add({std::move(l), file_index, u.line}, path));
   }
   return Status::Ok();
+}
+
+std::string ChatConversationId(const std::string& path, const std::map<std::string, int>& stems) {
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  auto it = stems.find(stem);
+  if (it == stems.end() || it->second < 2) return stem;
+  const std::string folder = p.parent_path().filename().string();
+  return folder.empty() ? fs::path(p).replace_extension().string() : folder + "/" + stem;
 }
 
 // Checks that `out_dir` is absent, empty, or holds only earlier import output.
@@ -290,6 +299,13 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     }
   }
 
+  // A CHAT conversation is named by its file stem; stems that occur in
+  // several folders (Pitt's cookie/001-0.cha, recall/001-0.cha) are
+  // qualified by their folder so they stay separate conversations.
+  std::map<std::string, int> stem_count;
+  for (const std::string& f : c.files_)
+    if (fs::path(f).extension() == ".cha") ++stem_count[fs::path(f).stem().string()];
+
   // 1. Read every file.
   std::size_t input_bytes = 0;
   for (std::uint32_t f = 0; f < c.files_.size(); ++f) {
@@ -298,8 +314,8 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
     ++report.files;
     input_bytes += text.size();
     if (fs::path(path).extension() == ".cha") {
-      SCREENER_RETURN_IF_ERROR(
-          ReadChat(path, f, text, options, pattern ? &*pattern : nullptr, &c, &report));
+      SCREENER_RETURN_IF_ERROR(ReadChat(path, f, text, ChatConversationId(path, stem_count),
+                                        options, pattern ? &*pattern : nullptr, &c, &report));
     } else {
       SCREENER_RETURN_IF_ERROR(ReadJsonl(path, f, text, &c, &report));
     }
@@ -309,7 +325,11 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
   std::map<std::string, Label> labels;
   std::set<std::string> dropped_participants;
   if (!options.labels_path.empty()) {
-    SCREENER_ASSIGN_OR_RETURN(labels, ReadLabels(options.labels_path));
+    std::vector<std::pair<std::size_t, std::string>> bad_rows;
+    SCREENER_ASSIGN_OR_RETURN(
+        labels, ReadLabels(options.labels_path, options.skip_bad ? &bad_rows : nullptr));
+    for (auto& [line, problem] : bad_rows)
+      report.skipped.push_back({options.labels_path, line, std::move(problem)});
     std::set<std::string> seen;
     for (const Conversation& conv : c.conversations_) {
       if (!seen.insert(conv.participant).second) continue;

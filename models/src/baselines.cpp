@@ -58,9 +58,9 @@ namespace {
 
 // Mean vectors of every participant, encoding each distinct text once and
 // through the disk cache when `cache_dir` is set.
-Result<Matrix> AllParticipantMeans(
-    const ParticipantTexts& data, const Encoder& encoder, const std::string& cache_dir,
-    const std::function<void(std::size_t, std::size_t)>& progress) {
+Result<Matrix> AllParticipantMeans(const ParticipantTexts& data, const Encoder& encoder,
+                                   const std::string& cache_dir,
+                                   const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<std::size_t> all(data.ids.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   std::size_t total = 0;
@@ -143,7 +143,7 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
   std::vector<std::vector<std::vector<CellResult>>> results(
       n_enc, std::vector<std::vector<CellResult>>(n_clf, std::vector<CellResult>(n_split)));
   std::vector<std::vector<std::string>> encoder_ids(n_enc, std::vector<std::string>(n_split));
-  std::vector<std::size_t> encoder_dims(n_enc, 0);
+  std::vector<std::vector<std::size_t>> encoder_dims(n_enc, std::vector<std::size_t>(n_split, 0));
 
   // Encoders that do not fit are built once and every participant encoded
   // once; splits take rows of that matrix.
@@ -152,9 +152,9 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
   for (std::size_t e = 0; e < n_enc; ++e) {
     if (EncoderNeedsFitting(encoders[e])) continue;
     SCREENER_ASSIGN_OR_RETURN(shared[e], MakeEncoder(encoders[e], {}, options.splits.seed));
-    SCREENER_ASSIGN_OR_RETURN(shared_means[e],
-                              AllParticipantMeans(data, *shared[e], options.cache_dir,
-                                                  options.encode_progress));
+    SCREENER_ASSIGN_OR_RETURN(
+        shared_means[e],
+        AllParticipantMeans(data, *shared[e], options.cache_dir, options.encode_progress));
   }
 
   const int total = static_cast<int>(n_split * n_enc);
@@ -171,17 +171,15 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
     if (!encoder) {
       EncoderSpec spec = encoders[e];
       spec.work_dir = work_dir + "/split" + std::to_string(s) + "-enc" + std::to_string(e);
-      std::filesystem::create_directories(spec.work_dir);
+      std::error_code ec;
+      std::filesystem::create_directories(spec.work_dir, ec);
+      if (ec) return Status::IOError(spec.work_dir + ": cannot create: " + ec.message());
       SCREENER_ASSIGN_OR_RETURN(fitted, MakeEncoder(spec, TrainingTexts(data, split.train),
                                                     DeriveSeed(split_seed, 100 + e)));
       encoder = fitted.get();
     }
-    encoder_ids[e][s] = encoder->id();  // this task's own slot
-    {
-      // Tasks of one encoder on other splits write the same slot.
-      std::lock_guard<std::mutex> lock(mu);
-      encoder_dims[e] = encoder->dim();
-    }
+    encoder_ids[e][s] = encoder->id();  // this task's own slots
+    encoder_dims[e][s] = encoder->dim();
     Matrix train_x, test_x;
     if (fitted) {
       SCREENER_ASSIGN_OR_RETURN(train_x, ParticipantMeans(data, *encoder, split.train));
@@ -216,7 +214,12 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
         std::lock_guard<std::mutex> lock(mu);
         if (!first_error.ok()) return;
       }
-      Status st = run_task(task);
+      Status st;
+      try {
+        st = run_task(task);
+      } catch (const std::exception& ex) {  // never let an exception end the process
+        st = Status::Internal(std::string("baselines task failed: ") + ex.what());
+      }
       std::lock_guard<std::mutex> lock(mu);
       if (!st.ok() && first_error.ok()) first_error = st;
       const int d = ++done;
@@ -260,7 +263,10 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
       nlohmann::ordered_json row;
       row["encoder"] = encoders[e].kind;
       row["encoder_ids"] = encoder_ids[e];
-      row["dim"] = encoder_dims[e];
+      row["dims"] = encoder_dims[e];
+      // A user-supplied model is fixed for all splits: if it was trained on this
+      // corpus it has seen the test participants (see docs/encoders.md).
+      row["fitted_per_split"] = EncoderNeedsFitting(encoders[e]);
       row["classifier"] = options.classifiers[c];
       nlohmann::ordered_json per = nlohmann::ordered_json::array();
       std::vector<double> values[4];

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "screener/common/status.h"
 #include "screener/common/random.h"
+#include "screener/common/status.h"
 #include "screener/models/classifier.h"
 
 namespace screener::classifier_internal {

@@ -19,7 +19,10 @@ constexpr const char* kMetricTitles[4] = {"AUC", "Sensitivity", "Specificity", "
 struct Parsed {
   nlohmann::json doc;
   std::vector<Row> rows;
+  std::string provenance;
 };
+
+std::string Provenance(const nlohmann::json& doc);
 
 Result<Parsed> Parse(const std::string& text) {
   Parsed p;
@@ -38,6 +41,8 @@ Result<Parsed> Parse(const std::string& text) {
       }
       p.rows.push_back(row);
     }
+    // at() and get<>() throw on a missing field or a wrong type: caught below.
+    p.provenance = Provenance(p.doc);
   } catch (const nlohmann::json::exception& e) {
     return Status::InvalidArgument(std::string("baselines result: ") + e.what());
   }
@@ -156,7 +161,7 @@ Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
       "left}"
       "caption{text-align:left;font-weight:600;margin-bottom:6px}.note{color:#555;font-size:90%}"
       "</style></head><body>\n<h1>Supervised baselines</h1>\n<p class=\"note\">" +
-      Escape(Provenance(p.doc)) +
+      Escape(p.provenance) +
       ". Mean &plusmn; sd over splits; MCI is the positive class.</p>\n<table><caption>Table 1 "
       "analog</caption><thead><tr><th>Encoder</th><th>Classifier</th>";
   for (const char* t : kMetricTitles) html += std::string("<th>") + t + "</th>";
@@ -174,7 +179,7 @@ Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
 
 Result<std::string> RenderBaselinesMarkdown(const std::string& results_json) {
   SCREENER_ASSIGN_OR_RETURN(Parsed p, Parse(results_json));
-  std::string md = "Supervised baselines: " + Provenance(p.doc) +
+  std::string md = "Supervised baselines: " + p.provenance +
                    ". Mean ± sd over splits; MCI is the positive class.\n\n"
                    "| Encoder | Classifier | AUC | Sensitivity | Specificity | F1 |\n"
                    "|---|---|---|---|---|---|\n";

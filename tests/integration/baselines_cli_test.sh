@@ -48,6 +48,9 @@ check "html is self-contained" bash -c "! grep -Eq '(src|href)=\"(http|//)' '$TM
 check "markdown rows" bash -c "[ \$(grep -c '^| lexical' '$TMP/r.md') -eq 2 ]"
 run 1 "report of a non-result" "$LAB" report --results "$TMP/c/import-report.json" --out "$TMP/x.html"
 check "report error explained" grep -q "not a baselines result" "$TMP/err"
+/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); del d['splits']; d['seed']='x'; json.dump(d, open(sys.argv[2],'w'))" "$TMP/a.json" "$TMP/broken.json"
+run 1 "report of a damaged result" "$LAB" report --results "$TMP/broken.json" --out "$TMP/y.html"
+check "damaged result explained, no crash" grep -q "baselines result" "$TMP/err"
 
 # Features: one row per participant, header names the dimensions.
 run 0 "features" "$LAB" features --corpus "$TMP/c" --encoder lexical --out "$TMP/f.csv" --splits-out "$TMP/s.json"

@@ -167,6 +167,19 @@ TEST_F(ImporterTest, MissingLabelFailsOrDropsTheParticipant) {
   EXPECT_EQ(*ReadFile(Out() + "/labels.csv"), "participant,label\nP1,MCI\n");
 }
 
+TEST_F(ImporterTest, SkipBadSkipsABadLabelRowAndThenTheUnlabelledParticipant) {
+  WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,XX\n");
+  ImportOptions o = Options("in.jsonl");
+  o.skip_bad = true;
+  auto report = ImportCorpus(*cat_, o, Out());
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  ASSERT_EQ(report->skipped.size(), 2u);
+  EXPECT_EQ(report->skipped[0].line, 3u);
+  EXPECT_THAT(report->skipped[0].problem, HasSubstr("unknown label \"XX\""));
+  EXPECT_THAT(report->skipped[1].problem, HasSubstr("missing label for participant \"P2\""));
+  EXPECT_EQ(report->participants, 1);
+}
+
 TEST_F(ImporterTest, UnknownLabelIsAnErrorNamingTheLine) {
   WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,dementia\n");
   auto report = ImportCorpus(*cat_, Options("in.jsonl"), Out());
@@ -233,6 +246,26 @@ TEST_F(ImporterTest, ChatFileBecomesTurnsWithFillersKept) {
   EXPECT_EQ(turns[0].response, "uh I went to the shop with my daughter");
   EXPECT_EQ(cat_->question(turns[1].question).text, "what do you see in this picture?");
   EXPECT_EQ(turns[1].response, "a cat on a sofa");
+}
+
+TEST_F(ImporterTest, ChatFilesWithOneStemInTwoFoldersStayTwoConversations) {
+  fs::create_directories(dir_.File("cookie"));
+  fs::create_directories(dir_.File("recall"));
+  WriteText(dir_.File("cookie/S01-1.cha"), kChat);
+  WriteText(dir_.File("recall/S01-1.cha"), kChat);
+  ImportOptions o;
+  o.inputs = {dir_.File("cookie"), dir_.File("recall")};
+  o.participant_pattern = "^([A-Z0-9]+)-";
+  auto report = ImportCorpus(*cat_, o, Out());
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_EQ(report->conversations, 2);
+  EXPECT_EQ(report->participants, 1);
+  auto corpus = LoadCorpus(Out(), *cat_);
+  ASSERT_TRUE(corpus.ok());
+  ASSERT_EQ(corpus->participants[0].conversations.size(), 2u);
+  EXPECT_EQ(corpus->participants[0].conversations[0].id, "cookie/S01-1");
+  EXPECT_EQ(corpus->participants[0].conversations[1].id, "recall/S01-1");
+  EXPECT_EQ(corpus->participants[0].conversations[1].turns.size(), 2u);
 }
 
 TEST_F(ImporterTest, ChatUnknownSpeakerAndMissingBeginNameFileAndLine) {

@@ -91,6 +91,9 @@ TEST_F(BaselinesTest, ResultsRecordProvenanceAndEveryCell) {
       }
     }
     EXPECT_THAT(row["encoder_ids"][0].get<std::string>(), HasSubstr("lexical/v1/"));
+    ASSERT_EQ(row["dims"].size(), 4u);
+    EXPECT_EQ(row["dims"][0], 70);
+    EXPECT_FALSE(row["fitted_per_split"].get<bool>());
   }
   // Train and test sides of a split are disjoint and cover every participant.
   for (const auto& s : doc["splits"]["indices"]) {
@@ -99,6 +102,27 @@ TEST_F(BaselinesTest, ResultsRecordProvenanceAndEveryCell) {
     for (const auto& p : s["test"]) EXPECT_TRUE(ids.insert(p).second);
     EXPECT_EQ(ids.size(), 30u);
   }
+}
+
+TEST_F(BaselinesTest, FittedEncodersRecordTheirPerSplitVocabulary) {
+  BaselinesOptions o = Options();
+  o.encoders[0].kind = "counts";
+  o.classifiers = {"lr_l1"};
+  BaselinesOptions two = o;
+  two.threads = 2;
+  o.threads = 1;
+  auto r1 = RunBaselines(*corpus_, *catalogue_, o);
+  auto r2 = RunBaselines(*corpus_, *catalogue_, two);
+  ASSERT_TRUE(r1.ok() && r2.ok()) << r1.status().ToString();
+  EXPECT_EQ(*r1, *r2);
+  auto row = nlohmann::json::parse(*r1)["results"][0];
+  EXPECT_TRUE(row["fitted_per_split"].get<bool>());
+  std::set<int> dims;
+  for (const auto& d : row["dims"]) dims.insert(d.get<int>());
+  std::set<std::string> ids;
+  for (const auto& id : row["encoder_ids"]) ids.insert(id.get<std::string>());
+  EXPECT_GT(ids.size(), 1u);  // each split fitted its own vocabulary
+  EXPECT_GE(dims.size(), 1u);
 }
 
 TEST_F(BaselinesTest, ShuffledLabelsGiveChanceAuc) {

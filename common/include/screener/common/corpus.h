@@ -51,8 +51,12 @@ Result<TranscriptLine> ParseTranscriptLine(std::string_view line);
 std::string FormatTranscriptLine(const TranscriptLine& line);
 
 // Reads labels.csv. Errors name `path:line` (bad header, unknown label,
-// duplicate participant, empty file).
-Result<std::map<std::string, Label>> ReadLabels(const std::string& path);
+// duplicate participant, empty file). When `skipped_rows` is given, a bad row
+// is recorded there as (line, problem) and skipped instead of failing the
+// read (a bad header or an empty file still fails).
+Result<std::map<std::string, Label>> ReadLabels(
+    const std::string& path,
+    std::vector<std::pair<std::size_t, std::string>>* skipped_rows = nullptr);
 // CSV text of labels (header + one row per participant, sorted by id).
 std::string FormatLabels(const std::map<std::string, Label>& labels);
 
