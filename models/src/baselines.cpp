@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "screener/common/hash.h"
 #include "screener/common/random.h"
 #include "screener/models/encoding_cache.h"
 #include "screener/models/metrics.h"
@@ -174,8 +175,9 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
       std::error_code ec;
       std::filesystem::create_directories(spec.work_dir, ec);
       if (ec) return Status::IOError(spec.work_dir + ": cannot create: " + ec.message());
-      SCREENER_ASSIGN_OR_RETURN(fitted, MakeEncoder(spec, TrainingTexts(data, split.train),
-                                                    DeriveSeed(split_seed, 100 + e)));
+      SCREENER_ASSIGN_OR_RETURN(fitted,
+                                MakeEncoder(spec, TrainingTexts(data, split.train),
+                                            DeriveSeed(split_seed, Fnv1a64(encoders[e].kind))));
       encoder = fitted.get();
     }
     encoder_ids[e][s] = encoder->id();  // this task's own slots

@@ -10,8 +10,10 @@
 
 #include "screener/common/catalogue.h"
 #include "screener/common/corpus.h"
+#include "screener/common/hash.h"
 #include "screener/common/importer.h"
 #include "screener/common/question_mapper.h"
+#include "screener/common/random.h"
 #include "screener/models/baselines.h"
 #include "screener/models/encoder_factory.h"
 #include "screener/models/fasttext_encoder.h"
@@ -350,7 +352,7 @@ int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
 // ---------------------------------------------------------------- features
 int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
                 const EncoderFlags& files, const std::string& out, const std::string& splits_out,
-                const SplitOptions& splits, const std::string& catalogue) {
+                const SplitOptions& splits, int fit_split, const std::string& catalogue) {
   auto cat = LoadCatalogue(catalogue);
   if (!cat.ok()) return Fail(cat.status());
   auto corpus = LoadLabelledCorpus(corpus_dir, *cat);
@@ -358,14 +360,31 @@ int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
   auto data = CollectParticipantTexts(*corpus);
   if (!data.ok()) return Fail(data.status());
   EncoderSpec spec = files.Spec(encoder);
-  // Kinds that fit are fitted on every labelled participant here (a feature
-  // export, not an evaluation); `baselines` refits them per training split.
+  // Kinds that fit are fitted on every labelled participant (a feature
+  // export), or with --fit-split K on the training side of split K only, which
+  // reproduces what `baselines` feeds its classifiers on that split.
   std::vector<std::string> all_texts;
-  for (const auto& t : data->texts) all_texts.insert(all_texts.end(), t.begin(), t.end());
+  if (fit_split < 0) {
+    for (const auto& t : data->texts) all_texts.insert(all_texts.end(), t.begin(), t.end());
+  } else {
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    if (fit_split >= static_cast<int>(sp->size()))
+      return Fail(Status::InvalidArgument("--fit-split " + std::to_string(fit_split) +
+                                          " out of range (0.." + std::to_string(sp->size() - 1) +
+                                          ")"));
+    for (std::size_t p : (*sp)[static_cast<std::size_t>(fit_split)].train)
+      all_texts.insert(all_texts.end(), data->texts[p].begin(), data->texts[p].end());
+  }
   std::string tmpl = (std::filesystem::temp_directory_path() / "screener-features-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) return Fail(Status::IOError("cannot create a temporary directory"));
   spec.work_dir = tmpl;
-  auto enc = MakeEncoder(spec, all_texts, splits.seed);
+  // The fitting seed `baselines` derives for this encoder kind on split K.
+  const std::uint64_t fit_seed =
+      fit_split < 0 ? splits.seed
+                    : DeriveSeed(DeriveSeed(splits.seed, static_cast<std::uint64_t>(fit_split)),
+                                 Fnv1a64(encoder));
+  auto enc = MakeEncoder(spec, all_texts, fit_seed);
   std::error_code ec;
   if (!enc.ok()) {
     std::filesystem::remove_all(tmpl, ec);
@@ -556,6 +575,9 @@ int RunLab(int argc, char** argv) {
   fe->add_option("--encoder", f_encoder, "counts, lexical, fasttext or torchscript")->required();
   fe->add_option("--out", f_out, "features.csv to write")->required();
   fe->add_option("--splits-out", f_splits_out, "also write the split indices (JSON)");
+  int f_fit_split = -1;
+  fe->add_option("--fit-split", f_fit_split,
+                 "fit counts/fasttext on the training side of this split only (as baselines does)");
   f_files.Add(fe);
   add_split_flags(fe, &f_splits);
 
@@ -593,7 +615,8 @@ int RunLab(int argc, char** argv) {
   if (*me) return RunMappingEval(labelled, catalogue, threshold, sweep, eval_json);
   if (*bl) return RunBaselinesCommand(ba, catalogue);
   if (*fe)
-    return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, catalogue);
+    return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, f_fit_split,
+                       catalogue);
   if (*rep) return RunReport(r_results, r_out, r_md);
   if (*emb_train) return RunEmbedTrain(e_corpus, e_out, e_split, e_splits, e_quiet, catalogue);
   return kExitUsage;

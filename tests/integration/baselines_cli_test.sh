@@ -57,6 +57,11 @@ run 0 "features" "$LAB" features --corpus "$TMP/c" --encoder lexical --out "$TMP
 check "features rows" bash -c "[ \$(wc -l < '$TMP/f.csv') -eq 25 ]"
 check "features header" bash -c "head -1 '$TMP/f.csv' | grep -q '^participant,label,log_tokens'"
 check "splits written" grep -q '"splits"' "$TMP/s.json"
+# --fit-split K fits counts exactly as baselines did on split K.
+run 0 "features fit-split" "$LAB" features --corpus "$TMP/c" --encoder counts --fit-split 1 --out "$TMP/fc.csv"
+want=$(/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print([r for r in d['results'] if r['encoder']=='counts'][0]['encoder_ids'][1])" "$TMP/a.json")
+check "fit-split reproduces the split's encoder ($want)" grep -qF "$want" "$TMP/out"
+run 1 "fit-split out of range" "$LAB" features --corpus "$TMP/c" --encoder counts --fit-split 99 --out "$TMP/fc.csv"
 
 # fastText: train on a split's training side, then use the model.
 run 0 "embed train" "$LAB" embed train --corpus "$TMP/c" --out "$TMP/ft.bin" --split 0 --quiet
