@@ -1,0 +1,247 @@
+// UserSimulator: training with libtorch, inference on exported weights.
+// This is the only user-simulator source that includes libtorch headers.
+#include "screener/models/user_simulator.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "screener/common/random.h"
+
+namespace screener {
+namespace {
+
+struct SimNetImpl : torch::nn::Module {
+  SimNetImpl(std::int64_t d, std::int64_t h, std::int64_t c)
+      : l1(register_module("l1", torch::nn::Linear(d, h))),
+        l2(register_module("l2", torch::nn::Linear(h, h))),
+        l3(register_module("l3", torch::nn::Linear(h, c))) {}
+
+  // Redraws every parameter from U(-1/sqrt(fan_in), 1/sqrt(fan_in)) with `gen`.
+  void Initialize(at::Generator gen) {
+    torch::NoGradGuard no_grad;
+    for (torch::nn::Linear* layer : {&l1, &l2, &l3}) {
+      const double bound = 1.0 / std::sqrt(static_cast<double>((*layer)->weight.size(1)));
+      (*layer)->weight.uniform_(-bound, bound, gen);
+      (*layer)->bias.uniform_(-bound, bound, gen);
+    }
+  }
+
+  torch::Tensor forward(const torch::Tensor& x) {
+    return l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
+  }
+
+  torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr};
+};
+TORCH_MODULE(SimNet);
+
+std::vector<float> ToVector(const torch::Tensor& t) {
+  torch::Tensor c = t.contiguous();
+  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+// One-hot rows for `idx` (into `questions`) and their targets.
+void Batch(const std::vector<std::size_t>& questions, const std::vector<float>& targets,
+           const std::vector<std::size_t>& idx, std::size_t d, std::size_t c, torch::Tensor* x,
+           torch::Tensor* y) {
+  const auto n = static_cast<std::int64_t>(idx.size());
+  *x = torch::zeros({n, static_cast<std::int64_t>(d)}, torch::kFloat32);
+  *y = torch::empty({n, static_cast<std::int64_t>(c)}, torch::kFloat32);
+  float* xp = x->data_ptr<float>();
+  float* yp = y->data_ptr<float>();
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    xp[k * d + questions[idx[k]]] = 1.0f;
+    std::memcpy(yp + k * c, targets.data() + idx[k] * c, c * sizeof(float));
+  }
+}
+
+constexpr char kMagic[8] = {'S', 'C', 'R', 'U', 'S', 'I', 'M', '1'};
+
+}  // namespace
+
+Result<UserSimulator> UserSimulator::Train(const std::vector<std::size_t>& questions,
+                                           const std::vector<float>& targets,
+                                           std::size_t num_questions, std::size_t dim,
+                                           const UserSimulatorOptions& options,
+                                           std::uint64_t seed) {
+  if (questions.empty()) return Status::InvalidArgument("user simulator: no turns to train on");
+  if (num_questions == 0 || dim == 0)
+    return Status::InvalidArgument("user simulator: catalogue size and dimension must be > 0");
+  if (targets.size() != questions.size() * dim)
+    return Status::InvalidArgument("user simulator: " + std::to_string(targets.size()) +
+                                   " target values for " + std::to_string(questions.size()) +
+                                   " turns of dimension " + std::to_string(dim));
+  for (std::size_t i = 0; i < questions.size(); ++i)
+    if (questions[i] >= num_questions)
+      return Status::InvalidArgument("user simulator: turn " + std::to_string(i) +
+                                     " asks question " + std::to_string(questions[i]) +
+                                     ", catalogue has " + std::to_string(num_questions));
+  for (float v : targets)
+    if (!std::isfinite(v)) return Status::InvalidArgument("user simulator: non-finite target");
+  if (options.hidden < 1 || options.max_epochs < 1 || options.batch_size < 1 ||
+      options.patience < 1 || !(options.learning_rate > 0) || options.l2 < 0 ||
+      options.holdout_fraction < 0 || options.holdout_fraction >= 1)
+    return Status::InvalidArgument("user simulator: options out of range");
+
+  try {
+    torch::NoGradGuard no_grad;  // evaluation; training steps re-enable autograd
+    const std::size_t n = questions.size();
+    Rng rng(DeriveSeed(seed, 1));
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    rng.Shuffle(&order);
+    std::size_t n_hold = 0;
+    if (n >= 8 && options.holdout_fraction > 0)
+      n_hold = std::max<std::size_t>(1, static_cast<std::size_t>(options.holdout_fraction * n));
+    std::vector<std::size_t> hold(order.begin(), order.begin() + n_hold);
+    std::vector<std::size_t> train(order.begin() + n_hold, order.end());
+
+    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, 2));
+    SimNet net(static_cast<std::int64_t>(num_questions), options.hidden,
+               static_cast<std::int64_t>(dim));
+    net->Initialize(gen);
+    torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(options.learning_rate));
+
+    torch::Tensor hx, hy, tx, ty;
+    if (n_hold) Batch(questions, targets, hold, num_questions, dim, &hx, &hy);
+    Batch(questions, targets, train, num_questions, dim, &tx, &ty);
+
+    auto l2_term = [&] {
+      torch::Tensor s = torch::zeros({}, torch::kFloat32);
+      for (const auto& p : net->parameters()) s = s + p.pow(2).sum();
+      return s * options.l2;
+    };
+    std::vector<torch::Tensor> best;
+    double best_hold = std::numeric_limits<double>::infinity();
+    int since_best = 0, epochs = 0;
+    for (int epoch = 0; epoch < options.max_epochs; ++epoch) {
+      ++epochs;
+      rng.Shuffle(&train);
+      for (std::size_t start = 0; start < train.size();
+           start += static_cast<std::size_t>(options.batch_size)) {
+        const std::size_t end =
+            std::min(train.size(), start + static_cast<std::size_t>(options.batch_size));
+        std::vector<std::size_t> idx(train.begin() + static_cast<std::ptrdiff_t>(start),
+                                     train.begin() + static_cast<std::ptrdiff_t>(end));
+        torch::Tensor bx, by;
+        Batch(questions, targets, idx, num_questions, dim, &bx, &by);
+        torch::AutoGradMode grad(true);
+        opt.zero_grad();
+        torch::Tensor loss = torch::mse_loss(net->forward(bx), by) + l2_term();
+        if (!std::isfinite(loss.item<double>()))
+          return Status::Internal("user simulator: training loss became non-finite");
+        loss.backward();
+        opt.step();
+      }
+      if (!n_hold) continue;
+      const double h = torch::mse_loss(net->forward(hx), hy).item<double>();
+      if (h < best_hold) {
+        best_hold = h;
+        since_best = 0;
+        best.clear();
+        for (const auto& p : net->parameters()) best.push_back(p.detach().clone());
+      } else if (++since_best >= options.patience) {
+        break;
+      }
+    }
+    if (!best.empty()) {
+      auto params = net->parameters();
+      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best[i]);
+    }
+    UserSimulator sim;
+    sim.num_questions_ = num_questions;
+    sim.dim_ = dim;
+    sim.hidden_ = static_cast<std::size_t>(options.hidden);
+    sim.w1_ = ToVector(net->l1->weight);
+    sim.b1_ = ToVector(net->l1->bias);
+    sim.w2_ = ToVector(net->l2->weight);
+    sim.b2_ = ToVector(net->l2->bias);
+    sim.w3_ = ToVector(net->l3->weight);
+    sim.b3_ = ToVector(net->l3->bias);
+    sim.report_.turns = static_cast<int>(n);
+    sim.report_.epochs = epochs;
+    sim.report_.train_mse = torch::mse_loss(net->forward(tx), ty).item<double>();
+    sim.report_.holdout_mse = n_hold ? torch::mse_loss(net->forward(hx), hy).item<double>() : 0.0;
+    return sim;
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("user simulator: libtorch failed: ") + e.what());
+  }
+}
+
+void UserSimulator::Predict(std::size_t question, float* out) const {
+  const std::size_t h = hidden_;
+  std::vector<float> a1(h), a2(h);
+  for (std::size_t i = 0; i < h; ++i)
+    a1[i] = std::max(0.0f, w1_[i * num_questions_ + question] + b1_[i]);
+  for (std::size_t i = 0; i < h; ++i) {
+    float s = b2_[i];
+    const float* w = w2_.data() + i * h;
+    for (std::size_t j = 0; j < h; ++j) s += w[j] * a1[j];
+    a2[i] = std::max(0.0f, s);
+  }
+  for (std::size_t k = 0; k < dim_; ++k) {
+    float s = b3_[k];
+    const float* w = w3_.data() + k * h;
+    for (std::size_t j = 0; j < h; ++j) s += w[j] * a2[j];
+    out[k] = s;
+  }
+}
+
+std::vector<float> UserSimulator::FirstLayerSummary() const {
+  std::vector<float> out(hidden_);
+  for (std::size_t i = 0; i < hidden_; ++i) out[i] = w1_[i * num_questions_];
+  return out;
+}
+
+std::string UserSimulator::Serialize() const {
+  std::string out(kMagic, sizeof(kMagic));
+  auto put_u64 = [&](std::uint64_t v) { out.append(reinterpret_cast<const char*>(&v), 8); };
+  auto put_vec = [&](const std::vector<float>& v) {
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
+  };
+  put_u64(num_questions_);
+  put_u64(dim_);
+  put_u64(hidden_);
+  for (const auto* v : {&w1_, &b1_, &w2_, &b2_, &w3_, &b3_}) put_vec(*v);
+  return out;
+}
+
+Result<UserSimulator> UserSimulator::Deserialize(std::string_view bytes) {
+  if (bytes.size() < sizeof(kMagic) + 24 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    return Status::Corruption("user simulator: not a serialized simulator (bad magic or size)");
+  std::size_t pos = sizeof(kMagic);
+  auto get_u64 = [&] {
+    std::uint64_t v;
+    std::memcpy(&v, bytes.data() + pos, 8);
+    pos += 8;
+    return v;
+  };
+  UserSimulator sim;
+  sim.num_questions_ = get_u64();
+  sim.dim_ = get_u64();
+  sim.hidden_ = get_u64();
+  const std::size_t d = sim.num_questions_, c = sim.dim_, h = sim.hidden_;
+  if (d == 0 || c == 0 || h == 0 || d > (1u << 20) || c > (1u << 20) || h > (1u << 16))
+    return Status::Corruption("user simulator: implausible shape");
+  const std::size_t sizes[6] = {h * d, h, h * h, h, c * h, c};
+  std::size_t total = 0;
+  for (std::size_t s : sizes) total += s;
+  if (bytes.size() != pos + total * sizeof(float))
+    return Status::Corruption("user simulator: " + std::to_string(bytes.size()) +
+                              " bytes, expected " + std::to_string(pos + total * sizeof(float)));
+  std::vector<float>* dst[6] = {&sim.w1_, &sim.b1_, &sim.w2_, &sim.b2_, &sim.w3_, &sim.b3_};
+  for (int i = 0; i < 6; ++i) {
+    dst[i]->resize(sizes[i]);
+    std::memcpy(dst[i]->data(), bytes.data() + pos, sizes[i] * sizeof(float));
+    pos += sizes[i] * sizeof(float);
+    for (float v : *dst[i])
+      if (!std::isfinite(v)) return Status::Corruption("user simulator: non-finite weight");
+  }
+  return sim;
+}
+
+}  // namespace screener
