@@ -6,9 +6,11 @@
 // Training is seeded (weights, shuffling and the early-stopping slice come
 // from the seed) and stops early on a held-out slice of the turns. Inference
 // runs on the exported weights in plain C++ (no libtorch at prediction time).
-// A question the participant never answered still gets a prediction: the
-// network's output for that one-hot input, which the L2 penalty pulls
-// towards the participant's average answer.
+// A question the participant never answered still gets a prediction: its
+// first-layer weights receive no gradient, only the L2 penalty shrinking them
+// from their random start towards zero, so the output drifts towards the
+// network's answer to an empty input. How often evaluation meets this is to
+// be reported with the agent's evaluation.
 //
 // Thread-safety: Train() is a pure function of its arguments; Predict() is
 // const and safe to call concurrently.
