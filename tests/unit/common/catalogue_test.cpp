@@ -5,7 +5,7 @@
 
 #include <set>
 
-#include "test_paths.h"
+#include "../test_paths.h"
 
 namespace screener {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "screener/common/catalogue.h"
-#include "test_paths.h"
+#include "../test_paths.h"
 
 namespace screener {
 namespace {

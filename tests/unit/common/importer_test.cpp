@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "screener/common/corpus.h"
-#include "test_paths.h"
+#include "../test_paths.h"
 
 namespace screener {
 namespace {

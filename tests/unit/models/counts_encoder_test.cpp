@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/test_paths.h"
+#include "../test_paths.h"
 #include "screener/common/corpus.h"
 
 namespace screener {

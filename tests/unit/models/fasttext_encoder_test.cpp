@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "../common/test_paths.h"
+#include "../test_paths.h"
 #include "screener/common/corpus.h"
 #include "screener/common/hash.h"
 

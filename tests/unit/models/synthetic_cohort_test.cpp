@@ -16,6 +16,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "../test_paths.h"
 #include "screener/common/hash.h"
 
 namespace screener {
@@ -117,23 +118,7 @@ constexpr const char* kEmbeddedCatalogue = R"json({
 // ---------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "screener-synth-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using testing::TempDir;  // tests/unit/test_paths.h
 
 const QuestionCatalogue& Shipped() {
   static const QuestionCatalogue cat = [] {
