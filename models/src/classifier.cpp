@@ -395,3 +395,11 @@ Result<std::unique_ptr<Classifier>> MakeClassifier(std::string_view name,
 }
 
 }  // namespace screener
+
+namespace screener {
+
+Result<LinearExport> Classifier::ExportLinear() const {
+  return Status::FailedPrecondition(name() + " is not linear: it cannot be exported as weights");
+}
+
+}  // namespace screener

@@ -129,6 +129,15 @@ class LinearModel {
 
   std::size_t cols() const { return cols_; }
 
+  // Weights and bias oriented towards MCI (liblinear keeps the bias weight
+  // last, multiplied by the bias feature kBias).
+  void Export(std::vector<double>* w, double* b) const {
+    const double sign = mci_is_first_ ? 1.0 : -1.0;
+    w->assign(cols_, 0.0);
+    for (std::size_t j = 0; j < cols_; ++j) (*w)[j] = sign * model_->w[j];
+    *b = sign * model_->w[cols_] * kBias;
+  }
+
  private:
   std::shared_ptr<model> model_;
   std::size_t cols_ = 0;
@@ -267,6 +276,16 @@ class LinearClassifier final : public Classifier {
           ", \"platt_a\": " + JsonNumber(sigmoid_.a) + ", \"platt_b\": " + JsonNumber(sigmoid_.b);
     }
     return json + "}";
+  }
+
+  Result<LinearExport> ExportLinear() const override {
+    if (!model_) return Status::FailedPrecondition(name_ + ": ExportLinear() before Fit()");
+    LinearExport out;
+    model_->Export(&out.weights, &out.bias);
+    out.platt = UsesPlatt();
+    out.platt_a = sigmoid_.a;
+    out.platt_b = sigmoid_.b;
+    return out;
   }
 
  private:

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "classifier_internal.h"
+#include "torch_threads.h"
 
 namespace screener::classifier_internal {
 namespace {
@@ -97,28 +98,6 @@ double Sigmoid(double z) {
   const double e = std::exp(z);
   return e / (1.0 + e);
 }
-
-// Sets libtorch's intra-op thread count to `threads` (if > 0) for this
-// scope and restores it afterwards. With libtorch's OpenMP backend (Debian's
-// build; at::get_parallel_info()) the count is per calling thread, so fits on
-// other threads and other libtorch users keep theirs; only threads that make
-// their first libtorch call meanwhile start from this count.
-class TorchThreadsScope {
- public:
-  explicit TorchThreadsScope(int threads) {
-    if (threads <= 0) return;
-    previous_ = torch::get_num_threads();
-    torch::set_num_threads(threads);
-  }
-  ~TorchThreadsScope() {
-    if (previous_ > 0) torch::set_num_threads(previous_);
-  }
-  TorchThreadsScope(const TorchThreadsScope&) = delete;
-  TorchThreadsScope& operator=(const TorchThreadsScope&) = delete;
-
- private:
-  int previous_ = 0;
-};
 
 torch::Tensor RowsTensor(const Matrix& x, const std::vector<std::size_t>& rows) {
   torch::Tensor t = torch::empty(

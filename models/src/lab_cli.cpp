@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -14,7 +16,9 @@
 #include "screener/common/importer.h"
 #include "screener/common/question_mapper.h"
 #include "screener/common/random.h"
+#include "screener/models/agent_eval.h"
 #include "screener/models/baselines.h"
+#include "screener/models/bundle.h"
 #include "screener/models/encoder_factory.h"
 #include "screener/models/fasttext_encoder.h"
 #include "screener/models/progress.h"
@@ -440,13 +444,17 @@ int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
 int RunReport(const std::string& results, const std::string& out, const std::string& markdown) {
   auto text = ReadFile(results);
   if (!text.ok()) return Fail(text.status());
-  auto html = RenderBaselinesHtml(*text);
+  // An evaluation document (screener-lab evaluate) or a baselines result.
+  const nlohmann::json probe = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  const bool evaluation =
+      probe.is_object() && probe.contains("format") && probe["format"] == "screener.evaluation/1";
+  auto html = evaluation ? RenderEvaluationHtml(*text) : RenderBaselinesHtml(*text);
   if (!html.ok()) return Fail(html.status().WithContext(results));
   Status st = WriteFileAtomically(out, *html);
   if (!st.ok()) return Fail(st);
   std::printf("wrote %s\n", out.c_str());
   if (!markdown.empty()) {
-    auto md = RenderBaselinesMarkdown(*text);
+    auto md = evaluation ? RenderEvaluationMarkdown(*text) : RenderBaselinesMarkdown(*text);
     if (!md.ok()) return Fail(md.status());
     st = WriteFileAtomically(markdown, *md);
     if (!st.ok()) return Fail(st);
@@ -494,6 +502,190 @@ int RunEmbedTrain(const std::string& corpus_dir, const std::string& out, int spl
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- agent
+// Flags shared by `evaluate` and `train`: a profile, then overrides.
+struct AgentArgs {
+  std::string profile = "default", encoder = "lexical", classifier, masking, summary;
+  EncoderFlags files;
+  int max_turns = 0, episodes = -1, threads = 2, sim_hidden = 0, dqn_hidden = 0;
+  int pretrain_updates = -1;
+  double gamma = -1;
+  bool allow_repeats = false, no_policy_mask = false, sequential = false, quiet = false;
+
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--profile", profile, "quick (tests), default, or paper (the paper's sizes)");
+    cmd->add_option("--encoder", encoder,
+                    "response encoder (one that does not fit: lexical, "
+                    "torchscript, fasttext with --fasttext-bin)");
+    files.Add(cmd);
+    cmd->add_option("--classifier", classifier, "lr_l1 (default), svm_l1 or svm_l2");
+    cmd->add_option("--masking", masking, "additive (default) or multiplicative (the paper's)");
+    cmd->add_option("--summary-column", summary,
+                    "simulator summary in the state: greeting (default) or first");
+    cmd->add_option("--max-turns", max_turns, "turn budget T (default 35)")
+        ->check(CLI::Range(1, 200));
+    cmd->add_option("--episodes", episodes, "exploration episodes per training participant (M)")
+        ->check(CLI::Range(0, 100000));
+    cmd->add_option("--pretrain-updates", pretrain_updates, "Q updates on corpus episodes")
+        ->check(CLI::Range(0, 10000000));
+    cmd->add_option("--gamma", gamma, "discount")->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--simulator-hidden", sim_hidden, "simulator hidden units")
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--dqn-hidden", dqn_hidden, "Q-network hidden units")
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 64));
+    cmd->add_flag("--allow-repeats", allow_repeats,
+                  "let the agent ask a question twice (the paper)");
+    cmd->add_flag("--no-policy-mask", no_policy_mask, "do not mask confirmation/clarification");
+    cmd->add_flag("--sequential", sequential,
+                  "train participant by participant (Algorithm 1's order) instead of interleaved");
+    cmd->add_flag("--quiet", quiet, "no progress");
+  }
+
+  Result<AgentPipelineOptions> Build(std::uint64_t seed) const {
+    SCREENER_ASSIGN_OR_RETURN(AgentPipelineOptions o, PipelineProfile(profile));
+    o.encoder = files.Spec(encoder);
+    o.seed = seed;
+    o.threads = threads;
+    if (!classifier.empty()) o.classifier = classifier;
+    if (!masking.empty()) {
+      SCREENER_ASSIGN_OR_RETURN(o.dqn.masking, ParseMasking(masking));
+    }
+    if (summary == "first") {
+      o.summary = SummaryColumn::kFirst;
+    } else if (!summary.empty() && summary != "greeting") {
+      return Status::InvalidArgument("--summary-column must be greeting or first, got '" + summary +
+                                     "'");
+    }
+    if (max_turns > 0) o.environment.max_turns = max_turns;
+    if (episodes >= 0) o.dqn.episodes_per_participant = episodes;
+    if (pretrain_updates >= 0) o.dqn.pretrain_updates = pretrain_updates;
+    if (gamma >= 0) o.dqn.gamma = gamma;
+    if (sim_hidden > 0) o.simulator.hidden = sim_hidden;
+    if (dqn_hidden > 0) o.dqn.hidden = dqn_hidden;
+    o.environment.no_repeat = !allow_repeats;
+    o.environment.policy_mask = !no_policy_mask;
+    o.dqn.interleave = !sequential;
+    return o;
+  }
+};
+
+Result<std::vector<int>> ParseIntList(const std::string& s, const char* flag) {
+  std::vector<int> out;
+  for (const std::string& part : SplitList(s)) {
+    try {
+      std::size_t used = 0;
+      const int v = std::stoi(part, &used);
+      if (used != part.size() || v < 1) throw std::invalid_argument(part);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      return Status::InvalidArgument(std::string(flag) + ": '" + part +
+                                     "' is not a positive integer");
+    }
+  }
+  return out;
+}
+
+struct EvaluateArgs {
+  std::string corpus, out, ks, rl_budgets;
+  AgentArgs agent;
+  SplitOptions splits;
+};
+
+int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(a.corpus, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  EvaluationOptions o;
+  auto po = a.agent.Build(a.splits.seed);
+  if (!po.ok()) return Fail(po.status());
+  o.pipeline = *po;
+  o.splits = a.splits;
+  if (o.pipeline.profile == "quick") {
+    o.ks = {1, 3, 5, 10};
+    o.rl_budgets = {5, 10};
+  }
+  if (a.agent.max_turns > 0) {
+    std::vector<int> ks;
+    for (int k : o.ks)
+      if (k < a.agent.max_turns) ks.push_back(k);
+    ks.push_back(a.agent.max_turns);
+    o.ks = ks;
+  }
+  if (!a.ks.empty()) {
+    auto ks = ParseIntList(a.ks, "--ks");
+    if (!ks.ok()) return Fail(ks.status());
+    o.ks = *ks;
+  }
+  if (!a.rl_budgets.empty()) {
+    auto b = ParseIntList(a.rl_budgets, "--rl-budgets");
+    if (!b.ok()) return Fail(b.status());
+    o.rl_budgets = *b;
+  }
+  std::map<std::string, std::unique_ptr<ProgressBar>> bars;
+  o.progress = [&](const std::string& stage, int done, int total) {
+    auto& bar = bars[stage];
+    if (!bar) bar = std::make_unique<ProgressBar>(stage, a.agent.quiet);
+    bar->Update(done, total);
+    if (done == total) bar.reset();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto doc = RunEvaluation(*corpus, *cat, o);
+  bars.clear();
+  if (!doc.ok()) return Fail(doc.status());
+  Status st = WriteFileAtomically(a.out, *doc);
+  if (!st.ok()) return Fail(st);
+  std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
+  auto md = RenderEvaluationMarkdown(*doc);
+  if (!md.ok()) return Fail(md.status());
+  if (!a.agent.quiet) std::cout << *md;
+  return kExitOk;
+}
+
+struct TrainArgs {
+  std::string corpus, out;
+  AgentArgs agent;
+  std::uint64_t seed = SplitOptions{}.seed;
+  bool force = false;
+};
+
+int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(a.corpus, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  auto po = a.agent.Build(a.seed);
+  if (!po.ok()) return Fail(po.status());
+  std::map<std::string, std::unique_ptr<ProgressBar>> bars;
+  BundleTrainOptions o;
+  o.pipeline = *po;
+  o.overwrite = a.force;
+  o.progress = [&](const std::string& stage, int done, int total) {
+    auto& bar = bars[stage];
+    if (!bar) bar = std::make_unique<ProgressBar>(stage, a.agent.quiet);
+    bar->Update(done, total);
+    if (done == total) bar.reset();
+  };
+  o.agent_progress = [&](const TrainProgress& p) {
+    auto& bar = bars["agent"];
+    if (!bar) bar = std::make_unique<ProgressBar>("agent", a.agent.quiet);
+    char extra[128];
+    std::snprintf(extra, sizeof extra, "%.1f ep/s, return %.0f, accuracy %.2f, eps %.2f",
+                  p.episodes_per_second, p.mean_return, p.accuracy, p.epsilon);
+    bar->SetSuffix(extra);
+    bar->Update(p.episodes_done, p.episodes_total);
+    if (p.episodes_done == p.episodes_total) bar.reset();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto manifest = TrainBundle(*corpus, *cat, a.corpus, a.out, o);
+  bars.clear();
+  if (!manifest.ok()) return Fail(manifest.status());
+  std::fprintf(stderr, "wrote bundle %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
+  if (!a.agent.quiet) std::cout << *manifest;
+  return kExitOk;
+}
 
 int RunLab(int argc, char** argv) {
   CLI::App app{"screener-lab: offline tool of the Screener MCI screening service"};
@@ -583,7 +775,7 @@ int RunLab(int argc, char** argv) {
 
   std::string r_results, r_out, r_md;
   auto* rep = app.add_subcommand("report", "render results as a self-contained HTML page");
-  rep->add_option("--results", r_results, "results JSON (from baselines)")->required();
+  rep->add_option("--results", r_results, "results JSON (from baselines or evaluate)")->required();
   rep->add_option("--out", r_out, "HTML file to write")->required();
   rep->add_option("--markdown", r_md, "also write Markdown");
 
@@ -600,6 +792,25 @@ int RunLab(int argc, char** argv) {
                         "train on the training side of this split only (default: all responses)");
   emb_train->add_flag("--quiet", e_quiet, "no progress");
   add_split_flags(emb_train, &e_splits);
+
+  EvaluateArgs ev;
+  auto* eva =
+      app.add_subcommand("evaluate", "the agent's evaluation (the method's Tables 1, 4, 5)");
+  eva->add_option("--corpus", ev.corpus, "imported corpus directory with labels.csv")->required();
+  eva->add_option("--out", ev.out, "results JSON to write")->required();
+  eva->add_option("--ks", ev.ks, "comma-separated numbers of questions k");
+  eva->add_option("--rl-budgets", ev.rl_budgets,
+                  "budgets T to train rl_T agents for (default: every k)");
+  ev.agent.Add(eva);
+  add_split_flags(eva, &ev.splits);
+
+  TrainArgs tr;
+  auto* trn = app.add_subcommand("train", "train the screening bundle on every participant");
+  trn->add_option("--corpus", tr.corpus, "imported corpus directory with labels.csv")->required();
+  trn->add_option("--out", tr.out, "bundle directory to write")->required();
+  trn->add_option("--seed", tr.seed, "seed of all training");
+  trn->add_flag("--force", tr.force, "replace an existing bundle directory");
+  tr.agent.Add(trn);
 
   try {
     app.parse(argc, argv);
@@ -618,6 +829,8 @@ int RunLab(int argc, char** argv) {
     return RunFeatures(f_corpus, f_encoder, f_files, f_out, f_splits_out, f_splits, f_fit_split,
                        catalogue);
   if (*rep) return RunReport(r_results, r_out, r_md);
+  if (*eva) return RunEvaluateCommand(ev, catalogue);
+  if (*trn) return RunTrainCommand(tr, catalogue);
   if (*emb_train) return RunEmbedTrain(e_corpus, e_out, e_split, e_splits, e_quiet, catalogue);
   return kExitUsage;
 }

@@ -31,10 +31,15 @@ void ProgressBar::Update(long long done, long long total) {
   std::string bar(static_cast<std::size_t>(filled), '=');
   if (filled < kWidth) bar += '>';
   bar.resize(kWidth, ' ');
-  std::fprintf(stderr, "\r%s [%s] %lld/%lld %.1f/s ETA %.0fs ", label_.c_str(), bar.c_str(), done,
-               total, rate, eta);
+  std::fprintf(stderr, "\r%s [%s] %lld/%lld %.1f/s ETA %.0fs %s", label_.c_str(), bar.c_str(), done,
+               total, rate, eta, suffix_.c_str());
   std::fflush(stderr);
   drawn_ = true;
+}
+
+void ProgressBar::SetSuffix(std::string suffix) {
+  std::lock_guard<std::mutex> lock(mu_);
+  suffix_ = std::move(suffix);
 }
 
 }  // namespace screener

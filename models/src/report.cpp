@@ -1,13 +1,18 @@
 #include "screener/models/report.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "report_util.h"
+
 namespace screener {
 namespace {
+
+using report_internal::Fmt;
+using report_internal::HtmlEscape;
+using report_internal::kPalette;
 
 struct Row {
   std::string encoder, classifier;
@@ -50,29 +55,6 @@ Result<Parsed> Parse(const std::string& text) {
   return p;
 }
 
-std::string Fmt(const char* f, double a, double b) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, a, b);
-  return buf;
-}
-
-std::string Escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else if (c == '"')
-      o += "&quot;";
-    else
-      o += c;
-  }
-  return o;
-}
-
 std::string Provenance(const nlohmann::json& doc) {
   std::string s = "seed " + std::to_string(doc.value("seed", 0ULL)) + ", " +
                   std::to_string(doc["splits"].value("count", 0)) + " stratified splits (" +
@@ -94,8 +76,6 @@ std::string AucChart(const std::vector<Row>& rows) {
       classifiers.push_back(r.classifier);
     by[{r.encoder, r.classifier}] = &r;
   }
-  static const char* kColours[] = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
-                                   "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
   const int bar = 18, gap = 28, left = 50, top = 20, height = 240;
   const int group_w = static_cast<int>(classifiers.size()) * bar + gap;
   const int width = left + static_cast<int>(encoders.size()) * group_w + 160;
@@ -123,8 +103,8 @@ std::string AucChart(const std::vector<Row>& rows) {
       const int x = gx + static_cast<int>(c) * bar;
       svg += "<rect x=\"" + std::to_string(x) + "\" y=\"" + std::to_string(y_of(m)) +
              "\" width=\"" + std::to_string(bar - 3) + "\" height=\"" +
-             std::to_string(y_of(0.0) - y_of(m)) + "\" fill=\"" + kColours[c % 8] + "\"><title>" +
-             Escape(encoders[e] + " / " + classifiers[c]) + Fmt(": AUC %.3f +/- %.3f", m, sd) +
+             std::to_string(y_of(0.0) - y_of(m)) + "\" fill=\"" + kPalette[c % 8] + "\"><title>" +
+             HtmlEscape(encoders[e] + " / " + classifiers[c]) + Fmt(": AUC %.3f +/- %.3f", m, sd) +
              "</title></rect>\n";
       const int cx = x + (bar - 3) / 2;
       svg += "<line x1=\"" + std::to_string(cx) + "\" x2=\"" + std::to_string(cx) + "\" y1=\"" +
@@ -133,14 +113,14 @@ std::string AucChart(const std::vector<Row>& rows) {
     }
     svg += "<text x=\"" + std::to_string(gx + static_cast<int>(classifiers.size()) * bar / 2) +
            "\" y=\"" + std::to_string(height + top + 18) +
-           "\" text-anchor=\"middle\" font-size=\"12\">" + Escape(encoders[e]) + "</text>\n";
+           "\" text-anchor=\"middle\" font-size=\"12\">" + HtmlEscape(encoders[e]) + "</text>\n";
   }
   for (std::size_t c = 0; c < classifiers.size(); ++c) {
     const int ly = top + 10 + static_cast<int>(c) * 18;
     svg += "<rect x=\"" + std::to_string(width - 140) + "\" y=\"" + std::to_string(ly - 10) +
-           "\" width=\"12\" height=\"12\" fill=\"" + kColours[c % 8] + "\"/><text x=\"" +
+           "\" width=\"12\" height=\"12\" fill=\"" + kPalette[c % 8] + "\"/><text x=\"" +
            std::to_string(width - 122) + "\" y=\"" + std::to_string(ly) + "\" font-size=\"12\">" +
-           Escape(classifiers[c]) + "</text>\n";
+           HtmlEscape(classifiers[c]) + "</text>\n";
   }
   svg += "<text x=\"12\" y=\"" + std::to_string(top + height / 2) +
          "\" font-size=\"12\" transform=\"rotate(-90 12 " + std::to_string(top + height / 2) +
@@ -153,21 +133,15 @@ std::string AucChart(const std::vector<Row>& rows) {
 Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
   SCREENER_ASSIGN_OR_RETURN(Parsed p, Parse(results_json));
   std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-      "<title>Screener baselines</title><style>"
-      "body{font-family:system-ui,sans-serif;margin:2em;color:#222}"
-      "table{border-collapse:collapse}th,td{padding:4px 10px;border-bottom:1px solid #ddd;"
-      "text-align:right}th:first-child,td:first-child,th:nth-child(2),td:nth-child(2){text-align:"
-      "left}"
-      "caption{text-align:left;font-weight:600;margin-bottom:6px}.note{color:#555;font-size:90%}"
-      "</style></head><body>\n<h1>Supervised baselines</h1>\n<p class=\"note\">" +
-      Escape(p.provenance) +
+      report_internal::HtmlPageStart("Screener baselines",
+                                     "th:nth-child(2),td:nth-child(2){text-align:left}") +
+      "<h1>Supervised baselines</h1>\n<p class=\"note\">" + HtmlEscape(p.provenance) +
       ". Mean &plusmn; sd over splits; MCI is the positive class.</p>\n<table><caption>Table 1 "
       "analog</caption><thead><tr><th>Encoder</th><th>Classifier</th>";
   for (const char* t : kMetricTitles) html += std::string("<th>") + t + "</th>";
   html += "</tr></thead><tbody>\n";
   for (const Row& r : p.rows) {
-    html += "<tr><td>" + Escape(r.encoder) + "</td><td>" + Escape(r.classifier) + "</td>";
+    html += "<tr><td>" + HtmlEscape(r.encoder) + "</td><td>" + HtmlEscape(r.classifier) + "</td>";
     for (int k = 0; k < 4; ++k)
       html += "<td>" + Fmt("%.3f &plusmn; %.3f", r.mean[k], r.sd[k]) + "</td>";
     html += "</tr>\n";

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 
+#include "fused_adam.h"
 #include "screener/common/random.h"
 
 namespace screener {
@@ -104,17 +105,14 @@ Result<UserSimulator> UserSimulator::Train(const std::vector<std::size_t>& quest
     SimNet net(static_cast<std::int64_t>(num_questions), options.hidden,
                static_cast<std::int64_t>(dim));
     net->Initialize(gen);
-    torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(options.learning_rate));
+    // Adam on MSE + l2 * (sum of squared weights); the penalty's gradient is
+    // added inside the fused step.
+    FusedAdam opt(net->parameters(), options.learning_rate, options.l2);
 
     torch::Tensor hx, hy, tx, ty;
     if (n_hold) Batch(questions, targets, hold, num_questions, dim, &hx, &hy);
     Batch(questions, targets, train, num_questions, dim, &tx, &ty);
 
-    auto l2_term = [&] {
-      torch::Tensor s = torch::zeros({}, torch::kFloat32);
-      for (const auto& p : net->parameters()) s = s + p.pow(2).sum();
-      return s * options.l2;
-    };
     std::vector<torch::Tensor> best;
     double best_hold = std::numeric_limits<double>::infinity();
     int since_best = 0, epochs = 0;
@@ -130,12 +128,15 @@ Result<UserSimulator> UserSimulator::Train(const std::vector<std::size_t>& quest
         torch::Tensor bx, by;
         Batch(questions, targets, idx, num_questions, dim, &bx, &by);
         torch::AutoGradMode grad(true);
-        opt.zero_grad();
-        torch::Tensor loss = torch::mse_loss(net->forward(bx), by) + l2_term();
+        opt.ZeroGrad();
+        torch::Tensor loss = torch::mse_loss(net->forward(bx), by);
         if (!std::isfinite(loss.item<double>()))
           return Status::Internal("user simulator: training loss became non-finite");
         loss.backward();
-        opt.step();
+        {
+          torch::NoGradGuard step_guard;
+          opt.Step();
+        }
       }
       if (!n_hold) continue;
       const double h = torch::mse_loss(net->forward(hx), hy).item<double>();
@@ -191,9 +192,9 @@ void UserSimulator::Predict(std::size_t question, float* out) const {
   }
 }
 
-std::vector<float> UserSimulator::FirstLayerSummary() const {
+std::vector<float> UserSimulator::FirstLayerSummary(std::size_t question) const {
   std::vector<float> out(hidden_);
-  for (std::size_t i = 0; i < hidden_; ++i) out[i] = w1_[i * num_questions_];
+  for (std::size_t i = 0; i < hidden_; ++i) out[i] = w1_[i * num_questions_ + question];
   return out;
 }
 

@@ -67,6 +67,16 @@ class Standardizer {
   std::vector<double> mean_, sd_;
 };
 
+// A linear classifier's fitted function on standardised features:
+// decision = weights . x + bias (> 0 leans MCI); P(MCI) = 1 / (1 + exp(-decision))
+// for logistic regression, Platt's 1 / (1 + exp(platt_a * decision + platt_b)) for SVMs.
+struct LinearExport {
+  std::vector<double> weights;
+  double bias = 0.0;
+  bool platt = false;
+  double platt_a = 0.0, platt_b = 0.0;
+};
+
 class Classifier {
  public:
   virtual ~Classifier() = default;
@@ -95,6 +105,11 @@ class Classifier {
   //   mlp:    {"hidden": 64, "epochs": 200, "dropout": ..., "learning_rate": ...,
   //            "weight_decay": ..., "inner_cv_auc": ...}
   virtual std::string HyperparametersJson() const = 0;
+
+  // The fitted decision function of a linear kind, for plain-C++ scoring
+  // (MciScorer, bundles). kFailedPrecondition for "rf" and "mlp" (not
+  // linear) and before Fit().
+  virtual Result<LinearExport> ExportLinear() const;
 };
 
 // Options of the liblinear kinds ("lr_l1", "svm_l1", "svm_l2").

@@ -19,9 +19,11 @@ class ProgressBar {
 
   // Records `done` of `total`; redraws at most ten times a second.
   void Update(long long done, long long total);
+  // Text drawn after the counts from the next redraw on (e.g. a mean return).
+  void SetSuffix(std::string suffix);
 
  private:
-  std::string label_;
+  std::string label_, suffix_;
   bool enabled_;
   bool drawn_ = false;
   std::mutex mu_;

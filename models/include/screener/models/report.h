@@ -17,4 +17,12 @@ namespace screener {
 Result<std::string> RenderBaselinesHtml(const std::string& results_json);
 Result<std::string> RenderBaselinesMarkdown(const std::string& results_json);
 
+// From an evaluation document (schema/evaluation.schema.json, written by
+// `screener-lab evaluate`): the rows as a table per policy and k, the
+// simulator evaluation, and the policy tables (the method's Table 5 analog).
+// The HTML page adds AUC against the number of questions (mean with an sd
+// band) and the histogram of simulator MSE. Errors as above.
+Result<std::string> RenderEvaluationMarkdown(const std::string& results_json);
+Result<std::string> RenderEvaluationHtml(const std::string& results_json);
+
 }  // namespace screener

@@ -71,9 +71,11 @@ class UserSimulator {
   // Precondition: question < num_questions().
   void Predict(std::size_t question, float* out) const;
 
-  // The first hidden layer's weights for question 0 (hidden() values): the
-  // participant summary the method's state uses (its w_i[:,1]).
-  std::vector<float> FirstLayerSummary() const;
+  // The first hidden layer's weights for `question` (hidden() values, the
+  // column of W1 that the one-hot input selects): the participant summary the
+  // method's state uses (its w_i[:,1] is column 0). Precondition:
+  // question < num_questions().
+  std::vector<float> FirstLayerSummary(std::size_t question = 0) const;
 
   // A self-describing binary form (for bundles) and its inverse. Deserialize
   // rejects truncated or inconsistent data with kCorruption.

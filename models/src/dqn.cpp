@@ -1,0 +1,537 @@
+// DQN agent: libtorch for learning, Eigen for acting and for QPolicy.
+#include "screener/models/dqn.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <limits>
+
+#include "binary_io.h"
+#include "fused_adam.h"
+#include "torch_threads.h"
+
+namespace screener {
+namespace {
+
+using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Vec = Eigen::VectorXf;
+
+// y = W3 relu(W2 relu(W1 x + b1) + b2) + b3 (ReLU on y when relu_out).
+void PlainForward(const float* w1, const float* b1, const float* w2, const float* b2,
+                  const float* w3, const float* b3, std::size_t in, std::size_t h, std::size_t out,
+                  bool relu_out, const float* x, float* y) {
+  const auto hi = static_cast<Eigen::Index>(h), ii = static_cast<Eigen::Index>(in),
+             oi = static_cast<Eigen::Index>(out);
+  Eigen::Map<const RowMajor> W1(w1, hi, ii), W2(w2, hi, hi), W3(w3, oi, hi);
+  Eigen::Map<const Vec> B1(b1, hi), B2(b2, hi), B3(b3, oi), X(x, ii);
+  Vec a1 = (W1 * X + B1).cwiseMax(0.0f);
+  Vec a2 = (W2 * a1 + B2).cwiseMax(0.0f);
+  Eigen::Map<Vec> Y(y, oi);
+  Y = W3 * a2 + B3;
+  if (relu_out) Y = Y.cwiseMax(0.0f);
+}
+
+struct QNetImpl : torch::nn::Module {
+  QNetImpl(std::int64_t in, std::int64_t h, std::int64_t out, bool relu_out)
+      : l1(register_module("l1", torch::nn::Linear(in, h))),
+        l2(register_module("l2", torch::nn::Linear(h, h))),
+        l3(register_module("l3", torch::nn::Linear(h, out))),
+        relu_out(relu_out) {}
+
+  void Initialize(at::Generator gen) {
+    torch::NoGradGuard no_grad;
+    for (torch::nn::Linear* layer : {&l1, &l2, &l3}) {
+      const double bound = 1.0 / std::sqrt(static_cast<double>((*layer)->weight.size(1)));
+      (*layer)->weight.uniform_(-bound, bound, gen);
+      (*layer)->bias.uniform_(-bound, bound, gen);
+    }
+  }
+
+  torch::Tensor forward(const torch::Tensor& x) {
+    torch::Tensor y = l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
+    return relu_out ? torch::relu(y) : y;
+  }
+
+  void Plain(const float* x, float* y) const {
+    PlainForward(
+        l1->weight.data_ptr<float>(), l1->bias.data_ptr<float>(), l2->weight.data_ptr<float>(),
+        l2->bias.data_ptr<float>(), l3->weight.data_ptr<float>(), l3->bias.data_ptr<float>(),
+        static_cast<std::size_t>(l1->weight.size(1)), static_cast<std::size_t>(l1->weight.size(0)),
+        static_cast<std::size_t>(l3->weight.size(0)), relu_out, x, y);
+  }
+
+  torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr};
+  bool relu_out;
+};
+TORCH_MODULE(QNet);
+
+std::vector<float> ToVector(const torch::Tensor& t) {
+  torch::Tensor c = t.contiguous();
+  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+constexpr std::string_view kPolicyMagic = "SCRQNET1";
+
+}  // namespace
+
+std::string_view MaskingName(MaskingMode m) {
+  return m == MaskingMode::kAdditive ? "additive" : "multiplicative";
+}
+
+Result<MaskingMode> ParseMasking(std::string_view name) {
+  if (name == "additive") return MaskingMode::kAdditive;
+  if (name == "multiplicative") return MaskingMode::kMultiplicative;
+  return Status::InvalidArgument("unknown masking '" + std::string(name) +
+                                 "' (known: additive, multiplicative)");
+}
+
+std::size_t MaskedArgmax(const float* q, const unsigned char* mask, std::size_t n,
+                         MaskingMode mode) {
+  std::size_t best = n;
+  float best_v = -std::numeric_limits<float>::infinity();
+  bool best_allowed = false;
+  for (std::size_t a = 0; a < n; ++a) {
+    const bool allowed = mask[a] != 0;
+    float v;
+    if (mode == MaskingMode::kAdditive) {
+      if (!allowed) continue;
+      v = q[a];
+    } else {
+      v = allowed ? q[a] : 0.0f;
+    }
+    if (best == n || v > best_v || (v == best_v && allowed && !best_allowed)) {
+      best = a;
+      best_v = v;
+      best_allowed = allowed;
+    }
+  }
+  return best == n ? 0 : best;
+}
+
+float MaskedMax(const float* q, const unsigned char* mask, std::size_t n, MaskingMode mode) {
+  const std::size_t a = MaskedArgmax(q, mask, n, mode);
+  return mode == MaskingMode::kAdditive || mask[a] ? q[a] : 0.0f;
+}
+
+Status ValidateDqnOptions(const DqnOptions& o) {
+  auto bad = [](const std::string& what) { return Status::InvalidArgument("DQN option " + what); };
+  if (o.hidden < 1) return bad("hidden must be >= 1");
+  if (!(o.gamma >= 0 && o.gamma <= 1)) return bad("gamma must be in [0, 1]");
+  if (!(o.learning_rate > 0)) return bad("learning_rate must be > 0");
+  if (o.batch_size < 1) return bad("batch_size must be >= 1");
+  if (o.replay_capacity < o.batch_size) return bad("replay_capacity must be >= batch_size");
+  if (o.target_sync_episodes < 1) return bad("target_sync_episodes must be >= 1");
+  if (!(o.epsilon_start >= 0 && o.epsilon_start <= 1 && o.epsilon_end >= 0 && o.epsilon_end <= 1))
+    return bad("epsilon_start and epsilon_end must be in [0, 1]");
+  if (!(o.epsilon_decay_fraction > 0 && o.epsilon_decay_fraction <= 1))
+    return bad("epsilon_decay_fraction must be in (0, 1]");
+  if (o.episodes_per_participant < 0) return bad("episodes_per_participant must be >= 0");
+  if (o.pretrain_updates < 0) return bad("pretrain_updates must be >= 0");
+  if (o.pretrain_sync_updates < 1) return bad("pretrain_sync_updates must be >= 1");
+  if (o.train_every < 1) return bad("train_every must be >= 1");
+  if (!(o.reward_scale > 0) || !std::isfinite(o.reward_scale))
+    return bad("reward_scale must be > 0");
+  if (o.num_threads < 0) return bad("num_threads must be >= 0");
+  return Status::Ok();
+}
+
+// ---- ReplayBuffer ----
+
+void ReplayBuffer::Add(Transition t) {
+  ++added_;
+  if (items_.size() < capacity_) {
+    items_.push_back(std::move(t));
+    return;
+  }
+  items_[next_] = std::move(t);
+  next_ = (next_ + 1) % capacity_;
+}
+
+std::vector<std::size_t> ReplayBuffer::Sample(std::size_t n, Rng* rng) const {
+  std::vector<std::size_t> out(n);
+  for (auto& i : out) i = static_cast<std::size_t>(rng->Below(items_.size()));
+  return out;
+}
+
+// ---- QPolicy ----
+
+void QPolicy::QValues(const float* state, float* q) const {
+  PlainForward(w1_.data(), b1_.data(), w2_.data(), b2_.data(), w3_.data(), b3_.data(), state_dim_,
+               hidden_, num_actions_, masking_ == MaskingMode::kMultiplicative, state, q);
+  const auto inv = static_cast<float>(1.0 / reward_scale_);
+  for (std::size_t a = 0; a < num_actions_; ++a) q[a] *= inv;
+}
+
+std::size_t QPolicy::Greedy(const float* state, const unsigned char* mask,
+                            std::vector<float>* q) const {
+  std::vector<float> local;
+  std::vector<float>& values = q ? *q : local;
+  values.resize(num_actions_);
+  QValues(state, values.data());
+  return MaskedArgmax(values.data(), mask, num_actions_, masking_);
+}
+
+std::string QPolicy::Serialize() const {
+  binary_io::Writer w(kPolicyMagic);
+  w.U64(state_dim_);
+  w.U64(num_actions_);
+  w.U64(hidden_);
+  w.U64(masking_ == MaskingMode::kAdditive ? 0 : 1);
+  w.F64(reward_scale_);
+  for (const auto* v : {&w1_, &b1_, &w2_, &b2_, &w3_, &b3_}) w.Array(*v);
+  return w.Take();
+}
+
+Result<QPolicy> QPolicy::Deserialize(std::string_view bytes) {
+  binary_io::Reader r(bytes, kPolicyMagic);
+  QPolicy p;
+  std::uint64_t sd = 0, na = 0, h = 0, mode = 0;
+  if (!r.ok() || !r.U64(&sd) || !r.U64(&na) || !r.U64(&h) || !r.U64(&mode) ||
+      !r.F64(&p.reward_scale_))
+    return Status::Corruption("Q-network: truncated or not a Q-network file");
+  for (auto* v : {&p.w1_, &p.b1_, &p.w2_, &p.b2_, &p.w3_, &p.b3_})
+    if (!r.Array(v)) return Status::Corruption("Q-network: truncated weights");
+  if (!r.at_end()) return Status::Corruption("Q-network: trailing bytes");
+  if (mode > 1 || !(p.reward_scale_ > 0) || p.w1_.size() != h * sd || p.b1_.size() != h ||
+      p.w2_.size() != h * h || p.b2_.size() != h || p.w3_.size() != na * h || p.b3_.size() != na ||
+      sd == 0 || na == 0 || h == 0)
+    return Status::Corruption("Q-network: inconsistent shapes");
+  for (const auto* v : {&p.w1_, &p.b1_, &p.w2_, &p.b2_, &p.w3_, &p.b3_})
+    for (float x : *v)
+      if (!std::isfinite(x)) return Status::Corruption("Q-network: non-finite weight");
+  p.state_dim_ = sd;
+  p.num_actions_ = na;
+  p.hidden_ = h;
+  p.masking_ = mode == 0 ? MaskingMode::kAdditive : MaskingMode::kMultiplicative;
+  return p;
+}
+
+// ---- DqnTrainer ----
+
+struct DqnTrainer::Impl {
+  DqnOptions options;
+  std::size_t state_dim = 0, num_actions = 0;
+  QNet online{nullptr}, target{nullptr};
+  std::unique_ptr<FusedAdam> adam;
+  std::uint64_t updates = 0;
+  std::vector<float> q;
+};
+
+DqnTrainer::DqnTrainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DqnTrainer::~DqnTrainer() = default;
+
+Result<std::unique_ptr<DqnTrainer>> DqnTrainer::Create(std::size_t state_dim,
+                                                       std::size_t num_actions,
+                                                       const DqnOptions& options,
+                                                       std::uint64_t seed) {
+  SCREENER_RETURN_IF_ERROR(ValidateDqnOptions(options));
+  if (state_dim == 0 || num_actions == 0)
+    return Status::InvalidArgument("DQN: state and action counts must be > 0");
+  try {
+    auto impl = std::make_unique<Impl>();
+    impl->options = options;
+    impl->state_dim = state_dim;
+    impl->num_actions = num_actions;
+    const bool relu_out = options.masking == MaskingMode::kMultiplicative;
+    impl->online = QNet(static_cast<std::int64_t>(state_dim), options.hidden,
+                        static_cast<std::int64_t>(num_actions), relu_out);
+    impl->target = QNet(static_cast<std::int64_t>(state_dim), options.hidden,
+                        static_cast<std::int64_t>(num_actions), relu_out);
+    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+    impl->online->Initialize(gen);
+    impl->adam = std::make_unique<FusedAdam>(impl->online->parameters(), options.learning_rate);
+    impl->q.resize(num_actions);
+    std::unique_ptr<DqnTrainer> t(new DqnTrainer(std::move(impl)));
+    t->SyncTarget();
+    return t;
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("DQN: libtorch failed: ") + e.what());
+  }
+}
+
+void DqnTrainer::OnlineQ(const float* state, float* q) const { impl_->online->Plain(state, q); }
+void DqnTrainer::TargetQ(const float* state, float* q) const { impl_->target->Plain(state, q); }
+std::uint64_t DqnTrainer::updates() const { return impl_->updates; }
+
+void DqnTrainer::SyncTarget() {
+  torch::NoGradGuard no_grad;
+  auto src = impl_->online->parameters();
+  auto dst = impl_->target->parameters();
+  for (std::size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+}
+
+std::size_t DqnTrainer::Act(const float* state, const unsigned char* mask, double epsilon,
+                            Rng* rng) {
+  const std::size_t n = impl_->num_actions;
+  if (rng->Uniform() < epsilon) {
+    std::size_t allowed = 0;
+    for (std::size_t a = 0; a < n; ++a) allowed += mask[a] ? 1 : 0;
+    if (allowed > 0) {
+      std::size_t k = static_cast<std::size_t>(rng->Below(allowed));
+      for (std::size_t a = 0; a < n; ++a)
+        if (mask[a] && k-- == 0) return a;
+    }
+  }
+  OnlineQ(state, impl_->q.data());
+  return MaskedArgmax(impl_->q.data(), mask, n, impl_->options.masking);
+}
+
+Result<double> DqnTrainer::Update(const ReplayBuffer& buffer, Rng* rng) {
+  Impl& m = *impl_;
+  const auto b = static_cast<std::int64_t>(m.options.batch_size);
+  const auto sd = static_cast<std::int64_t>(m.state_dim);
+  const auto na = static_cast<std::int64_t>(m.num_actions);
+  const std::vector<std::size_t> idx = buffer.Sample(static_cast<std::size_t>(b), rng);
+  try {
+    torch::Tensor s = torch::empty({b, sd}), s2 = torch::empty({b, sd});
+    torch::Tensor mask2 = torch::empty({b, na});
+    torch::Tensor act = torch::empty({b, 1}, torch::kInt64);
+    torch::Tensor rew = torch::empty({b}), term = torch::empty({b});
+    float* sp = s.data_ptr<float>();
+    float* s2p = s2.data_ptr<float>();
+    float* mp = mask2.data_ptr<float>();
+    auto* ap = act.data_ptr<std::int64_t>();
+    float* rp = rew.data_ptr<float>();
+    float* tp = term.data_ptr<float>();
+    for (std::int64_t k = 0; k < b; ++k) {
+      const Transition& t = buffer.at(idx[static_cast<std::size_t>(k)]);
+      std::memcpy(sp + k * sd, t.state.data(), m.state_dim * sizeof(float));
+      std::memcpy(s2p + k * sd, t.next_state.data(), m.state_dim * sizeof(float));
+      for (std::int64_t a = 0; a < na; ++a) mp[k * na + a] = t.next_mask[a] ? 1.0f : 0.0f;
+      ap[k] = static_cast<std::int64_t>(t.action);
+      rp[k] = static_cast<float>(t.reward * m.options.reward_scale);
+      tp[k] = t.terminal ? 1.0f : 0.0f;
+    }
+    torch::Tensor y;
+    {
+      torch::NoGradGuard no_grad;
+      torch::Tensor q2 = m.target->forward(s2);
+      torch::Tensor best;
+      if (m.options.masking == MaskingMode::kAdditive) {
+        best =
+            std::get<0>(q2.masked_fill(mask2 == 0, -std::numeric_limits<float>::infinity()).max(1));
+      } else {
+        best = std::get<0>((q2 * mask2).max(1));
+      }
+      best = torch::where(term > 0, torch::zeros_like(best), best);
+      y = rew + static_cast<float>(m.options.gamma) * best;
+    }
+    torch::Tensor q = m.online->forward(s).gather(1, act).squeeze(1);
+    torch::Tensor loss = m.options.huber ? torch::smooth_l1_loss(q, y) : torch::mse_loss(q, y);
+    const double value = loss.item<double>();
+    if (!std::isfinite(value)) return Status::Internal("DQN: loss became non-finite");
+    m.adam->ZeroGrad();
+    loss.backward();
+    {
+      torch::NoGradGuard no_grad;
+      m.adam->Step();
+    }
+    ++m.updates;
+    return value;
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("DQN: libtorch failed: ") + e.what());
+  }
+}
+
+QPolicy DqnTrainer::Export() const {
+  QPolicy p;
+  p.state_dim_ = impl_->state_dim;
+  p.num_actions_ = impl_->num_actions;
+  p.hidden_ = static_cast<std::size_t>(impl_->options.hidden);
+  p.masking_ = impl_->options.masking;
+  p.reward_scale_ = impl_->options.reward_scale;
+  const QNet& net = impl_->online;
+  p.w1_ = ToVector(net->l1->weight);
+  p.b1_ = ToVector(net->l1->bias);
+  p.w2_ = ToVector(net->l2->weight);
+  p.b2_ = ToVector(net->l2->bias);
+  p.w3_ = ToVector(net->l3->weight);
+  p.b3_ = ToVector(net->l3->bias);
+  return p;
+}
+
+// ---- Algorithm 1 ----
+
+namespace {
+
+Transition MakeTransition(const std::vector<float>& state, std::size_t action, const StepResult& r,
+                          const DialogueEnvironment& env) {
+  Transition t;
+  t.state = state;
+  t.action = action;
+  t.reward = static_cast<float>(r.reward);
+  t.next_state = env.state();
+  t.next_mask = env.mask();
+  t.terminal = r.terminal;
+  return t;
+}
+
+}  // namespace
+
+Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentParticipant>& train,
+                           const DqnOptions& options, std::uint64_t seed,
+                           const std::function<void(const TrainProgress&)>& progress,
+                           AgentTrainReport* report) {
+  SCREENER_RETURN_IF_ERROR(ValidateDqnOptions(options));
+  if (train.empty()) return Status::InvalidArgument("agent training: no training participants");
+  for (const auto& p : train)
+    if (!p.env.simulator)
+      return Status::InvalidArgument("agent training: participant without simulator");
+  TorchThreadsScope threads(options.num_threads);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  SCREENER_ASSIGN_OR_RETURN(
+      std::unique_ptr<DqnTrainer> trainer,
+      DqnTrainer::Create(env->state_dim(), env->num_actions(), options, DeriveSeed(seed, 1)));
+  Rng rng(DeriveSeed(seed, 2));
+  ReplayBuffer buffer(static_cast<std::size_t>(options.replay_capacity));
+  AgentTrainReport rep;
+  std::deque<double> recent_loss;
+  auto update = [&]() -> Status {
+    SCREENER_ASSIGN_OR_RETURN(const double loss, trainer->Update(buffer, &rng));
+    recent_loss.push_back(loss);
+    if (recent_loss.size() > 1000) recent_loss.pop_front();
+    return Status::Ok();
+  };
+
+  // Pre-training on corpus episodes.
+  for (const AgentParticipant& p : train) {
+    for (const std::vector<std::size_t>& seq : p.corpus_questions) {
+      env->Reset(&p.env);
+      for (std::size_t q : seq) {
+        if (env->done()) break;
+        if (q >= env->num_actions())
+          return Status::InvalidArgument("agent training: corpus question index out of range");
+        std::vector<float> s = env->state();
+        const StepResult r = env->Step(q);
+        buffer.Add(MakeTransition(s, q, r, *env));
+      }
+      if (!env->done()) {
+        std::vector<float> s = env->state();
+        const StepResult r = env->Step(env->goodbye());
+        buffer.Add(MakeTransition(s, env->goodbye(), r, *env));
+      }
+    }
+  }
+  rep.pretrain_transitions = buffer.size();
+  if (buffer.size() > 0) {
+    for (int u = 0; u < options.pretrain_updates; ++u) {
+      SCREENER_RETURN_IF_ERROR(update());
+      if ((u + 1) % options.pretrain_sync_updates == 0) {
+        trainer->SyncTarget();
+        ++rep.target_syncs;
+      }
+    }
+    rep.pretrain_updates = options.pretrain_updates;
+    trainer->SyncTarget();
+    ++rep.target_syncs;
+  }
+
+  // Exploration.
+  const std::size_t n = train.size();
+  const int m = options.episodes_per_participant;
+  std::vector<std::size_t> order;
+  if (options.interleave) {
+    std::vector<std::size_t> round(n);
+    for (int r = 0; r < m; ++r) {
+      for (std::size_t i = 0; i < n; ++i) round[i] = i;
+      rng.Shuffle(&round);
+      order.insert(order.end(), round.begin(), round.end());
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      for (int r = 0; r < m; ++r) order.push_back(i);
+  }
+  const int total = static_cast<int>(order.size());
+  const double decay_episodes = std::max(1.0, options.epsilon_decay_fraction * total);
+  std::deque<std::pair<double, bool>> recent;
+  TrainProgress prog;
+  prog.episodes_total = total;
+  std::uint64_t steps = 0;
+  for (int e = 0; e < total; ++e) {
+    const double frac = std::min(1.0, e / decay_episodes);
+    const double eps = options.epsilon_start + (options.epsilon_end - options.epsilon_start) * frac;
+    env->Reset(&train[order[static_cast<std::size_t>(e)]].env);
+    double ret = 0.0;
+    bool correct = false;
+    while (!env->done()) {
+      std::vector<float> s = env->state();
+      const std::size_t a = trainer->Act(s.data(), env->mask().data(), eps, &rng);
+      const StepResult r = env->Step(a);
+      ret += r.reward;
+      correct = r.terminal && r.correct;
+      buffer.Add(MakeTransition(s, a, r, *env));
+      ++steps;
+      if (steps % static_cast<std::uint64_t>(options.train_every) == 0 &&
+          buffer.size() >= static_cast<std::size_t>(options.batch_size))
+        SCREENER_RETURN_IF_ERROR(update());
+    }
+    recent.emplace_back(ret, correct);
+    if (recent.size() > 100) recent.pop_front();
+    if ((e + 1) % options.target_sync_episodes == 0) {
+      trainer->SyncTarget();
+      ++rep.target_syncs;
+    }
+    if (progress && ((e + 1) % 10 == 0 || e + 1 == total)) {
+      double sum = 0;
+      int ok = 0;
+      for (const auto& [r, c] : recent) {
+        sum += r;
+        ok += c ? 1 : 0;
+      }
+      prog.episodes_done = e + 1;
+      prog.episodes_per_second = (e + 1) / std::max(1e-9, elapsed());
+      prog.mean_return = sum / recent.size();
+      prog.accuracy = static_cast<double>(ok) / recent.size();
+      prog.epsilon = eps;
+      progress(prog);
+    }
+  }
+  rep.episodes = total;
+  rep.steps = steps;
+  rep.updates = trainer->updates();
+  rep.seconds = elapsed();
+  if (!recent.empty()) {
+    double sum = 0;
+    int ok = 0;
+    for (const auto& [r, c] : recent) {
+      sum += r;
+      ok += c ? 1 : 0;
+    }
+    rep.final_mean_return = sum / recent.size();
+    rep.final_accuracy = static_cast<double>(ok) / recent.size();
+  }
+  if (!recent_loss.empty()) {
+    double sum = 0;
+    for (double l : recent_loss) sum += l;
+    rep.mean_loss_last = sum / recent_loss.size();
+  }
+  if (report) *report = rep;
+  return trainer->Export();
+}
+
+EpisodeTrace RunGreedyEpisode(DialogueEnvironment* env, const QPolicy& policy,
+                              const EnvParticipant* participant) {
+  EpisodeTrace trace;
+  env->Reset(participant);
+  std::vector<float> q;
+  while (!env->done()) {
+    const std::size_t a = policy.Greedy(env->state().data(), env->mask().data(), &q);
+    const StepResult r = env->Step(a);
+    trace.questions.push_back(a);
+    trace.final_return += r.reward;
+    if (r.terminal) trace.said_goodbye = a == env->goodbye();
+  }
+  trace.p_mci = env->p_history();
+  return trace;
+}
+
+}  // namespace screener

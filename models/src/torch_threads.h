@@ -1,0 +1,42 @@
+// Scoped libtorch intra-op thread count. Internal to screener_models.
+#pragma once
+
+#include <dlfcn.h>
+#include <torch/torch.h>
+
+namespace screener {
+
+// Sets libtorch's intra-op thread count to `threads` (if > 0) for this
+// scope and restores it afterwards. With libtorch's OpenMP backend (Debian's
+// build; at::get_parallel_info()) the count is per calling thread, so fits on
+// other threads and other libtorch users keep theirs; only threads that make
+// their first libtorch call meanwhile start from this count.
+class TorchThreadsScope {
+ public:
+  explicit TorchThreadsScope(int threads) {
+    if (threads <= 0) return;
+    previous_ = torch::get_num_threads();
+    torch::set_num_threads(threads);
+    // libtorch computes matrix products in whatever BLAS libblas.so.3 is;
+    // OpenBLAS's pthread build keeps its own pool (one thread per core by
+    // default) that torch::set_num_threads does not reach. Single-threaded
+    // scopes run side by side on worker threads, so they ask OpenBLAS for one
+    // thread too (process-wide; not restored, since concurrent scopes would
+    // race). Other BLAS builds lack the symbol and are left alone.
+    if (threads == 1) {
+      using SetThreads = void (*)(int);
+      if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+        set(1);
+    }
+  }
+  ~TorchThreadsScope() {
+    if (previous_ > 0) torch::set_num_threads(previous_);
+  }
+  TorchThreadsScope(const TorchThreadsScope&) = delete;
+  TorchThreadsScope& operator=(const TorchThreadsScope&) = delete;
+
+ private:
+  int previous_ = 0;
+};
+
+}  // namespace screener
