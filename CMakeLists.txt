@@ -26,6 +26,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(models)
+add_subdirectory(server)
 
 if(SCREENER_BUILD_TESTS)
   enable_testing()

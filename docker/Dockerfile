@@ -9,7 +9,7 @@ RUN apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --
       libsqlite3-dev sqlite3 \
       libtorch-dev libopenblas0-pthread \
       liblinear-dev libfasttext-dev \
-      libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema \
+      libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema python3-yaml openssl \
     && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /opt/screener

@@ -4,8 +4,13 @@ include(GoogleTest)
 # (tests/unit/<library>/<source>_test.cpp).
 # SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
 set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
-foreach(lib common models)
-  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${lib}/*_test.cpp)
+foreach(lib common models store)
+  # unit_<lib> tests screener_<lib>; the tests live in the folder of the library's sources.
+  set(_dir ${lib})
+  if(lib STREQUAL "store")
+    set(_dir server)
+  endif()
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_dir}/*_test.cpp)
   if(SCREENER_UNIT_FILTER)
     list(FILTER _srcs INCLUDE REGEX "${SCREENER_UNIT_FILTER}")
   endif()

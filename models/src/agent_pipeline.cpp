@@ -15,12 +15,18 @@ Result<AgentPipelineOptions> PipelineProfile(std::string_view name) {
   AgentPipelineOptions o;
   o.encoder.kind = "lexical";
   o.profile = std::string(name);
+  // One minibatch update per two environment steps and 500 pre-training
+  // updates keep `evaluate` on the default cohort (100 agents: 10 splits x
+  // 10 budgets) within 20 minutes on 2 cores (docs/benchmarks.md).
+  o.dqn.train_every = 2;
+  o.dqn.pretrain_updates = 500;
   if (name == "default") return o;
   if (name == "quick") {
     o.simulator.hidden = 64;
     o.simulator.max_epochs = 80;
     o.simulator.patience = 10;
     o.dqn.hidden = 64;
+    o.dqn.train_every = 1;
     o.dqn.episodes_per_participant = 4;
     o.dqn.pretrain_updates = 100;
     o.dqn.replay_capacity = 5000;
@@ -28,6 +34,7 @@ Result<AgentPipelineOptions> PipelineProfile(std::string_view name) {
     return o;
   }
   if (name == "paper") {
+    o.dqn.train_every = 1;
     o.dqn.episodes_per_participant = 100;
     o.dqn.pretrain_updates = 5000;
     o.dqn.replay_capacity = 50000;

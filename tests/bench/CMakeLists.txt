@@ -5,3 +5,7 @@ foreach(b ${_benches})
   add_executable(${_name} ${b})
   target_link_libraries(${_name} PRIVATE screener_models screener_common benchmark::benchmark)
 endforeach()
+
+# The DQN step against PyTorch (scripts/bench runs both on the same file).
+add_executable(dqn_compare dqn_compare.cpp)
+target_link_libraries(dqn_compare PRIVATE screener_models screener_common)

@@ -1,0 +1,367 @@
+openapi: 3.1.0
+info:
+  title: Screener screening API
+  version: "1"
+  description: >
+    Turn-by-turn MCI screening sessions served from a trained bundle
+    (docs/server.md). JSON in and out; errors are RFC 9457 problem+json.
+    Every /v1 route needs `Authorization: Bearer <token>`; a clinician sees
+    only the sessions created with their token (another's id is 404), an
+    admin sees all.
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - bearer: []
+paths:
+  /healthz:
+    get:
+      security: []
+      summary: Liveness
+      responses:
+        "200":
+          description: The process is up.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Health"}
+  /readyz:
+    get:
+      security: []
+      summary: Readiness (bundle loaded, store writable)
+      responses:
+        "200":
+          description: Ready.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Ready"}
+        "503": {$ref: "#/components/responses/Problem"}
+  /metrics:
+    get:
+      security: []
+      summary: Prometheus metrics (text exposition format 0.0.4)
+      responses:
+        "200":
+          description: Requests by route and code, latency histograms, open sessions.
+          content:
+            text/plain:
+              schema: {type: string}
+  /v1/questions:
+    get:
+      summary: The question catalogue
+      responses:
+        "200":
+          description: Every question.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [questions]
+                additionalProperties: false
+                properties:
+                  questions:
+                    type: array
+                    items: {$ref: "#/components/schemas/Question"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
+  /v1/model:
+    get:
+      summary: The bundle manifest (schema/bundle-manifest.schema.json)
+      responses:
+        "200":
+          description: The manifest.
+          content:
+            application/json:
+              schema: {type: object}
+        "401": {$ref: "#/components/responses/Problem"}
+  /v1/sessions:
+    post:
+      summary: Start a screening session
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/CreateSession"}
+      responses:
+        "201":
+          description: Created; Location gives the session URL.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SessionCreated"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "413": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+    get:
+      summary: The caller's sessions (all for an admin), oldest first
+      parameters:
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: after, in: query, description: the `next` cursor of the previous page, schema: {type: string}}
+      responses:
+        "200":
+          description: One page.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SessionList"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Problem"}
+  /v1/sessions/{id}:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    get:
+      summary: A session with its transcript and state
+      responses:
+        "200":
+          description: The session.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SessionDetail"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+  /v1/sessions/{id}/next-question:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    get:
+      summary: The agent's next question (side-effect free)
+      responses:
+        "200":
+          description: The pending question, or done.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/NextQuestion"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+  /v1/sessions/{id}/turns:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    post:
+      summary: Record the answer to the pending question
+      description: >
+        Idempotent by turn: the same turn, question and text again returns
+        200 with the current state and header `Idempotent-Replay: true`;
+        other content for a recorded turn, an out-of-order turn, or a
+        question that is not the pending one is 409. A 2xx answer means the
+        turn is on disk.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/PostTurn"}
+      responses:
+        "200":
+          description: Recorded; the new prediction and the next question.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/TurnResult"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "413": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+  /v1/sessions/{id}/prediction:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    get:
+      summary: The running prediction
+      responses:
+        "200":
+          description: The prediction after the answered turns.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Prediction"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+  /v1/sessions/{id}/end:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    post:
+      summary: Close the session and store its episode
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              properties:
+                reason: {type: string, maxLength: 200}
+      responses:
+        "200":
+          description: Ended.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SessionEnded"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "404": {$ref: "#/components/responses/Problem"}
+        "409": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+components:
+  securitySchemes:
+    bearer: {type: http, scheme: bearer}
+  responses:
+    Problem:
+      description: An error (RFC 9457).
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+  schemas:
+    Problem:
+      type: object
+      required: [type, title, status, detail]
+      additionalProperties: false
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer, minimum: 400, maximum: 599}
+        detail: {type: string}
+    Health:
+      type: object
+      required: [status]
+      additionalProperties: false
+      properties:
+        status: {const: ok}
+    Ready:
+      type: object
+      required: [status, bundle_id]
+      additionalProperties: false
+      properties:
+        status: {const: ready}
+        bundle_id: {type: string}
+    Question:
+      type: object
+      required: [id, text, category]
+      additionalProperties: false
+      properties:
+        id: {type: string}
+        text: {type: string}
+        category: {type: string}
+    CreateSession:
+      type: object
+      required: [participant_ref]
+      additionalProperties: false
+      properties:
+        participant_ref: {type: string, minLength: 1, maxLength: 200}
+        mode: {enum: [live, simulated], default: live}
+        simulator: {type: string, description: a participant id of the bundle (simulated mode only)}
+        max_turns: {type: integer, minimum: 1, maximum: 35, default: 35}
+    PostTurn:
+      type: object
+      required: [turn, question_id]
+      additionalProperties: false
+      properties:
+        turn: {type: integer, minimum: 1, description: 1-based index of the turn being answered (1 is the greeting)}
+        question_id: {type: string, description: must be the pending question}
+        response_text: {type: string, maxLength: 16384, description: required (non-empty) in live mode; ignored in simulated mode}
+    Candidate:
+      type: object
+      required: [id, q_value]
+      additionalProperties: false
+      properties:
+        id: {type: string}
+        q_value: {type: number}
+    NextQuestion:
+      type: object
+      required: [done]
+      additionalProperties: false
+      properties:
+        done: {type: boolean}
+        turn: {type: integer, minimum: 1}
+        question: {$ref: "#/components/schemas/Question"}
+        candidates:
+          type: array
+          maxItems: 3
+          items: {$ref: "#/components/schemas/Candidate"}
+        masked_categories:
+          type: array
+          items: {type: string}
+    Prediction:
+      type: object
+      required: [turns, label, p_mci, p_nl, tau, confident_streak, early_stop]
+      additionalProperties: false
+      properties:
+        turns: {type: integer, minimum: 0}
+        label: {enum: [MCI, NL, null]}
+        p_mci: {type: [number, "null"], minimum: 0, maximum: 1}
+        p_nl: {type: [number, "null"], minimum: 0, maximum: 1}
+        tau: {type: integer, minimum: 0}
+        confident_streak: {type: integer, minimum: 0}
+        early_stop: {type: boolean}
+    SessionSummary:
+      type: object
+      required: [session_id, participant_ref, mode, max_turns, status, bundle_id, created_ms, turns]
+      properties:
+        session_id: {type: string}
+        participant_ref: {type: string}
+        mode: {enum: [live, simulated]}
+        simulator: {type: string}
+        max_turns: {type: integer}
+        status: {enum: [open, ended]}
+        bundle_id: {type: string}
+        created_ms: {type: integer}
+        turns: {type: integer}
+    SessionCreated:
+      allOf:
+        - {$ref: "#/components/schemas/SessionSummary"}
+        - type: object
+          required: [next_question]
+          properties:
+            next_question: {$ref: "#/components/schemas/NextQuestion"}
+    SessionEnded:
+      allOf:
+        - {$ref: "#/components/schemas/SessionSummary"}
+        - type: object
+          properties:
+            prediction: {$ref: "#/components/schemas/Prediction"}
+    SessionDetail:
+      allOf:
+        - {$ref: "#/components/schemas/SessionSummary"}
+        - type: object
+          required: [transcript]
+          properties:
+            transcript:
+              type: array
+              items:
+                type: object
+                required: [turn, question_id, question_text, response_text, p_mci, tau]
+                additionalProperties: false
+                properties:
+                  turn: {type: integer}
+                  question_id: {type: string}
+                  question_text: {type: string}
+                  response_text: {type: string}
+                  p_mci: {type: number}
+                  tau: {type: integer}
+            prediction: {$ref: "#/components/schemas/Prediction"}
+            next_question: {$ref: "#/components/schemas/NextQuestion"}
+            stale: {type: string, description: why the session refuses new turns after a restart with another bundle}
+    TurnResult:
+      type: object
+      required: [turn, prediction, next_question]
+      additionalProperties: false
+      properties:
+        turn: {type: integer}
+        prediction: {$ref: "#/components/schemas/Prediction"}
+        next_question: {$ref: "#/components/schemas/NextQuestion"}
+    SessionList:
+      type: object
+      required: [sessions, next]
+      additionalProperties: false
+      properties:
+        sessions:
+          type: array
+          items:
+            type: object
+            required: [session_id, participant_ref, mode, status, max_turns, bundle_id, created_ms]
+            additionalProperties: false
+            properties:
+              session_id: {type: string}
+              participant_ref: {type: string}
+              mode: {enum: [live, simulated]}
+              status: {enum: [open, ended]}
+              max_turns: {type: integer}
+              bundle_id: {type: string}
+              created_ms: {type: integer}
+        next: {type: [string, "null"]}

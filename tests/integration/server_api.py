@@ -1,0 +1,451 @@
+"""Integration test of screener-server: the real server on a loopback port
+with a tiny bundle trained here, driven over HTTP (and HTTPS) with every
+response checked against schema/openapi.yaml.
+
+usage: server_api.py BIN_DIR SOURCE_DIR
+Prints one line per failed check and a summary; exit 1 on any failure.
+"""
+import http.client
+import json
+import os
+import re
+import signal
+import socket
+import sqlite3
+import ssl
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import jsonschema
+import yaml
+
+BIN, SRC = sys.argv[1], sys.argv[2]
+LAB = os.path.join(BIN, "screener-lab")
+SERVER = os.path.join(BIN, "screener-server")
+TMP = tempfile.mkdtemp(prefix="screener-server-test-")
+OPENAPI = yaml.safe_load(open(os.path.join(SRC, "schema/openapi.yaml")))
+passed, failed = 0, 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print(f"FAIL: {name} {detail}")
+
+
+def schema_ok(name, body, schema_name):
+    root = dict(OPENAPI)
+    root["$ref"] = f"#/components/schemas/{schema_name}"
+    try:
+        jsonschema.Draft202012Validator(root).validate(body)
+        check(name + " matches " + schema_name, True)
+    except jsonschema.ValidationError as e:
+        check(name + " matches " + schema_name, False, e.message)
+
+
+def run(*args, **kw):
+    return subprocess.run(list(args), capture_output=True, text=True, **kw)
+
+
+class Server:
+    def __init__(self, db, *extra, tls=None):
+        self.db, self.extra, self.tls = db, extra, tls
+        cmd = [SERVER, "--bundle", f"{TMP}/bundle", "--db", db, "--listen", "127.0.0.1:0",
+               "--threads", "2", *extra]
+        if tls:
+            cmd += ["--tls-cert", tls[0], "--tls-key", tls[1]]
+        self.log = open(f"{TMP}/server-{time.time_ns()}.log", "w+")
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self.log, text=True)
+        line = self.proc.stdout.readline()
+        m = re.match(r"listening on 127\.0\.0\.1:(\d+)", line)
+        if not m:
+            raise RuntimeError("server did not start: " + line + open(self.log.name).read())
+        self.port = int(m.group(1))
+
+    def conn(self):
+        if self.tls:
+            ctx = ssl.create_default_context(cafile=self.tls[0])
+            ctx.check_hostname = False
+            return http.client.HTTPSConnection("127.0.0.1", self.port, context=ctx, timeout=10)
+        return http.client.HTTPConnection("127.0.0.1", self.port, timeout=10)
+
+    def stop(self, sig=signal.SIGTERM):
+        self.proc.send_signal(sig)
+        code = self.proc.wait(timeout=20)
+        self.log.flush()
+        return code
+
+    def logtext(self):
+        self.log.flush()
+        return open(self.log.name).read()
+
+
+def call(server, method, path, token=None, body=None, raw=None, headers=None, conn=None):
+    c = conn or server.conn()
+    h = dict(headers or {})
+    if token:
+        h["Authorization"] = "Bearer " + token
+    data = raw if raw is not None else (json.dumps(body) if body is not None else None)
+    if data is not None and "Content-Type" not in h:
+        h["Content-Type"] = "application/json"
+    c.request(method, path, body=data, headers=h)
+    r = c.getresponse()
+    text = r.read().decode()
+    try:
+        parsed = json.loads(text) if text and r.getheader("Content-Type", "").find("json") >= 0 else text
+    except ValueError:
+        parsed = text
+    if conn is None:
+        c.close()
+    return r.status, parsed, r
+
+
+def problem(name, status, body, want):
+    check(f"{name}: status {want}", status == want, f"(got {status}: {body})")
+    if want >= 400 and isinstance(body, dict):
+        schema_ok(name, body, "Problem")
+
+
+# ---------------------------------------------------------------- setup
+r = run(LAB, "synth", "--participants", "10", "--mci-fraction", "0.4", "--seed", "3",
+        "--out", f"{TMP}/raw")
+assert r.returncode == 0, r.stderr
+r = run(LAB, "import", f"{TMP}/raw/transcripts.jsonl", "--labels", f"{TMP}/raw/labels.csv",
+        "--out", f"{TMP}/c")
+assert r.returncode == 0, r.stderr
+r = run(LAB, "train", "--corpus", f"{TMP}/c", "--out", f"{TMP}/bundle", "--profile", "quick",
+        "--episodes", "2", "--simulator-hidden", "16", "--dqn-hidden", "16", "--quiet")
+assert r.returncode == 0, r.stderr
+DB = f"{TMP}/screener.db"
+tokens = {}
+for name, role in (("a", "clinician"), ("b", "clinician"), ("admin", "admin")):
+    r = run(SERVER, "token", "create", "--db", DB, "--role", role, "--label", name)
+    check(f"token create {name}", r.returncode == 0, r.stderr)
+    tokens[name] = r.stdout.split()[-1]
+check("token is printed as the last word", tokens["a"].startswith("scr_"))
+r = run(SERVER, "token", "create", "--db", DB, "--role", "superuser")
+check("token create refuses an unknown role", r.returncode == 2)
+A, B, ADMIN = tokens["a"], tokens["b"], tokens["admin"]
+sims = [p["id"] for p in json.load(open(f"{TMP}/bundle/manifest.json"))["participants"]]
+
+srv = Server(DB, "--read-timeout-ms", "800")
+
+# ---------------------------------------------------------------- operational
+s, b, _ = call(srv, "GET", "/healthz")
+check("healthz 200", s == 200)
+schema_ok("healthz", b, "Health")
+s, b, _ = call(srv, "GET", "/readyz")
+check("readyz 200", s == 200)
+schema_ok("readyz", b, "Ready")
+s, b, _ = call(srv, "POST", "/healthz")
+problem("POST /healthz", s, b, 405)
+s, b, _ = call(srv, "GET", "/nowhere")
+problem("unknown path", s, b, 404)
+
+# ---------------------------------------------------------------- auth
+s, b, r = call(srv, "GET", "/v1/questions")
+problem("no token", s, b, 401)
+check("401 says Bearer", (r.getheader("WWW-Authenticate") or "").startswith("Bearer"))
+s, b, _ = call(srv, "GET", "/v1/questions", token="scr_not_a_token")
+problem("bad token", s, b, 401)
+s, b, _ = call(srv, "GET", "/v1/questions", token=A)
+check("questions 200", s == 200 and len(b["questions"]) == 107)
+s, b, _ = call(srv, "GET", "/v1/model", token=A)
+check("model is the manifest", s == 200 and b.get("format_version") == 1)
+
+# ---------------------------------------------------------------- a live session
+s, b, r = call(srv, "POST", "/v1/sessions", token=A,
+               body={"participant_ref": "P-001", "mode": "live", "max_turns": 3})
+check("create live 201", s == 201, str(b))
+schema_ok("create", b, "SessionCreated")
+sid = b["session_id"]
+check("Location header", r.getheader("Location") == f"/v1/sessions/{sid}")
+first = b["next_question"]
+check("first question is the greeting", first["question"]["category"] == "greetings")
+s1, n1, _ = call(srv, "GET", f"/v1/sessions/{sid}/next-question", token=A)
+s2, n2, _ = call(srv, "GET", f"/v1/sessions/{sid}/next-question", token=A)
+check("next-question is side-effect free", s1 == 200 and n1 == n2 and n1 == first)
+schema_ok("next-question", n1, "NextQuestion")
+
+turn1 = {"turn": 1, "question_id": first["question"]["id"],
+         "response_text": "oh I am fine thank you, um, a bit tired today"}
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, body=turn1)
+check("turn 1 200", s == 200, str(b))
+schema_ok("turn", b, "TurnResult")
+check("prediction after turn 1", b["prediction"]["turns"] == 1 and b["prediction"]["label"] in ("MCI", "NL"))
+nq = b["next_question"]
+check("agent question has candidates", 1 <= len(nq.get("candidates", [])) <= 3
+      and nq["candidates"][0]["id"] == nq["question"]["id"])
+s, b2, r = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, body=turn1)
+check("retried turn is idempotent", s == 200 and r.getheader("Idempotent-Replay") == "true"
+      and b2["prediction"] == b["prediction"])
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={**turn1, "response_text": "something else"})
+problem("conflicting retry", s, b, 409)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 3, "question_id": nq["question"]["id"], "response_text": "x"})
+problem("out-of-order turn", s, b, 409)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 2, "question_id": "goodbye" if nq["question"]["id"] != "goodbye"
+                     else "hobbies.any_hobbies", "response_text": "x"})
+problem("not the pending question", s, b, 409)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, raw="{not json")
+problem("malformed JSON", s, b, 400)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": "2", "question_id": nq["question"]["id"], "response_text": "x"})
+problem("wrong type", s, b, 400)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 2, "question_id": nq["question"]["id"], "response_text": "x", "mood": 1})
+problem("unknown field", s, b, 400)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 2, "question_id": nq["question"]["id"], "response_text": ""})
+problem("empty live answer", s, b, 400)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, raw="[1, 2]")
+problem("non-object body", s, b, 400)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               raw=json.dumps({"turn": 2, "question_id": "x", "response_text": "a" * 70000}))
+problem("huge body", s, b, 413)
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "P", "max_turns": 99})
+problem("max_turns out of range", s, b, 400)
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "P", "mode": "simulated"})
+problem("simulated without simulator", s, b, 400)
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A,
+               body={"participant_ref": "P", "mode": "simulated", "simulator": "nobody"})
+problem("unknown simulator", s, b, 400)
+
+# Isolation.
+s, b, _ = call(srv, "GET", f"/v1/sessions/{sid}", token=B)
+problem("another clinician's session is 404", s, b, 404)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=B, body=turn1)
+problem("another clinician cannot post", s, b, 404)
+s, b, _ = call(srv, "GET", f"/v1/sessions/{sid}", token=ADMIN)
+check("admin sees every session", s == 200 and b["session_id"] == sid)
+schema_ok("session detail", b, "SessionDetail")
+check("transcript has turn 1", len(b["transcript"]) == 1 and b["transcript"][0]["turn"] == 1)
+
+# Finish the live session.
+turn = 2
+while True:
+    s, n, _ = call(srv, "GET", f"/v1/sessions/{sid}/next-question", token=A)
+    if n["done"]:
+        break
+    s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+                   body={"turn": turn, "question_id": n["question"]["id"],
+                         "response_text": "I like to walk in the park with my dog"})
+    check(f"live turn {turn}", s == 200, str(b))
+    turn += 1
+check("live session ends within 1 + max_turns turns", turn - 1 <= 4)
+s, p, _ = call(srv, "GET", f"/v1/sessions/{sid}/prediction", token=A)
+check("prediction 200", s == 200)
+schema_ok("prediction", p, "Prediction")
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": turn, "question_id": "goodbye", "response_text": "x"})
+problem("turn after done", s, b, 409)
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/end", token=A, body={"reason": "finished"})
+check("end 200", s == 200 and b["status"] == "ended", str(b))
+schema_ok("end", b, "SessionEnded")
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/end", token=A)
+problem("end twice", s, b, 409)
+with sqlite3.connect(DB) as db:
+    row = db.execute("SELECT episode_json FROM episodes WHERE session_id=?", (sid,)).fetchone()
+check("episode stored", row is not None and json.loads(row[0])["session_id"] == sid)
+
+# ---------------------------------------------------------------- simulated sessions, pagination
+sim_ids = []
+for i in range(3):
+    s, b, _ = call(srv, "POST", "/v1/sessions", token=A,
+                   body={"participant_ref": f"SIM-{i}", "mode": "simulated", "simulator": sims[i]})
+    check("create simulated", s == 201, str(b))
+    sim_ids.append(b["session_id"])
+    t = 1
+    while True:
+        s, n, _ = call(srv, "GET", f"/v1/sessions/{b['session_id']}/next-question", token=A)
+        if n["done"]:
+            break
+        s, res, _ = call(srv, "POST", f"/v1/sessions/{b['session_id']}/turns", token=A,
+                         body={"turn": t, "question_id": n["question"]["id"]})
+        check("simulated turn", s == 200, str(res))
+        t += 1
+        if t > 40:
+            break
+    check("simulated session finishes within the budget", t <= 37)
+s, page1, _ = call(srv, "GET", "/v1/sessions?limit=2", token=A)
+check("page 1", s == 200 and len(page1["sessions"]) == 2 and page1["next"])
+schema_ok("session list", page1, "SessionList")
+s, page2, _ = call(srv, "GET", f"/v1/sessions?limit=2&after={page1['next']}", token=A)
+ids = [x["session_id"] for x in page1["sessions"] + page2["sessions"]]
+check("pages do not overlap and cover all", len(set(ids)) == 4 and set(ids) == {sid, *sim_ids})
+s, pb, _ = call(srv, "GET", "/v1/sessions", token=B)
+check("B sees none of A's sessions", s == 200 and pb["sessions"] == [])
+s, pa, _ = call(srv, "GET", "/v1/sessions?limit=100", token=ADMIN)
+check("admin sees all", len(pa["sessions"]) == 4)
+s, b, _ = call(srv, "GET", "/v1/sessions?limit=0", token=A)
+problem("bad limit", s, b, 400)
+
+# ---------------------------------------------------------------- concurrency on one session
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A,
+               body={"participant_ref": "C", "mode": "simulated", "simulator": sims[0]})
+csid = b["session_id"]
+qid = b["next_question"]["question"]["id"]
+codes = []
+lock = threading.Lock()
+
+
+def racer():
+    st, _, _ = call(srv, "POST", f"/v1/sessions/{csid}/turns", token=A,
+                    body={"turn": 1, "question_id": qid})
+    with lock:
+        codes.append(st)
+
+
+threads = [threading.Thread(target=racer) for _ in range(8)]
+for t in threads:
+    t.start()
+for t in threads:
+    t.join()
+s, b, _ = call(srv, "GET", f"/v1/sessions/{csid}", token=A)
+check("8 concurrent posts of one turn store it once", len(b["transcript"]) == 1 and
+      all(c == 200 for c in codes), str(codes))
+
+# ---------------------------------------------------------------- slow and malformed requests
+sock = socket.create_connection(("127.0.0.1", srv.port))
+sock.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")  # never finishes the headers
+time.sleep(1.5)
+sock.settimeout(2)
+try:
+    data = sock.recv(100)
+    check("slow client is disconnected", data == b"")
+except (ConnectionResetError, socket.timeout) as e:
+    check("slow client is disconnected", isinstance(e, ConnectionResetError), repr(e))
+sock.close()
+sock = socket.create_connection(("127.0.0.1", srv.port))
+sock.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + b"a" * 20000 + b"\r\n\r\n")
+data = sock.recv(4096)
+check("huge headers get 431", data.startswith(b"HTTP/1.1 431"), data[:40])
+sock.close()
+c = srv.conn()
+for i in range(3):
+    s, b, _ = call(srv, "GET", "/healthz", conn=c)
+check("keep-alive serves several requests on one connection", s == 200)
+c.close()
+
+# ---------------------------------------------------------------- metrics and logs
+s, m, _ = call(srv, "GET", "/metrics")
+check("metrics has request counters", s == 200 and 'screener_http_requests_total{route="POST /v1/sessions/{id}/turns",code="200"}' in m)
+check("metrics has latency histograms", "screener_http_request_duration_seconds_bucket" in m)
+check("metrics has open sessions", re.search(r"^screener_open_sessions \d+", m, re.M) is not None)
+log = srv.logtext()
+check("one log line per request with route and status", 'route="GET /healthz" status=200' in log)
+check("logs never contain response text", "walk in the park" not in log and "a bit tired" not in log)
+check("logs never contain participant refs", "P-001" not in log and "SIM-0" not in log)
+
+# ---------------------------------------------------------------- SIGTERM drain
+code = srv.stop(signal.SIGTERM)
+check("SIGTERM exits 0", code == 0, str(code))
+check("SIGTERM drains and logs a clean stop", "stopped cleanly" in srv.logtext())
+
+# ---------------------------------------------------------------- kill -9 under load, restart
+srv = Server(DB)
+acked = {}  # session -> last acknowledged turn
+stop = threading.Event()
+
+
+def load(idx):
+    st, b, _ = call(srv, "POST", "/v1/sessions", token=ADMIN,
+                    body={"participant_ref": f"L{idx}", "mode": "simulated",
+                          "simulator": sims[idx % len(sims)]})
+    if st != 201:
+        return
+    sess, t = b["session_id"], 1
+    conn = srv.conn()
+    try:
+        while not stop.is_set():
+            st, n, _ = call(srv, "GET", f"/v1/sessions/{sess}/next-question", token=ADMIN, conn=conn)
+            if n.get("done"):
+                return
+            st, res, _ = call(srv, "POST", f"/v1/sessions/{sess}/turns", token=ADMIN,
+                              body={"turn": t, "question_id": n["question"]["id"]}, conn=conn)
+            if st == 200:
+                with lock:
+                    acked[sess] = t
+                t += 1
+    except (ConnectionError, http.client.HTTPException, OSError):
+        return
+
+
+workers = [threading.Thread(target=load, args=(i,)) for i in range(6)]
+for w in workers:
+    w.start()
+time.sleep(1.0)
+srv.proc.send_signal(signal.SIGKILL)
+srv.proc.wait()
+stop.set()
+for w in workers:
+    w.join()
+check("turns were acknowledged before the kill", sum(acked.values()) > 0, str(acked))
+with sqlite3.connect(DB) as db:
+    check("integrity_check ok after kill -9", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
+srv = Server(DB)
+check("restart resumes open sessions", "resumed_sessions=" in srv.logtext())
+lost = []
+for sess, t in acked.items():
+    s, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
+    if s != 200 or len(b["transcript"]) < t:
+        lost.append((sess, t, s))
+check("every acknowledged turn survives kill -9", not lost, str(lost))
+sess = next(iter(acked))
+s, n, _ = call(srv, "GET", f"/v1/sessions/{sess}/next-question", token=ADMIN)
+if not n.get("done"):
+    s, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
+    nt = len(b["transcript"]) + 1
+    s, res, _ = call(srv, "POST", f"/v1/sessions/{sess}/turns", token=ADMIN,
+                     body={"turn": nt, "question_id": n["question"]["id"]})
+    check("a resumed session continues where it was", s == 200, str(res))
+else:
+    check("a resumed session continues where it was", True)
+srv.stop()
+
+# ---------------------------------------------------------------- rate limit
+srv = Server(DB, "--rate", "1", "--burst", "3")
+statuses = []
+for i in range(5):
+    s, b, r = call(srv, "GET", "/v1/questions", token=B)
+    statuses.append((s, r.getheader("Retry-After")))
+check("rate limit gives 429 with Retry-After", statuses[3][0] == 429 and statuses[3][1] is not None
+      and all(x[0] == 200 for x in statuses[:3]), str(statuses))
+s, b, _ = call(srv, "GET", "/v1/questions", token=A)
+check("rate limits are per token", s == 200)
+srv.stop()
+
+# ---------------------------------------------------------------- TLS
+cert, key = f"{TMP}/cert.pem", f"{TMP}/key.pem"
+r = run("openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", cert,
+        "-days", "1", "-subj", "/CN=127.0.0.1", "-addext", "subjectAltName=IP:127.0.0.1")
+check("test certificate", r.returncode == 0, r.stderr)
+srv = Server(DB, tls=(cert, key))
+s, b, _ = call(srv, "GET", "/healthz")
+check("HTTPS healthz", s == 200)
+s, b, _ = call(srv, "GET", "/v1/questions", token=A)
+check("HTTPS API", s == 200)
+plain = http.client.HTTPConnection("127.0.0.1", srv.port, timeout=5)
+try:
+    plain.request("GET", "/healthz")
+    plain.getresponse()
+    check("plain HTTP to the TLS port fails", False)
+except (http.client.HTTPException, ConnectionError, OSError):
+    check("plain HTTP to the TLS port fails", True)
+srv.stop()
+r = run(SERVER, "--bundle", f"{TMP}/bundle", "--db", DB, "--listen", "127.0.0.1:0", "--tls-cert", cert)
+check("TLS needs both files", r.returncode == 1 and "tls-key" in r.stderr, r.stderr)
+r = run(SERVER, "--bundle", f"{TMP}/nope", "--db", DB, "--listen", "127.0.0.1:0")
+check("a missing bundle is a clear error", r.returncode == 1 and "manifest" in r.stderr, r.stderr)
+
+print(f"{passed} passed, {failed} failed")
+subprocess.run(["rm", "-rf", TMP])
+sys.exit(1 if failed else 0)

@@ -1,0 +1,140 @@
+#include "screener/models/screening.h"
+
+#include <gtest/gtest.h>
+
+#include "../test_paths.h"
+#include "screener/models/synthetic_cohort.h"
+
+namespace screener {
+namespace {
+
+class ScreeningTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    ASSERT_TRUE(cat.ok());
+    catalogue_ = new QuestionCatalogue(std::move(cat).value());
+    dir_ = new testing::TempDir();
+    SynthOptions o;
+    o.participants = 8;
+    o.mci_fraction = 0.5;
+    o.with_question_ids = true;
+    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
+    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    ASSERT_TRUE(corpus.ok());
+    BundleTrainOptions bo;
+    bo.pipeline = *PipelineProfile("quick");
+    bo.pipeline.simulator.hidden = 16;
+    bo.pipeline.dqn.hidden = 16;
+    bo.pipeline.dqn.episodes_per_participant = 2;
+    ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", dir_->File("bundle"), bo).ok());
+    auto b = LoadBundle(dir_->File("bundle"), *catalogue_);
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    bundle_ = b->release();
+  }
+  static void TearDownTestSuite() {
+    delete bundle_;
+    delete catalogue_;
+    delete dir_;
+  }
+  static QuestionCatalogue* catalogue_;
+  static Bundle* bundle_;
+  static testing::TempDir* dir_;
+};
+QuestionCatalogue* ScreeningTest::catalogue_ = nullptr;
+Bundle* ScreeningTest::bundle_ = nullptr;
+testing::TempDir* ScreeningTest::dir_ = nullptr;
+
+TEST_F(ScreeningTest, LiveSessionStartsWithTheGreetingAndEndsWithinTheBudget) {
+  ScreeningOptions o;
+  o.max_turns = 4;
+  auto s = ScreeningSession::Start(*bundle_, *catalogue_, o);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  NextQuestion n = s->Next();
+  EXPECT_FALSE(n.done);
+  EXPECT_EQ(n.turn, 1);
+  EXPECT_EQ(n.question, bundle_->greeting);
+  EXPECT_EQ(s->prediction().label, "");
+  int answered = 0;
+  while (!s->done()) {
+    n = s->Next();
+    const NextQuestion again = s->Next();  // side-effect free
+    EXPECT_EQ(again.question, n.question);
+    if (answered > 0) {
+      ASSERT_FALSE(n.top.empty());
+      EXPECT_EQ(n.top[0].first, n.question);
+      EXPECT_LE(n.top.size(), 3u);
+    }
+    auto v = s->ResponseVector("well I went to the garden yesterday and um I saw my daughter");
+    ASSERT_TRUE(v.ok()) << v.status().ToString();
+    ASSERT_TRUE(s->Apply(n.question, *v).ok());
+    ++answered;
+    const ScreeningPrediction p = s->prediction();
+    EXPECT_EQ(p.turns, answered);
+    EXPECT_NEAR(p.p_mci + p.p_nl, 1.0, 1e-12);
+    EXPECT_TRUE(p.label == "MCI" || p.label == "NL");
+    ASSERT_LE(answered, 5);  // greeting + at most 4
+  }
+  EXPECT_TRUE(s->Next().done);
+  EXPECT_EQ(s->Apply(bundle_->greeting, std::vector<float>(bundle_->encoder->dim())).code(),
+            StatusCode::kFailedPrecondition);
+}
+
+TEST_F(ScreeningTest, RejectsAnAnswerToAnotherQuestionAndBadInput) {
+  auto s = ScreeningSession::Start(*bundle_, *catalogue_, {});
+  ASSERT_TRUE(s.ok());
+  const std::size_t wrong = catalogue_->goodbye_index();
+  EXPECT_EQ(s->Apply(wrong, std::vector<float>(bundle_->encoder->dim())).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(s->Apply(bundle_->greeting, std::vector<float>(3)).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(s->ResponseVector("").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s->ResponseVector("\xff\xfe").status().code(), StatusCode::kInvalidArgument);
+  ScreeningOptions o;
+  o.max_turns = 99;
+  EXPECT_EQ(ScreeningSession::Start(*bundle_, *catalogue_, o).status().code(),
+            StatusCode::kInvalidArgument);
+  o = {};
+  o.simulator = 8;
+  EXPECT_EQ(ScreeningSession::Start(*bundle_, *catalogue_, o).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
+TEST_F(ScreeningTest, SimulatedSessionMatchesTheGreedyEpisodeAndReplaysExactly) {
+  ScreeningOptions o;
+  o.simulator = 2;
+  auto s = ScreeningSession::Start(*bundle_, *catalogue_, o);
+  ASSERT_TRUE(s.ok());
+  std::vector<std::pair<std::size_t, std::vector<float>>> turns;
+  while (!s->done()) {
+    const NextQuestion n = s->Next();
+    auto v = s->ResponseVector("");
+    ASSERT_TRUE(v.ok());
+    turns.emplace_back(n.question, *v);
+    ASSERT_TRUE(s->Apply(n.question, *v).ok());
+  }
+  // The same questions as the agent's greedy episode with this simulator.
+  const BundleParticipant& bp = bundle_->participants[2];
+  EnvironmentOptions eo = bundle_->environment;
+  auto env = DialogueEnvironment::Create(*catalogue_, bundle_->scorer, bundle_->encoder->dim(),
+                                         bp.summary.size(), bundle_->greeting, eo);
+  ASSERT_TRUE(env.ok());
+  EnvParticipant ep{&bp.simulator, bp.summary, bp.label, nullptr};
+  const EpisodeTrace tr = RunGreedyEpisode(&*env, bundle_->policy, &ep);
+  ASSERT_EQ(turns.size(), tr.questions.size() + 1);
+  for (std::size_t i = 0; i < tr.questions.size(); ++i)
+    EXPECT_EQ(turns[i + 1].first, tr.questions[i]);
+  EXPECT_DOUBLE_EQ(s->prediction().p_mci, tr.p_mci.back());
+
+  // Replaying the stored vectors into a fresh session reproduces it.
+  auto r = ScreeningSession::Start(*bundle_, *catalogue_, o);
+  ASSERT_TRUE(r.ok());
+  for (const auto& [q, v] : turns) {
+    ASSERT_EQ(r->Next().question, q);
+    ASSERT_TRUE(r->Apply(q, v).ok());
+  }
+  EXPECT_DOUBLE_EQ(r->prediction().p_mci, s->prediction().p_mci);
+}
+
+}  // namespace
+}  // namespace screener
