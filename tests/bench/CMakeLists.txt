@@ -9,3 +9,8 @@ endforeach()
 # The DQN step against PyTorch (scripts/bench runs both on the same file).
 add_executable(dqn_compare dqn_compare.cpp)
 target_link_libraries(dqn_compare PRIVATE screener_models screener_common)
+
+# A load client for screener-server (scripts/bench-server).
+find_package(Boost 1.74 REQUIRED COMPONENTS system)
+add_executable(server_load server_load.cpp)
+target_link_libraries(server_load PRIVATE Boost::system nlohmann_json::nlohmann_json Threads::Threads)
