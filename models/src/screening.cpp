@@ -49,14 +49,17 @@ Result<ScreeningSession> ScreeningSession::Start(const Bundle& bundle,
 bool ScreeningSession::done() const { return answered_ > 0 && env_->done(); }
 
 NextQuestion ScreeningSession::Next() const {
+  if (next_cache_) return *next_cache_;
   NextQuestion n;
   if (done()) {
     n.done = true;
+    next_cache_ = n;
     return n;
   }
   n.turn = answered_ + 1;
   if (answered_ == 0) {
     n.question = bundle_->greeting;
+    next_cache_ = n;
     return n;
   }
   std::vector<float> q;
@@ -74,6 +77,7 @@ NextQuestion ScreeningSession::Next() const {
     if (a != n.question) n.top.emplace_back(a, q[a]);
   }
   n.masked_categories = env_->MaskedCategories();
+  next_cache_ = n;
   return n;
 }
 
@@ -105,6 +109,7 @@ Status ScreeningSession::Apply(std::size_t question, const std::vector<float>& v
                                    " values, the encoder " +
                                    std::to_string(bundle_->encoder->dim()));
   *pending_vector_ = vector;
+  next_cache_.reset();
   if (answered_ == 0) {
     env_->Reset(participant_.get());
   } else {

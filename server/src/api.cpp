@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "screener/common/corpus.h"
+#include "screener/common/hash.h"
 #include "screener/models/screening.h"
 
 namespace screener::server {
@@ -155,6 +156,30 @@ struct Api::Impl {
   std::map<std::string, double> latency_sum;
   std::map<std::string, std::uint64_t> latency_count;
   int resumed = 0;
+  // Valid tokens seen in the last kTokenCacheMs, by the SHA-256 of their
+  // value (a revocation takes effect within that time).
+  std::mutex token_mu;
+  std::unordered_map<std::string, std::pair<TokenRecord, std::chrono::steady_clock::time_point>>
+      token_cache;
+  static constexpr int kTokenCacheMs = 5000;
+
+  Result<std::optional<TokenRecord>> Authenticate(const std::string& plaintext) {
+    const std::string key = Sha256Hex(plaintext);
+    const auto now = std::chrono::steady_clock::now();
+    {
+      std::lock_guard<std::mutex> lock(token_mu);
+      auto it = token_cache.find(key);
+      if (it != token_cache.end() && now < it->second.second)
+        return std::optional<TokenRecord>(it->second.first);
+    }
+    SCREENER_ASSIGN_OR_RETURN(std::optional<TokenRecord> rec, store->FindToken(plaintext));
+    if (rec) {
+      std::lock_guard<std::mutex> lock(token_mu);
+      if (token_cache.size() > 10000) token_cache.clear();
+      token_cache[key] = {*rec, now + std::chrono::milliseconds(kTokenCacheMs)};
+    }
+    return rec;
+  }
 
   json QuestionJson(std::size_t q) const {
     const Question& qq = catalogue->question(q);
@@ -416,7 +441,7 @@ HttpResponse Api::Impl::Route(const HttpRequest& req) {
     r.headers.emplace_back("WWW-Authenticate", "Bearer");
     return r;
   }
-  auto token = store->FindToken(auth.substr(7));
+  auto token = Authenticate(auth.substr(7));
   if (!token.ok()) return FromStatus(token.status());
   if (!token->has_value()) {
     HttpResponse r = Problem(401, "Unauthorized", "unknown or revoked token");

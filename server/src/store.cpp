@@ -808,88 +808,128 @@ class SqliteStore final : public Store {
     if (std::isnan(turn.p_mci) || std::isnan(turn.p_nl)) {
       return Status::InvalidArgument("AppendTurn: p_mci and p_nl must be numbers, got NaN");
     }
+    // Group commit: concurrent appends queue up; whoever holds the lock next
+    // writes every queued append in one transaction (a savepoint each, so one
+    // refusal does not undo the others) and one fsync, then hands each caller
+    // its own outcome. An append is acknowledged only after that commit.
+    PendingAppend me{&turn};
+    {
+      std::lock_guard q(queue_mu_);
+      queue_.push_back(&me);
+    }
     std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Result<AppendOutcome> {
+    std::vector<PendingAppend*> batch;
+    {
+      std::lock_guard q(queue_mu_);
+      if (me.done) return std::move(me.result);
+      batch.swap(queue_);
+    }
+    Status batch_status = WriteLocked(kWhat, [&]() -> Status {
       Transaction tx(db_, kWhat);
       SCREENER_RETURN_IF_ERROR(tx.Begin());
-      SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session,
-                                LoadSessionLocked(turn.session_id, kWhat));
-      if (!session) return Status::NotFound("AppendTurn: no session " + turn.session_id);
-
-      AppendOutcome out;
-      int stored_turns = 0;
-      {
-        SCREENER_ASSIGN_OR_RETURN(
-            Stmt s, Prepare("SELECT count(*) FROM turns WHERE session_id = ?1", kWhat));
-        s.Bind(1, turn.session_id);
-        SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
-        stored_turns = row ? s.Int(0) : 0;
+      bool any_inserted = false;
+      for (PendingAppend* p : batch) {
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT append_one", kWhat));
+        p->result = AppendOneLocked(*p->turn, kWhat);
+        const bool inserted = p->result.ok() && p->result->kind == AppendOutcome::kInserted;
+        if (!inserted) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO append_one", kWhat));
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE append_one", kWhat));
+        any_inserted = any_inserted || inserted;
       }
-      out.next_turn = stored_turns + 1;
-      if (turn.turn <= stored_turns) {
-        static const std::string kSql = std::string("SELECT ") + kTurnColumns +
-                                        " FROM turns WHERE session_id = ?1 AND turn = ?2";
-        SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare(kSql.c_str(), kWhat));
-        s.Bind(1, turn.session_id);
-        s.Bind(2, turn.turn);
-        SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
-        if (!row) {
-          return Status::Corruption("AppendTurn: session " + turn.session_id + " has " +
-                                    std::to_string(stored_turns) + " turns but no turn " +
-                                    std::to_string(turn.turn));
-        }
-        SCREENER_ASSIGN_OR_RETURN(out.stored, ReadTurn(s));
-        const bool same = out.stored.question_id == turn.question_id &&
-                          out.stored.response_text == turn.response_text;
-        out.kind = same ? AppendOutcome::kDuplicate : AppendOutcome::kConflict;
-        return out;  // nothing written; the transaction rolls back
-      }
-      if (session->status == "ended") {
-        return Status::FailedPrecondition("AppendTurn: session " + turn.session_id + " has ended");
-      }
-      if (turn.turn != stored_turns + 1) {
-        out.kind = AppendOutcome::kOutOfOrder;
-        return out;
-      }
-      if (turn.turn > session->max_turns) {
-        return Status::FailedPrecondition("AppendTurn: session " + turn.session_id +
-                                          " allows at most " + std::to_string(session->max_turns) +
-                                          " turns");
-      }
-      const std::int64_t now = Now();
-      {
-        SCREENER_ASSIGN_OR_RETURN(
-            Stmt s, Prepare("INSERT INTO turns (session_id, turn, question_id, response_text, "
-                            "response_vector, p_mci, p_nl, tau, bundle_id, created_at) "
-                            "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
-                            kWhat));
-        s.Bind(1, turn.session_id);
-        s.Bind(2, turn.turn);
-        s.Bind(3, turn.question_id);
-        s.Bind(4, turn.response_text);
-        s.BindBlob(5, EncodeFloats(turn.response_vector));
-        s.Bind(6, turn.p_mci);
-        s.Bind(7, turn.p_nl);
-        s.Bind(8, turn.tau);
-        s.Bind(9, turn.bundle_id);
-        s.Bind(10, now);
-        SCREENER_RETURN_IF_ERROR(s.Run());
-      }
-      {
-        SCREENER_ASSIGN_OR_RETURN(
-            Stmt s,
-            Prepare("UPDATE sessions SET updated_at = max(updated_at, ?1) WHERE id = ?2", kWhat));
-        s.Bind(1, now);
-        s.Bind(2, turn.session_id);
-        SCREENER_RETURN_IF_ERROR(s.Run());
-      }
-      SCREENER_RETURN_IF_ERROR(tx.Commit());
-      out.kind = AppendOutcome::kInserted;
-      out.stored = turn;
-      out.stored.created_ms = now;
-      out.next_turn = turn.turn + 1;
-      return out;
+      if (!any_inserted) return Status::Ok();  // nothing to make durable; rolls back
+      return tx.Commit();
     });
+    {
+      std::lock_guard q(queue_mu_);
+      for (PendingAppend* p : batch) {
+        // A failed transaction undoes the whole batch, and outcomes read
+        // inside it (a duplicate of a turn inserted earlier in the batch) are
+        // void too: every caller gets the failure and may retry.
+        if (!batch_status.ok()) p->result = batch_status;
+        p->done = true;
+      }
+    }
+    return std::move(me.result);
+  }
+
+  // One append inside the caller's transaction (see AppendTurn).
+  Result<AppendOutcome> AppendOneLocked(const TurnRecord& turn, std::string_view kWhat) {
+    SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session,
+                              LoadSessionLocked(turn.session_id, kWhat));
+    if (!session) return Status::NotFound("AppendTurn: no session " + turn.session_id);
+
+    AppendOutcome out;
+    int stored_turns = 0;
+    {
+      SCREENER_ASSIGN_OR_RETURN(Stmt s,
+                                Prepare("SELECT count(*) FROM turns WHERE session_id = ?1", kWhat));
+      s.Bind(1, turn.session_id);
+      SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
+      stored_turns = row ? s.Int(0) : 0;
+    }
+    out.next_turn = stored_turns + 1;
+    if (turn.turn <= stored_turns) {
+      static const std::string kSql =
+          std::string("SELECT ") + kTurnColumns + " FROM turns WHERE session_id = ?1 AND turn = ?2";
+      SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare(kSql.c_str(), kWhat));
+      s.Bind(1, turn.session_id);
+      s.Bind(2, turn.turn);
+      SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
+      if (!row) {
+        return Status::Corruption("AppendTurn: session " + turn.session_id + " has " +
+                                  std::to_string(stored_turns) + " turns but no turn " +
+                                  std::to_string(turn.turn));
+      }
+      SCREENER_ASSIGN_OR_RETURN(out.stored, ReadTurn(s));
+      const bool same = out.stored.question_id == turn.question_id &&
+                        out.stored.response_text == turn.response_text;
+      out.kind = same ? AppendOutcome::kDuplicate : AppendOutcome::kConflict;
+      return out;  // nothing written; the transaction rolls back
+    }
+    if (session->status == "ended") {
+      return Status::FailedPrecondition("AppendTurn: session " + turn.session_id + " has ended");
+    }
+    if (turn.turn != stored_turns + 1) {
+      out.kind = AppendOutcome::kOutOfOrder;
+      return out;
+    }
+    if (turn.turn > session->max_turns) {
+      return Status::FailedPrecondition("AppendTurn: session " + turn.session_id +
+                                        " allows at most " + std::to_string(session->max_turns) +
+                                        " turns");
+    }
+    const std::int64_t now = Now();
+    {
+      SCREENER_ASSIGN_OR_RETURN(
+          Stmt s, Prepare("INSERT INTO turns (session_id, turn, question_id, response_text, "
+                          "response_vector, p_mci, p_nl, tau, bundle_id, created_at) "
+                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                          kWhat));
+      s.Bind(1, turn.session_id);
+      s.Bind(2, turn.turn);
+      s.Bind(3, turn.question_id);
+      s.Bind(4, turn.response_text);
+      s.BindBlob(5, EncodeFloats(turn.response_vector));
+      s.Bind(6, turn.p_mci);
+      s.Bind(7, turn.p_nl);
+      s.Bind(8, turn.tau);
+      s.Bind(9, turn.bundle_id);
+      s.Bind(10, now);
+      SCREENER_RETURN_IF_ERROR(s.Run());
+    }
+    {
+      SCREENER_ASSIGN_OR_RETURN(
+          Stmt s,
+          Prepare("UPDATE sessions SET updated_at = max(updated_at, ?1) WHERE id = ?2", kWhat));
+      s.Bind(1, now);
+      s.Bind(2, turn.session_id);
+      SCREENER_RETURN_IF_ERROR(s.Run());
+    }
+    out.kind = AppendOutcome::kInserted;
+    out.stored = turn;
+    out.stored.created_ms = now;
+    out.next_turn = turn.turn + 1;
+    return out;
   }
 
   Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) override {
@@ -1071,6 +1111,14 @@ class SqliteStore final : public Store {
   const std::string path_;
   const StoreOptions options_;
   std::mutex mu_;
+  // Appends waiting for the next group commit (see AppendTurn).
+  struct PendingAppend {
+    const TurnRecord* turn;
+    Result<AppendOutcome> result = Status::Internal("AppendTurn: not written");
+    bool done = false;  // guarded by queue_mu_
+  };
+  std::mutex queue_mu_;
+  std::vector<PendingAppend*> queue_;  // guarded by queue_mu_
   sqlite3* db_;  // guarded by mu_; null after a failed reopen (see ConnectLocked)
   bool reopen_before_write_ = false;                      // guarded by mu_ (see WriteLocked)
   std::unordered_map<const char*, sqlite3_stmt*> cache_;  // guarded by mu_; keyed by SQL address

@@ -3,11 +3,15 @@
 //
 //   server_load healthz HOST PORT CONNECTIONS SECONDS
 //     GET /healthz as fast as possible on CONNECTIONS connections.
-//   server_load turns HOST PORT TOKEN SESSIONS SECONDS [PATH_PREFIX]
+//   server_load turns HOST PORT TOKEN SESSIONS SECONDS [RATE]
 //     SESSIONS concurrent live screenings: each client creates a session,
 //     answers every question with a sentence (POST /v1/sessions/{id}/turns,
 //     durable), ends the session when done and starts another. Reports
 //     turns/s and the latency of the POST turns requests (p50, p99, max).
+//     RATE (turns/s over all sessions; default 0 = as fast as possible)
+//     paces each client to RATE / SESSIONS turns/s, as answers arriving from
+//     people would; without it, 64 clients that never pause measure queueing
+//     (latency = 64 / throughput) rather than service time.
 // Output: one JSON object on stdout.
 #include <algorithm>
 #include <atomic>
@@ -20,7 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
-#include <utility>
+#include <utility>  // before Boost.Asio, whose awaitable.hpp needs std::exchange
 #include <vector>
 
 namespace beast = boost::beast;
@@ -105,6 +109,9 @@ int main(int argc, char** argv) {
     const std::string token = argv[4];
     const int sessions = std::stoi(argv[5]);
     const double secs = argc > 6 ? std::stod(argv[6]) : 10.0;
+    const double rate = argc > 7 ? std::stod(argv[7]) : 0.0;
+    const auto interval = rate > 0 ? std::chrono::duration<double>(sessions / rate)
+                                   : std::chrono::duration<double>(0);
     std::atomic<long> screenings{0};
     for (int i = 0; i < sessions; ++i)
       threads.emplace_back([&, i] {
@@ -114,6 +121,9 @@ int main(int argc, char** argv) {
         c.token = token;
         c.Connect();
         std::vector<double> mine;
+        // Staggered start, then one turn per interval.
+        auto due =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(interval * i / sessions);
         while (!stop) {
           auto created =
               c.Do(http::verb::post, "/v1/sessions",
@@ -132,6 +142,10 @@ int main(int argc, char** argv) {
                                    {"response_text",
                                     "well um I went to the garden yesterday with my daughter and "
                                     "we planted some tomatoes, it was lovely"}};
+            if (rate > 0) {
+              std::this_thread::sleep_until(due);
+              due += std::chrono::duration_cast<Clock::duration>(interval);
+            }
             const auto t0 = Clock::now();
             auto res = c.Do(http::verb::post, "/v1/sessions/" + id + "/turns", body.dump());
             const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -156,6 +170,7 @@ int main(int argc, char** argv) {
     for (auto& t : threads) t.join();
     out = {{"mode", "turns"},
            {"sessions", sessions},
+           {"offered_rate", rate},
            {"turns", done.load()},
            {"screenings", screenings.load()},
            {"errors", errors.load()},

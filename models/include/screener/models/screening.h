@@ -11,8 +11,8 @@
 // has no simulator). Simulated sessions answer with a bundle participant's
 // simulator and use that participant's summary.
 //
-// Next() is const and has no side effects: asking twice gives the same
-// question. Thread-safety: one session per caller at a time (the server
+// Next() is const and has no observable side effects: asking twice gives the
+// same question (the answer is computed once per state and cached). Thread-safety: one session per caller at a time (the server
 // serialises requests per session); the bundle is shared read-only.
 #pragma once
 
@@ -98,6 +98,8 @@ class ScreeningSession {
   std::vector<std::size_t> asked_;
   int answered_ = 0;
   int streak_ = 0;
+  // Next() of the current state (the Q-network forward runs once per turn).
+  mutable std::optional<NextQuestion> next_cache_;
 };
 
 }  // namespace screener
