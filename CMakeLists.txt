@@ -27,6 +27,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(common)
 add_subdirectory(models)
 add_subdirectory(server)
+add_subdirectory(client)
 
 if(SCREENER_BUILD_TESTS)
   enable_testing()

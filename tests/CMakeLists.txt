@@ -4,7 +4,7 @@ include(GoogleTest)
 # (tests/unit/<library>/<source>_test.cpp).
 # SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
 set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
-foreach(lib common models store)
+foreach(lib common models store client)
   # unit_<lib> tests screener_<lib>; the tests live in the folder of the library's sources.
   set(_dir ${lib})
   if(lib STREQUAL "store")
