@@ -7,8 +7,11 @@ set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matche
 foreach(lib common models store client)
   # unit_<lib> tests screener_<lib>; the tests live in the folder of the library's sources.
   set(_dir ${lib})
+  set(_target screener_${lib})
   if(lib STREQUAL "store")
+    # tests/unit/server covers the store and the server core (API, transport).
     set(_dir server)
+    set(_target screener_server_core)
   endif()
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_dir}/*_test.cpp)
   if(SCREENER_UNIT_FILTER)
@@ -16,7 +19,7 @@ foreach(lib common models store client)
   endif()
   if(_srcs)
     add_executable(unit_${lib} ${_srcs})
-    target_link_libraries(unit_${lib} PRIVATE screener_${lib} GTest::gtest GTest::gtest_main
+    target_link_libraries(unit_${lib} PRIVATE ${_target} GTest::gtest GTest::gtest_main
                                               GTest::gmock)
     target_compile_definitions(unit_${lib} PRIVATE
       SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

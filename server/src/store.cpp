@@ -893,10 +893,11 @@ class SqliteStore final : public Store {
       out.kind = AppendOutcome::kOutOfOrder;
       return out;
     }
-    if (turn.turn > session->max_turns) {
-      return Status::FailedPrecondition("AppendTurn: session " + turn.session_id +
-                                        " allows at most " + std::to_string(session->max_turns) +
-                                        " turns");
+    if (turn.turn > session->max_turns + 1) {  // the greeting, then max_turns questions
+      return Status::FailedPrecondition(
+          "AppendTurn: session " + turn.session_id + " allows at most " +
+          std::to_string(session->max_turns + 1) + " turns (the greeting and " +
+          std::to_string(session->max_turns) + " questions)");
     }
     const std::int64_t now = Now();
     {

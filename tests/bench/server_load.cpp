@@ -13,6 +13,10 @@
 //     people would; without it, 64 clients that never pause measure queueing
 //     (latency = 64 / throughput) rather than service time.
 // Output: one JSON object on stdout.
+
+// clang-format off
+#include <utility>  // before Boost.Asio: its awaitable.hpp uses std::exchange
+// clang-format on
 #include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
@@ -24,7 +28,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
-#include <utility>  // before Boost.Asio, whose awaitable.hpp needs std::exchange
 #include <vector>
 
 namespace beast = boost::beast;

@@ -674,10 +674,10 @@ TEST_F(StoreTest, AppendTurnOutOfOrder) {
 
 TEST_F(StoreTest, AppendTurnErrors) {
   const std::int64_t token = NewToken();
-  NewSessionWithTurns("s", token, 2, /*max_turns=*/2);
+  NewSessionWithTurns("s", token, 3, /*max_turns=*/2);
   EXPECT_EQ(store_->AppendTurn(MakeTurn("nope", 1)).status().code(), StatusCode::kNotFound);
-  // Past max_turns.
-  EXPECT_EQ(store_->AppendTurn(MakeTurn("s", 3)).status().code(), StatusCode::kFailedPrecondition);
+  // Past the greeting and max_turns questions.
+  EXPECT_EQ(store_->AppendTurn(MakeTurn("s", 4)).status().code(), StatusCode::kFailedPrecondition);
 
   ASSERT_TRUE(store_->CreateSession(MakeSession("v", token)).ok());
   TurnRecord t = MakeTurn("v", 0);

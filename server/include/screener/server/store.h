@@ -87,7 +87,7 @@ struct SessionRecord {
   std::string participant_ref;  // pseudonymous reference, <= 200 bytes, may be empty
   std::string mode;             // "live" | "simulated"
   std::string simulator;        // empty for live sessions; required for simulated ones
-  int max_turns = 0;            // >= 1
+  int max_turns = 0;            // >= 1: agent questions after the greeting (turn 1)
   std::string bundle_id;        // the model bundle serving the session, non-empty
   // Set by the store (ignored by CreateSession):
   std::string status;  // "open" | "ended"
@@ -238,7 +238,7 @@ class Store {
   //   - otherwise the turn is written, the session's updated_ms bumped, and
   //     the result is kInserted once the commit is durable.
   // Error statuses: kNotFound: no such session; kFailedPrecondition: the
-  // session has ended, or turn.turn > its max_turns; kInvalidArgument: turn < 1,
+  // session has ended, or turn.turn > its max_turns + 1 (the greeting is turn 1); kInvalidArgument: turn < 1,
   // p_mci/p_nl not in [0, 1] (NaN included), empty question or bundle id.
   virtual Result<AppendOutcome> AppendTurn(const TurnRecord& turn) = 0;
   // The turns of `session_id` in turn order (empty for an unknown session).

@@ -1,0 +1,3 @@
+#include "screener/client/cli.h"
+
+int main(int argc, char** argv) { return screener::client::RunClient(argc, argv); }

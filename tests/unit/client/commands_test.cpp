@@ -1,0 +1,315 @@
+#include "screener/client/commands.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include "../test_paths.h"
+
+namespace screener::client {
+namespace {
+
+using json = nlohmann::json;
+
+// An in-memory server: every session asks greeting, q.a, q.b, goodbye (or
+// stops at max_turns questions after the greeting); P(MCI) is 0.9 for
+// simulators whose id starts with "M", else 0.2.
+class FakeApi : public ScreeningApi {
+ public:
+  struct Session {
+    ApiSessionSummary summary;
+    std::vector<ApiTranscriptTurn> turns;
+    std::string end_reason;
+    double p = 0.5;
+  };
+  std::vector<ApiModelParticipant> participants;
+  std::map<std::string, Session> sessions;
+  std::vector<std::string> order;
+  std::vector<std::optional<std::string>> posted_texts;
+  Status fail_posts = Status::Ok();
+
+  static inline const std::vector<std::string> kScript = {"greetings.how_are_you", "q.a", "q.b",
+                                                          "goodbye"};
+
+  ApiNextQuestion Next(const Session& s) const {
+    ApiNextQuestion n;
+    const int answered = static_cast<int>(s.turns.size());
+    const bool said_goodbye = answered > 0 && s.turns.back().question_id == "goodbye";
+    if (s.summary.status != "open" || said_goodbye || answered >= 1 + s.summary.max_turns ||
+        answered >= static_cast<int>(kScript.size())) {
+      n.done = true;
+      return n;
+    }
+    n.turn = answered + 1;
+    n.question = {kScript[answered], "text of " + kScript[answered], "x"};
+    return n;
+  }
+  ApiPrediction Prediction(const Session& s) const {
+    ApiPrediction p;
+    p.turns = static_cast<int>(s.turns.size());
+    if (p.turns > 0) {
+      p.p_mci = s.p;
+      p.p_nl = 1 - s.p;
+      p.label = s.p >= 0.5 ? "MCI" : "NL";
+      p.tau = p.turns;
+      p.confident_streak = p.turns;
+      p.early_stop = p.turns >= 3;
+    }
+    return p;
+  }
+
+  Result<ApiModel> GetModel() override { return ApiModel{"bundle-1", participants}; }
+  Result<ApiSessionCreated> CreateSession(const ApiCreateSession& r) override {
+    Session s;
+    s.summary.session_id = "s" + std::to_string(sessions.size() + 1);
+    s.summary.participant_ref = r.participant_ref;
+    s.summary.mode = r.mode;
+    s.summary.simulator = r.simulator;
+    s.summary.max_turns = r.max_turns.value_or(35);
+    s.summary.status = "open";
+    s.summary.bundle_id = "bundle-1";
+    s.p = !r.simulator.empty() && r.simulator[0] == 'M' ? 0.9 : 0.2;
+    order.push_back(s.summary.session_id);
+    auto& stored = sessions[s.summary.session_id] = s;
+    return ApiSessionCreated{stored.summary, Next(stored)};
+  }
+  Result<ApiNextQuestion> GetNextQuestion(const std::string& id) override {
+    return Next(sessions.at(id));
+  }
+  Result<ApiTurnResult> PostTurn(const std::string& id, int turn, const std::string& question_id,
+                                 const std::optional<std::string>& text) override {
+    if (!fail_posts.ok()) return fail_posts;
+    Session& s = sessions.at(id);
+    const ApiNextQuestion n = Next(s);
+    if (n.done || n.turn != turn || n.question.id != question_id)
+      return Status::FailedPrecondition("409 Conflict");
+    posted_texts.push_back(text);
+    s.turns.push_back({turn, question_id, n.question.text, text.value_or(""), s.p, turn});
+    return ApiTurnResult{turn, Prediction(s), Next(s)};
+  }
+  Result<ApiSessionEnded> EndSession(const std::string& id, const std::string& reason) override {
+    Session& s = sessions.at(id);
+    if (s.summary.status != "open") return Status::FailedPrecondition("already ended");
+    s.summary.status = "ended";
+    s.end_reason = reason;
+    return ApiSessionEnded{s.summary, Prediction(s)};
+  }
+  Result<ApiSessionDetail> GetSession(const std::string& id) override {
+    auto it = sessions.find(id);
+    if (it == sessions.end()) return Status::NotFound("no session " + id);
+    ApiSessionDetail d;
+    d.summary = it->second.summary;
+    d.transcript = it->second.turns;
+    d.raw = {{"session_id", id}};
+    return d;
+  }
+  Result<std::vector<ApiSessionSummary>> ListSessions() override {
+    std::vector<ApiSessionSummary> out;
+    for (const auto& id : order) out.push_back(sessions.at(id).summary);
+    return out;
+  }
+};
+
+// ---------------------------------------------------------------- interview
+
+TEST(InterviewTest, AsksAgainOnEmptyLinesAndEndsWithEofAtTheEndOfInput) {
+  FakeApi api;
+  std::istringstream in("I am well thank you\n\n   \nI like gardening\n");
+  std::ostringstream out, err;
+  InterviewOptions o;
+  o.participant_ref = "P-9";
+  ASSERT_TRUE(RunInterview(api, o, in, out, err).ok());
+  const FakeApi::Session& s = api.sessions.at("s1");
+  EXPECT_EQ(s.summary.mode, "live");
+  EXPECT_EQ(s.summary.participant_ref, "P-9");
+  ASSERT_EQ(s.turns.size(), 2u);  // blank lines were not sent
+  EXPECT_EQ(s.turns[0].response_text, "I am well thank you");
+  EXPECT_EQ(s.turns[1].response_text, "I like gardening");
+  EXPECT_EQ(s.end_reason, "eof");
+  EXPECT_EQ(s.summary.status, "ended");
+  EXPECT_NE(out.str().find("text of q.a"), std::string::npos);
+  EXPECT_NE(out.str().find("an empty answer is not sent"), std::string::npos);
+  EXPECT_NE(out.str().find("P(MCI) 0.200 -> NL"), std::string::npos);
+  EXPECT_NE(out.str().find("ended (eof)"), std::string::npos);
+}
+
+TEST(InterviewTest, EndsWithGoodbyeOrBudgetWhenTheServerIsDone) {
+  {
+    FakeApi api;
+    std::istringstream in("a\nb\nc\nd\ne\nf\n");
+    std::ostringstream out, err;
+    ASSERT_TRUE(RunInterview(api, {}, in, out, err).ok());
+    EXPECT_EQ(api.sessions.at("s1").turns.size(), 4u);
+    EXPECT_EQ(api.sessions.at("s1").end_reason, "goodbye");
+    EXPECT_NE(out.str().find("early stop suggested"), std::string::npos);
+  }
+  {
+    FakeApi api;
+    std::istringstream in("a\nb\nc\n");
+    std::ostringstream out, err;
+    InterviewOptions o;
+    o.max_turns = 1;
+    o.json = true;
+    ASSERT_TRUE(RunInterview(api, o, in, out, err).ok());
+    EXPECT_EQ(api.sessions.at("s1").turns.size(), 2u);
+    EXPECT_EQ(api.sessions.at("s1").end_reason, "budget");
+    const json j = json::parse(out.str());  // only the result on stdout with --json
+    EXPECT_EQ(j["end_reason"], "budget");
+    EXPECT_EQ(j["prediction"]["turns"], 2);
+    EXPECT_NE(err.str().find("text of q.a"), std::string::npos);
+  }
+}
+
+TEST(InterviewTest, EmptyInputStillClosesTheSession) {
+  FakeApi api;
+  std::istringstream in("");
+  std::ostringstream out, err;
+  ASSERT_TRUE(RunInterview(api, {}, in, out, err).ok());
+  EXPECT_EQ(api.sessions.at("s1").end_reason, "eof");
+  EXPECT_TRUE(api.sessions.at("s1").turns.empty());
+}
+
+TEST(InterviewTest, AFailedPostEndsTheSessionAndReturnsTheError) {
+  FakeApi api;
+  api.fail_posts = Status::FailedPrecondition("the server refused the token (401)");
+  std::istringstream in("hello\n");
+  std::ostringstream out, err;
+  Status s = RunInterview(api, {}, in, out, err);
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(api.sessions.at("s1").end_reason, "client error");
+}
+
+// ---------------------------------------------------------------- simulate
+
+TEST(SimulateTest, SummaryCountsAccuracyAucAndTurns) {
+  std::vector<SimulationResult> r(4);
+  r[0].label = 1, r[0].p_mci = 0.9, r[0].turns = 4;
+  r[1].label = 1, r[1].p_mci = 0.4, r[1].turns = 6;
+  r[2].label = 0, r[2].p_mci = 0.3, r[2].turns = 2;
+  r[3].p_mci = 0.8, r[3].turns = 4;  // no label: not in accuracy or AUC
+  const SimulationSummary s = SummariseSimulations(r);
+  EXPECT_EQ(s.participants, 4);
+  EXPECT_EQ(s.labelled, 3);
+  EXPECT_NEAR(*s.accuracy, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(*s.auc, 1.0, 1e-12);  // both MCI above the NL
+  EXPECT_DOUBLE_EQ(s.mean_turns, 4.0);
+  r.resize(1);
+  EXPECT_FALSE(SummariseSimulations(r).auc.has_value());  // one class
+  EXPECT_FALSE(SummariseSimulations({}).accuracy.has_value());
+}
+
+TEST(SimulateTest, AllRunsEveryParticipantWithoutTextAndReportsJson) {
+  FakeApi api;
+  api.participants = {{"M1", "MCI"}, {"N1", "NL"}, {"N2", "NL"}};
+  SimulateOptions o;
+  o.all = true;
+  o.json = true;
+  o.max_turns = 2;
+  std::ostringstream out, err;
+  ASSERT_TRUE(RunSimulate(api, o, out, err).ok());
+  for (const auto& t : api.posted_texts) EXPECT_FALSE(t.has_value());
+  ASSERT_EQ(api.sessions.size(), 3u);
+  for (const auto& [id, s] : api.sessions) {
+    EXPECT_EQ(s.summary.mode, "simulated");
+    EXPECT_EQ(s.summary.max_turns, 2);
+    EXPECT_EQ(s.end_reason, "budget");
+  }
+  const json j = json::parse(out.str());
+  EXPECT_EQ(j["results"].size(), 3u);
+  EXPECT_EQ(j["results"][0]["participant"], "M1");
+  EXPECT_EQ(j["results"][0]["predicted"], "MCI");
+  EXPECT_EQ(j["summary"]["participants"], 3);
+  EXPECT_DOUBLE_EQ(j["summary"]["accuracy"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["summary"]["auc"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["summary"]["mean_turns"].get<double>(), 3.0);
+}
+
+TEST(SimulateTest, AnUnknownParticipantIsRefusedBeforeAnySession) {
+  FakeApi api;
+  api.participants = {{"M1", "MCI"}};
+  SimulateOptions o;
+  o.participants = {"M1", "ghost"};
+  std::ostringstream out, err;
+  Status s = RunSimulate(api, o, out, err);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("ghost"), std::string::npos);
+  EXPECT_TRUE(api.sessions.empty());
+}
+
+// ---------------------------------------------------------------- sessions
+
+TEST(SessionsTest, TranscriptLinesAlternateAndParseBack) {
+  ApiSessionDetail d;
+  d.summary.session_id = "s1";
+  d.summary.participant_ref = "P-7";
+  d.summary.mode = "live";
+  d.transcript = {{1, "greetings.how_are_you", "How are you?", "fine", 0.4, 0},
+                  {2, "hobbies.any", "", "I knit", 0.5, 1}};
+  const auto lines = SessionTranscriptLines(d);
+  ASSERT_EQ(lines.size(), 4u);
+  std::int64_t last_turn = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    auto parsed = ParseTranscriptLine(FormatTranscriptLine(lines[i]));
+    ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+    EXPECT_EQ(parsed->participant, "P-7");
+    EXPECT_EQ(parsed->conversation, "s1");
+    EXPECT_GT(parsed->turn, last_turn);
+    last_turn = parsed->turn;
+    EXPECT_EQ(parsed->speaker, i % 2 == 0 ? Speaker::kInterviewer : Speaker::kParticipant);
+  }
+  EXPECT_EQ(lines[0].question_id, "greetings.how_are_you");
+  EXPECT_EQ(lines[1].text, "fine");
+  EXPECT_EQ(lines[2].text, "hobbies.any");  // no text from the server: the id stands in
+  d.summary.mode = "simulated";
+  EXPECT_TRUE(SessionTranscriptLines(d).empty());
+}
+
+TEST(SessionsTest, ExportWritesLiveSessionsAndSkipsSimulatedOnes) {
+  FakeApi api;
+  api.participants = {{"M1", "MCI"}};
+  std::istringstream in("hello there\nI garden\n");
+  std::ostringstream sink;
+  ASSERT_TRUE(RunInterview(api, {}, in, sink, sink).ok());
+  SimulateOptions so;
+  so.participants = {"M1"};
+  ASSERT_TRUE(RunSimulate(api, so, sink, sink).ok());
+  screener::testing::TempDir dir;
+  ExportOptions o;
+  o.all = true;
+  o.out_path = dir.File("export.jsonl");
+  std::ostringstream out, err;
+  ASSERT_TRUE(RunSessionsExport(api, o, out, err).ok());
+  EXPECT_NE(err.str().find("skipping session s2 (simulated: no text)"), std::string::npos);
+  auto text = ReadFile(o.out_path);
+  ASSERT_TRUE(text.ok());
+  EXPECT_EQ(std::count(text->begin(), text->end(), '\n'), 4);
+  EXPECT_NE(text->find("\"I garden\""), std::string::npos);
+
+  o.all = false;
+  o.session_ids = {"s2"};
+  o.out_path = dir.File("none.jsonl");
+  Status s = RunSessionsExport(api, o, out, err);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(ReadFile(o.out_path).ok());  // nothing written
+}
+
+TEST(SessionsTest, ListAndShowAsJson) {
+  FakeApi api;
+  std::istringstream in("hi\n");
+  std::ostringstream sink;
+  ASSERT_TRUE(RunInterview(api, {}, in, sink, sink).ok());
+  std::ostringstream out;
+  ASSERT_TRUE(RunSessionsList(api, true, out).ok());
+  const json j = json::parse(out.str());
+  ASSERT_EQ(j["sessions"].size(), 1u);
+  EXPECT_EQ(j["sessions"][0]["session_id"], "s1");
+  std::ostringstream shown;
+  ASSERT_TRUE(RunSessionsShow(api, "s1", false, shown).ok());
+  EXPECT_NE(shown.str().find("[1] greetings.how_are_you"), std::string::npos);
+  EXPECT_EQ(RunSessionsShow(api, "nope", true, shown).code(), StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace screener::client

@@ -1,0 +1,256 @@
+#include "screener/server/api.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+
+#include "../test_paths.h"
+#include "screener/models/synthetic_cohort.h"
+
+namespace screener::server {
+namespace {
+
+using json = nlohmann::json;
+using ::testing::HasSubstr;
+
+// A real store whose writes can be made to fail, as a full disk would.
+class FlakyStore final : public Store {
+ public:
+  explicit FlakyStore(std::unique_ptr<Store> inner) : inner_(std::move(inner)) {}
+  std::atomic<bool> fail_writes{false};
+
+  Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
+  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
+    return inner_->CreateToken(r, l);
+  }
+  Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
+    return inner_->FindToken(p);
+  }
+  Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
+  Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
+  Status CreateSession(const SessionRecord& s) override {
+    if (fail_writes) return Status::Unavailable("disk full (test)");
+    return inner_->CreateSession(s);
+  }
+  Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
+    return inner_->GetSession(id);
+  }
+  Result<SessionPage> ListSessions(std::optional<std::int64_t> t, int l,
+                                   std::string_view a) override {
+    return inner_->ListSessions(t, l, a);
+  }
+  Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
+  Status EndSession(std::string_view id, std::string_view r, std::string_view e,
+                    std::string_view b) override {
+    if (fail_writes) return Status::Unavailable("disk full (test)");
+    return inner_->EndSession(id, r, e, b);
+  }
+  Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
+    return inner_->GetEpisode(id);
+  }
+  Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
+    if (fail_writes) return Status::Unavailable("disk full (test)");
+    return inner_->AppendTurn(t);
+  }
+  Result<std::vector<TurnRecord>> GetTurns(std::string_view id) override {
+    return inner_->GetTurns(id);
+  }
+  Status Audit(std::optional<std::int64_t> t, std::string_view a, std::string_view s,
+               std::string_view d) override {
+    return inner_->Audit(t, a, s, d);
+  }
+  Result<std::vector<AuditRecord>> AuditLog(int l) override { return inner_->AuditLog(l); }
+  Status IntegrityCheck() override { return inner_->IntegrityCheck(); }
+  Status ProbeWritable() override {
+    if (fail_writes) return Status::Unavailable("disk full (test)");
+    return inner_->ProbeWritable();
+  }
+
+ private:
+  std::unique_ptr<Store> inner_;
+};
+
+class ApiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    ASSERT_TRUE(cat.ok());
+    catalogue_ = new QuestionCatalogue(std::move(cat).value());
+    dir_ = new testing::TempDir();
+    SynthOptions o;
+    o.participants = 8;
+    o.mci_fraction = 0.5;
+    o.with_question_ids = true;
+    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
+    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    ASSERT_TRUE(corpus.ok());
+    for (int seed : {1, 2}) {
+      BundleTrainOptions bo;
+      bo.pipeline = *PipelineProfile("quick");
+      bo.pipeline.simulator.hidden = 16;
+      bo.pipeline.dqn.hidden = 16;
+      bo.pipeline.dqn.episodes_per_participant = 2;
+      bo.pipeline.seed = static_cast<std::uint64_t>(seed);
+      const std::string out = dir_->File("bundle" + std::to_string(seed));
+      ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", out, bo).ok());
+      auto b = LoadBundle(out, *catalogue_);
+      ASSERT_TRUE(b.ok());
+      (seed == 1 ? bundle_ : other_) = b->release();
+    }
+  }
+  static void TearDownTestSuite() {
+    delete bundle_;
+    delete other_;
+    delete catalogue_;
+    delete dir_;
+  }
+
+  void SetUp() override {
+    auto s = Store::Open(scratch_.File("db.sqlite"));
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    store_ = std::make_unique<FlakyStore>(std::move(s).value());
+    token_ = *store_->CreateToken("clinician", "t");
+  }
+
+  std::unique_ptr<Api> MakeApi(const Bundle* b) {
+    auto api = Api::Create(b, catalogue_, store_.get(), {});
+    EXPECT_TRUE(api.ok()) << api.status().ToString();
+    return std::move(api).value();
+  }
+
+  HttpResponse Call(Api& api, const std::string& method, const std::string& target,
+                    const json& body = nullptr) {
+    HttpRequest r;
+    r.method = method;
+    r.target = target;
+    r.headers["authorization"] = "Bearer " + token_;
+    if (!body.is_null()) {
+      r.headers["content-type"] = "application/json";
+      r.body = body.dump();
+    }
+    return api.Handle(r);
+  }
+
+  static QuestionCatalogue* catalogue_;
+  static Bundle *bundle_, *other_;
+  static testing::TempDir* dir_;
+  testing::TempDir scratch_;
+  std::unique_ptr<FlakyStore> store_;
+  std::string token_;
+};
+QuestionCatalogue* ApiTest::catalogue_ = nullptr;
+Bundle* ApiTest::bundle_ = nullptr;
+Bundle* ApiTest::other_ = nullptr;
+testing::TempDir* ApiTest::dir_ = nullptr;
+
+TEST_F(ApiTest, AFailedWriteIs503AndLeavesTheSessionAsItWas) {
+  auto api = MakeApi(bundle_);
+  HttpResponse c = Call(*api, "POST", "/v1/sessions", {{"participant_ref", "p"}});
+  ASSERT_EQ(c.status, 201) << c.body;
+  const json created = json::parse(c.body);
+  const std::string id = created["session_id"];
+  const json turn = {{"turn", 1},
+                     {"question_id", created["next_question"]["question"]["id"]},
+                     {"response_text", "fine thanks, a little tired"}};
+  store_->fail_writes = true;
+  HttpResponse r = Call(*api, "POST", "/v1/sessions/" + id + "/turns", turn);
+  EXPECT_EQ(r.status, 503);
+  EXPECT_EQ(r.content_type, "application/problem+json");
+  EXPECT_THAT(r.body, HasSubstr("disk full"));
+  EXPECT_EQ(Call(*api, "GET", "/readyz").status, 503);
+  // Nothing moved: the same pending question, no answered turn.
+  const json next = json::parse(Call(*api, "GET", "/v1/sessions/" + id + "/next-question").body);
+  EXPECT_EQ(next["turn"], 1);
+  EXPECT_EQ(json::parse(Call(*api, "GET", "/v1/sessions/" + id + "/prediction").body)["turns"], 0);
+  // The cause goes away: the same request succeeds.
+  store_->fail_writes = false;
+  r = Call(*api, "POST", "/v1/sessions/" + id + "/turns", turn);
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(Call(*api, "GET", "/readyz").status, 200);
+  EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
+}
+
+TEST_F(ApiTest, RestartResumesOpenSessionsWhereTheyWere) {
+  std::string id;
+  json before;
+  {
+    auto api = MakeApi(bundle_);
+    const json created = json::parse(Call(*api, "POST", "/v1/sessions",
+                                          {{"participant_ref", "p"},
+                                           {"mode", "simulated"},
+                                           {"simulator", bundle_->participants[1].id}})
+                                         .body);
+    id = created["session_id"];
+    json next = created["next_question"];
+    for (int t = 1; t <= 3 && !next["done"].get<bool>(); ++t) {
+      HttpResponse r = Call(*api, "POST", "/v1/sessions/" + id + "/turns",
+                            {{"turn", t}, {"question_id", next["question"]["id"]}});
+      ASSERT_EQ(r.status, 200) << r.body;
+      next = json::parse(r.body)["next_question"];
+    }
+    before = json::parse(Call(*api, "GET", "/v1/sessions/" + id).body);
+  }
+  auto api = MakeApi(bundle_);
+  EXPECT_EQ(api->resumed_sessions(), 1);
+  const json after = json::parse(Call(*api, "GET", "/v1/sessions/" + id).body);
+  EXPECT_EQ(after["transcript"], before["transcript"]);
+  EXPECT_EQ(after["next_question"], before["next_question"]);
+  EXPECT_EQ(after["prediction"], before["prediction"]);
+}
+
+TEST_F(ApiTest, ASessionOfAnotherBundleIsKeptButRefusesNewTurns) {
+  std::string id;
+  {
+    auto api = MakeApi(bundle_);
+    const json created = json::parse(Call(*api, "POST", "/v1/sessions",
+                                          {{"participant_ref", "p"},
+                                           {"mode", "simulated"},
+                                           {"simulator", bundle_->participants[0].id}})
+                                         .body);
+    id = created["session_id"];
+    json next = created["next_question"];
+    for (int t = 1; t <= 4 && !next["done"].get<bool>(); ++t) {
+      HttpResponse r = Call(*api, "POST", "/v1/sessions/" + id + "/turns",
+                            {{"turn", t}, {"question_id", next["question"]["id"]}});
+      next = json::parse(r.body)["next_question"];
+    }
+  }
+  auto api = MakeApi(other_);
+  HttpResponse show = Call(*api, "GET", "/v1/sessions/" + id);
+  ASSERT_EQ(show.status, 200);
+  const json j = json::parse(show.body);
+  if (j.contains("stale")) {
+    EXPECT_THAT(j["stale"].get<std::string>(), HasSubstr("does not replay"));
+    EXPECT_EQ(Call(*api, "GET", "/v1/sessions/" + id + "/next-question").status, 409);
+  } else {
+    // The other bundle happened to make the same choices: then it may go on.
+    EXPECT_EQ(Call(*api, "GET", "/v1/sessions/" + id + "/next-question").status, 200);
+  }
+}
+
+TEST_F(ApiTest, RoutesAreTemplatedForMetrics) {
+  EXPECT_EQ(Api::RouteOf("POST", "/v1/sessions/abc/turns"), "POST /v1/sessions/{id}/turns");
+  EXPECT_EQ(Api::RouteOf("GET", "/v1/sessions?limit=3"), "GET /v1/sessions");
+  EXPECT_EQ(Api::RouteOf("GET", "/v1/sessions/abc"), "GET /v1/sessions/{id}");
+  EXPECT_EQ(Api::RouteOf("GET", "/healthz"), "GET /healthz");
+  EXPECT_EQ(Api::RouteOf("GET", "/secret/../x"), "other");
+  auto api = MakeApi(bundle_);
+  api->Observe("GET /healthz", 200, 0.002);
+  const std::string m = api->MetricsText();
+  EXPECT_THAT(m, HasSubstr("screener_http_requests_total{route=\"GET /healthz\",code=\"200\"} 1"));
+  EXPECT_THAT(m, HasSubstr("le=\"0.0025\"} 1"));
+  EXPECT_THAT(m, HasSubstr("screener_open_sessions 0"));
+}
+
+TEST_F(ApiTest, ProblemsAreRfc9457) {
+  const HttpResponse p = Problem(409, "Conflict", "why");
+  EXPECT_EQ(p.content_type, "application/problem+json");
+  EXPECT_EQ(
+      json::parse(p.body),
+      json({{"type", "about:blank"}, {"title", "Conflict"}, {"status", 409}, {"detail", "why"}}));
+}
+
+}  // namespace
+}  // namespace screener::server
