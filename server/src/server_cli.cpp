@@ -45,7 +45,9 @@ std::string SessionIdOf(const std::string& target) {
 
 struct ServeArgs {
   std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
-  int threads = 2;
+  // Handlers block on the store's fsync; 4 threads keep 2 cores busy
+  // (docs/benchmarks.md: 1,277 turns/s with 2, 1,531 with 4 and 8).
+  int threads = 4;
   std::size_t body_limit = 64 * 1024;
   int max_connections = 512, read_timeout_ms = 10000;
   double rate = 200, burst = 400;

@@ -244,6 +244,8 @@ def healthz():
 
 if __name__ == "__main__":
     import logging
+    from werkzeug.serving import WSGIRequestHandler
+    WSGIRequestHandler.protocol_version = "HTTP/1.1"  # keep-alive, as the load client expects
     logging.getLogger("werkzeug").setLevel(logging.ERROR)
     print(f"listening on 127.0.0.1:{PORT}", flush=True)
-    app.run(host="127.0.0.1", port=PORT, threaded=True)
+    app.run(host="127.0.0.1", port=PORT, threaded=True, request_handler=WSGIRequestHandler)

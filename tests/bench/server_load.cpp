@@ -41,10 +41,12 @@ struct Client {
   beast::tcp_stream stream{ioc};
   beast::flat_buffer buffer;
   std::string host, port, token;
+  bool open_ = false;
   void Connect() {
     tcp::resolver r(ioc);
     stream.connect(r.resolve(host, port));
     stream.socket().set_option(tcp::no_delay(true));
+    open_ = true;
   }
   http::response<http::string_body> Do(http::verb verb, const std::string& target,
                                        const std::string& body = "") {
@@ -57,9 +59,15 @@ struct Client {
     }
     req.prepare_payload();
     req.keep_alive(true);
+    if (!open_) Connect();
     http::write(stream, req);
     http::response<http::string_body> res;
     http::read(stream, buffer, res);
+    if (!res.keep_alive()) {  // the server closes after each response: reconnect next time
+      beast::error_code ec;
+      stream.socket().close(ec);
+      open_ = false;
+    }
     return res;
   }
 };
