@@ -15,6 +15,7 @@
 #include "binary_io.h"
 #include "fused_adam.h"
 #include "torch_threads.h"
+#include "torch_util.h"
 
 namespace screener {
 namespace {
@@ -44,14 +45,7 @@ struct QNetImpl : torch::nn::Module {
         l3(register_module("l3", torch::nn::Linear(h, out))),
         relu_out(relu_out) {}
 
-  void Initialize(at::Generator gen) {
-    torch::NoGradGuard no_grad;
-    for (torch::nn::Linear* layer : {&l1, &l2, &l3}) {
-      const double bound = 1.0 / std::sqrt(static_cast<double>((*layer)->weight.size(1)));
-      (*layer)->weight.uniform_(-bound, bound, gen);
-      (*layer)->bias.uniform_(-bound, bound, gen);
-    }
-  }
+  void Initialize(at::Generator gen) { InitializeUniform({&l1, &l2, &l3}, gen); }
 
   torch::Tensor forward(const torch::Tensor& x) {
     torch::Tensor y = l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
@@ -70,11 +64,6 @@ struct QNetImpl : torch::nn::Module {
   bool relu_out;
 };
 TORCH_MODULE(QNet);
-
-std::vector<float> ToVector(const torch::Tensor& t) {
-  torch::Tensor c = t.contiguous();
-  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
-}
 
 constexpr std::string_view kPolicyMagic = "SCRQNET1";
 

@@ -12,6 +12,7 @@
 
 #include "fused_adam.h"
 #include "screener/common/random.h"
+#include "torch_util.h"
 
 namespace screener {
 namespace {
@@ -22,15 +23,7 @@ struct SimNetImpl : torch::nn::Module {
         l2(register_module("l2", torch::nn::Linear(h, h))),
         l3(register_module("l3", torch::nn::Linear(h, c))) {}
 
-  // Redraws every parameter from U(-1/sqrt(fan_in), 1/sqrt(fan_in)) with `gen`.
-  void Initialize(at::Generator gen) {
-    torch::NoGradGuard no_grad;
-    for (torch::nn::Linear* layer : {&l1, &l2, &l3}) {
-      const double bound = 1.0 / std::sqrt(static_cast<double>((*layer)->weight.size(1)));
-      (*layer)->weight.uniform_(-bound, bound, gen);
-      (*layer)->bias.uniform_(-bound, bound, gen);
-    }
-  }
+  void Initialize(at::Generator gen) { InitializeUniform({&l1, &l2, &l3}, gen); }
 
   torch::Tensor forward(const torch::Tensor& x) {
     return l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
@@ -39,11 +32,6 @@ struct SimNetImpl : torch::nn::Module {
   torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr};
 };
 TORCH_MODULE(SimNet);
-
-std::vector<float> ToVector(const torch::Tensor& t) {
-  torch::Tensor c = t.contiguous();
-  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
-}
 
 // One-hot rows for `idx` (into `questions`) and their targets.
 void Batch(const std::vector<std::size_t>& questions, const std::vector<float>& targets,

@@ -4,9 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../test_paths.h"
+#include "../tiny_bundle.h"
 #include "screener/models/screening.h"
-#include "screener/models/synthetic_cohort.h"
 
 namespace screener::client {
 namespace {
@@ -16,23 +15,15 @@ namespace {
 class ReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(screener::testing::SourcePath("schema/questions.json"));
+    auto cat = screener::testing::ShippedCatalogue();
     ASSERT_TRUE(cat.ok());
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     dir_ = new screener::testing::TempDir();
-    SynthOptions o;
-    o.participants = 6;
-    o.mci_fraction = 0.5;
-    o.with_question_ids = true;
-    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
-    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    auto corpus = screener::testing::SmallCohort(*catalogue_, dir_->File("cohort"), 6, 0.5);
     ASSERT_TRUE(corpus.ok());
-    BundleTrainOptions bo;
-    bo.pipeline = *PipelineProfile("quick");
-    bo.pipeline.simulator.hidden = 16;
-    bo.pipeline.dqn.hidden = 16;
-    bo.pipeline.dqn.episodes_per_participant = 2;
-    ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", dir_->File("bundle"), bo).ok());
+    ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", dir_->File("bundle"),
+                            screener::testing::TinyBundleOptions())
+                    .ok());
     auto b = LoadBundle(dir_->File("bundle"), *catalogue_);
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     bundle_ = b->release();

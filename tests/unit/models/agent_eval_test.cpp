@@ -6,8 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "../test_paths.h"
-#include "screener/models/synthetic_cohort.h"
+#include "../tiny_bundle.h"
 
 namespace screener {
 namespace {
@@ -17,16 +16,11 @@ using json = nlohmann::json;
 class AgentEvalTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    auto cat = testing::ShippedCatalogue();
     ASSERT_TRUE(cat.ok());
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     dir_ = new testing::TempDir();
-    SynthOptions o;
-    o.participants = 14;
-    o.mci_fraction = 0.4;
-    o.with_question_ids = true;
-    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->path()).ok());
-    auto corpus = LoadCorpus(dir_->path(), *catalogue_);
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->path(), 14, 0.4);
     ASSERT_TRUE(corpus.ok());
     corpus_ = new Corpus(std::move(corpus).value());
   }

@@ -6,9 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../test_paths.h"
+#include "../tiny_bundle.h"
 #include "screener/common/hash.h"
-#include "screener/models/synthetic_cohort.h"
 
 namespace screener {
 namespace {
@@ -20,16 +19,11 @@ using ::testing::HasSubstr;
 class BundleTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    auto cat = testing::ShippedCatalogue();
     ASSERT_TRUE(cat.ok());
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     dir_ = new testing::TempDir();
-    SynthOptions o;
-    o.participants = 10;
-    o.mci_fraction = 0.4;
-    o.with_question_ids = true;
-    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
-    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->File("cohort"), 10, 0.4);
     ASSERT_TRUE(corpus.ok());
     corpus_ = new Corpus(std::move(corpus).value());
     auto manifest = TrainBundle(*corpus_, *catalogue_, "cohort", dir_->File("bundle"), Options());
@@ -40,14 +34,7 @@ class BundleTest : public ::testing::Test {
     delete catalogue_;
     delete dir_;
   }
-  static BundleTrainOptions Options() {
-    BundleTrainOptions o;
-    o.pipeline = *PipelineProfile("quick");
-    o.pipeline.simulator.hidden = 16;
-    o.pipeline.dqn.hidden = 16;
-    o.pipeline.dqn.episodes_per_participant = 2;
-    return o;
-  }
+  static BundleTrainOptions Options() { return testing::TinyBundleOptions(); }
   // A copy of the bundle to damage.
   std::string Copy() {
     const std::string to = scratch_.File("copy");

@@ -2,8 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../test_paths.h"
-#include "screener/models/synthetic_cohort.h"
+#include "../tiny_bundle.h"
 
 namespace screener {
 namespace {
@@ -11,23 +10,15 @@ namespace {
 class ScreeningTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    auto cat = testing::ShippedCatalogue();
     ASSERT_TRUE(cat.ok());
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     dir_ = new testing::TempDir();
-    SynthOptions o;
-    o.participants = 8;
-    o.mci_fraction = 0.5;
-    o.with_question_ids = true;
-    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
-    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->File("cohort"), 8, 0.5);
     ASSERT_TRUE(corpus.ok());
-    BundleTrainOptions bo;
-    bo.pipeline = *PipelineProfile("quick");
-    bo.pipeline.simulator.hidden = 16;
-    bo.pipeline.dqn.hidden = 16;
-    bo.pipeline.dqn.episodes_per_participant = 2;
-    ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", dir_->File("bundle"), bo).ok());
+    ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", dir_->File("bundle"),
+                            testing::TinyBundleOptions())
+                    .ok());
     auto b = LoadBundle(dir_->File("bundle"), *catalogue_);
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     bundle_ = b->release();

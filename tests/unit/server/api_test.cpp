@@ -6,8 +6,7 @@
 #include <atomic>
 #include <nlohmann/json.hpp>
 
-#include "../test_paths.h"
-#include "screener/models/synthetic_cohort.h"
+#include "../tiny_bundle.h"
 
 namespace screener::server {
 namespace {
@@ -75,26 +74,17 @@ class FlakyStore final : public Store {
 class ApiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+    auto cat = testing::ShippedCatalogue();
     ASSERT_TRUE(cat.ok());
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     dir_ = new testing::TempDir();
-    SynthOptions o;
-    o.participants = 8;
-    o.mci_fraction = 0.5;
-    o.with_question_ids = true;
-    ASSERT_TRUE(WriteSyntheticCohort(*catalogue_, o, dir_->File("cohort")).ok());
-    auto corpus = LoadCorpus(dir_->File("cohort"), *catalogue_);
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->File("cohort"), 8, 0.5);
     ASSERT_TRUE(corpus.ok());
     for (int seed : {1, 2}) {
-      BundleTrainOptions bo;
-      bo.pipeline = *PipelineProfile("quick");
-      bo.pipeline.simulator.hidden = 16;
-      bo.pipeline.dqn.hidden = 16;
-      bo.pipeline.dqn.episodes_per_participant = 2;
-      bo.pipeline.seed = static_cast<std::uint64_t>(seed);
       const std::string out = dir_->File("bundle" + std::to_string(seed));
-      ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", out, bo).ok());
+      ASSERT_TRUE(TrainBundle(*corpus, *catalogue_, "cohort", out,
+                              testing::TinyBundleOptions(static_cast<std::uint64_t>(seed)))
+                      .ok());
       auto b = LoadBundle(out, *catalogue_);
       ASSERT_TRUE(b.ok());
       (seed == 1 ? bundle_ : other_) = b->release();

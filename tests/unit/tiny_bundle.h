@@ -1,0 +1,44 @@
+// Shared fixtures for tests that need the shipped catalogue, a small labelled
+// synthetic cohort or a tiny trained bundle (models, server and client tests).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "screener/common/catalogue.h"
+#include "screener/common/corpus.h"
+#include "screener/models/bundle.h"
+#include "screener/models/synthetic_cohort.h"
+#include "test_paths.h"
+
+namespace screener::testing {
+
+inline Result<QuestionCatalogue> ShippedCatalogue() {
+  return QuestionCatalogue::Load(SourcePath("schema/questions.json"));
+}
+
+// Writes a synthetic cohort of `participants` (with question ids) to `dir`
+// and loads it.
+inline Result<Corpus> SmallCohort(const QuestionCatalogue& catalogue, const std::string& dir,
+                                  int participants, double mci_fraction) {
+  SynthOptions o;
+  o.participants = participants;
+  o.mci_fraction = mci_fraction;
+  o.with_question_ids = true;
+  SCREENER_RETURN_IF_ERROR(WriteSyntheticCohort(catalogue, o, dir).status());
+  return LoadCorpus(dir, catalogue);
+}
+
+// The quick profile shrunk further (16 hidden units, 2 episodes per
+// participant): a bundle in well under a second.
+inline BundleTrainOptions TinyBundleOptions(std::uint64_t seed = 20190804) {
+  BundleTrainOptions bo;
+  bo.pipeline = *PipelineProfile("quick");
+  bo.pipeline.simulator.hidden = 16;
+  bo.pipeline.dqn.hidden = 16;
+  bo.pipeline.dqn.episodes_per_participant = 2;
+  bo.pipeline.seed = seed;
+  return bo;
+}
+
+}  // namespace screener::testing
