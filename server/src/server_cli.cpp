@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <spdlog/async.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -55,7 +56,14 @@ struct ServeArgs {
 };
 
 int Serve(const ServeArgs& a) {
-  auto log = spdlog::stderr_logger_mt("screener-server");
+  // Asynchronous: request threads only queue their log line; one thread
+  // writes them to stderr (flushed at start-up and at shutdown).
+  spdlog::init_thread_pool(8192, 1);
+  auto log = spdlog::create_async<spdlog::sinks::stderr_sink_mt>("screener-server");
+  // Start-up and shutdown lines are written synchronously (a supervisor or a
+  // test reading the log right after start sees them).
+  auto boot = spdlog::stderr_logger_mt("screener-server-boot");
+  boot->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
   log->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
   const std::size_t colon = a.listen.rfind(':');
   if (colon == std::string::npos) return Fail("--listen must be HOST:PORT, got '" + a.listen + "'");
@@ -132,9 +140,9 @@ int Serve(const ServeArgs& a) {
       return;
     }
   });
-  log->info("listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={}",
-            srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
-            (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads);
+  boot->info("listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={}",
+             srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
+             (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads);
   std::printf("listening on %s:%u\n", ho.host.c_str(), srv->port());
   std::fflush(stdout);
   srv->Run();
@@ -142,8 +150,9 @@ int Serve(const ServeArgs& a) {
   signals.join();
   server->reset();
   api->reset();
-  store->reset();  // closes the database (WAL checkpoint)
-  log->info("stopped cleanly");
+  store->reset();      // closes the database (WAL checkpoint)
+  spdlog::shutdown();  // drains the request-log queue first
+  boot->info("stopped cleanly");
   return 0;
 }
 

@@ -543,6 +543,9 @@ Status CheckLimit(int limit, std::string_view what) {
 }
 
 class SqliteStore final : public Store {
+  struct PendingAudit;  // the group commit's queue entries (defined below)
+  struct PendingWrite;
+
  public:
   SqliteStore(std::string path, StoreOptions options, sqlite3* db)
       : path_(std::move(path)), options_(std::move(options)), db_(db) {}
@@ -808,48 +811,65 @@ class SqliteStore final : public Store {
     if (std::isnan(turn.p_mci) || std::isnan(turn.p_nl)) {
       return Status::InvalidArgument("AppendTurn: p_mci and p_nl must be numbers, got NaN");
     }
-    // Group commit: concurrent appends queue up; whoever holds the lock next
-    // writes every queued append in one transaction (a savepoint each, so one
-    // refusal does not undo the others) and one fsync, then hands each caller
-    // its own outcome. An append is acknowledged only after that commit.
-    PendingAppend me{&turn};
+    // Group commit: concurrent appends (and audit entries) queue up; whoever
+    // holds the lock next writes every queued write in one transaction (a
+    // savepoint each, so one refusal does not undo the others) and one fsync,
+    // then hands each caller its own outcome. A write is acknowledged only
+    // after that commit.
+    PendingWrite me;
+    me.turn = &turn;
+    RunGroupCommit(&me, kWhat);
+    return std::move(me.result);
+  }
+
+  // Queues `me`, then either finds it written by another caller's commit or
+  // writes the whole queue (see AppendTurn).
+  void RunGroupCommit(PendingWrite* me, std::string_view kWhat) {
     {
       std::lock_guard q(queue_mu_);
-      queue_.push_back(&me);
+      queue_.push_back(me);
     }
     std::lock_guard lock(mu_);
-    std::vector<PendingAppend*> batch;
+    std::vector<PendingWrite*> batch;
     {
       std::lock_guard q(queue_mu_);
-      if (me.done) return std::move(me.result);
+      if (me->done) return;
       batch.swap(queue_);
     }
     Status batch_status = WriteLocked(kWhat, [&]() -> Status {
       Transaction tx(db_, kWhat);
       SCREENER_RETURN_IF_ERROR(tx.Begin());
-      bool any_inserted = false;
-      for (PendingAppend* p : batch) {
-        SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT append_one", kWhat));
-        p->result = AppendOneLocked(*p->turn, kWhat);
-        const bool inserted = p->result.ok() && p->result->kind == AppendOutcome::kInserted;
-        if (!inserted) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO append_one", kWhat));
-        SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE append_one", kWhat));
-        any_inserted = any_inserted || inserted;
+      bool any_written = false;
+      for (PendingWrite* p : batch) {
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT write_one", kWhat));
+        bool written;
+        if (p->turn) {
+          p->result = AppendOneLocked(*p->turn, kWhat);
+          written = p->result.ok() && p->result->kind == AppendOutcome::kInserted;
+        } else {
+          p->status = AuditLocked(p->audit);
+          written = p->status.ok();
+        }
+        if (!written) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO write_one", kWhat));
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE write_one", kWhat));
+        any_written = any_written || written;
       }
-      if (!any_inserted) return Status::Ok();  // nothing to make durable; rolls back
+      if (!any_written) return Status::Ok();  // nothing to make durable; rolls back
       return tx.Commit();
     });
     {
       std::lock_guard q(queue_mu_);
-      for (PendingAppend* p : batch) {
+      for (PendingWrite* p : batch) {
         // A failed transaction undoes the whole batch, and outcomes read
         // inside it (a duplicate of a turn inserted earlier in the batch) are
         // void too: every caller gets the failure and may retry.
-        if (!batch_status.ok()) p->result = batch_status;
+        if (!batch_status.ok()) {
+          p->result = batch_status;
+          p->status = batch_status;
+        }
         p->done = true;
       }
     }
-    return std::move(me.result);
   }
 
   // One append inside the caller's transaction (see AppendTurn).
@@ -954,19 +974,26 @@ class SqliteStore final : public Store {
 
   Status Audit(std::optional<std::int64_t> token_id, std::string_view action,
                std::string_view session_id, std::string_view detail) override {
+    // Joins the group commit of turns (see AppendTurn): the entry is durable
+    // when this returns OK, usually in the same fsync as concurrent turns.
+    PendingWrite me;
+    me.audit = {token_id, std::string(action), std::string(session_id), std::string(detail)};
+    RunGroupCommit(&me, "Audit");
+    return me.status;
+  }
+
+  // One audit entry inside the caller's transaction.
+  Status AuditLocked(const PendingAudit& a) {
     constexpr std::string_view kWhat = "Audit";
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Status {
-      SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO audit_log (at, token_id, action, "
-                                                "session_id, detail) VALUES (?1, ?2, ?3, ?4, ?5)",
-                                                kWhat));
-      s.Bind(1, Now());
-      s.Bind(2, token_id);
-      s.Bind(3, action);
-      s.BindTextOrNull(4, session_id);
-      s.Bind(5, detail);
-      return s.Run();
-    });
+    SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO audit_log (at, token_id, action, "
+                                              "session_id, detail) VALUES (?1, ?2, ?3, ?4, ?5)",
+                                              kWhat));
+    s.Bind(1, Now());
+    s.Bind(2, a.token_id);
+    s.Bind(3, a.action);
+    s.BindTextOrNull(4, a.session_id);
+    s.Bind(5, a.detail);
+    return s.Run();
   }
 
   Result<std::vector<AuditRecord>> AuditLog(int limit) override {
@@ -1112,14 +1139,21 @@ class SqliteStore final : public Store {
   const std::string path_;
   const StoreOptions options_;
   std::mutex mu_;
-  // Appends waiting for the next group commit (see AppendTurn).
-  struct PendingAppend {
-    const TurnRecord* turn;
+  // Writes waiting for the next group commit (see AppendTurn): a turn, or
+  // an audit entry when `turn` is null.
+  struct PendingAudit {
+    std::optional<std::int64_t> token_id;
+    std::string action, session_id, detail;
+  };
+  struct PendingWrite {
+    const TurnRecord* turn = nullptr;
+    PendingAudit audit;
     Result<AppendOutcome> result = Status::Internal("AppendTurn: not written");
+    Status status = Status::Internal("Audit: not written");
     bool done = false;  // guarded by queue_mu_
   };
   std::mutex queue_mu_;
-  std::vector<PendingAppend*> queue_;  // guarded by queue_mu_
+  std::vector<PendingWrite*> queue_;  // guarded by queue_mu_
   sqlite3* db_;  // guarded by mu_; null after a failed reopen (see ConnectLocked)
   bool reopen_before_write_ = false;                      // guarded by mu_ (see WriteLocked)
   std::unordered_map<const char*, sqlite3_stmt*> cache_;  // guarded by mu_; keyed by SQL address
