@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../tiny_bundle.h"
+#include "screener/models/screening.h"
 
 namespace screener::server {
 namespace {
@@ -207,15 +208,28 @@ TEST_F(ApiTest, ASessionOfAnotherBundleIsKeptButRefusesNewTurns) {
       next = json::parse(r.body)["next_question"];
     }
   }
+  // Whether the other bundle's agent would have asked the stored questions.
+  ScreeningOptions so;
+  so.simulator = other_->FindParticipant(bundle_->participants[0].id);
+  so.max_turns = other_->environment.max_turns;
+  auto replay = ScreeningSession::Start(*other_, *catalogue_, so);
+  ASSERT_TRUE(replay.ok());
+  bool replays = true;
+  const auto stored = store_->GetTurns(id);
+  ASSERT_TRUE(stored.ok());
+  for (const TurnRecord& t : *stored)
+    replays = replays && replay->Apply(*catalogue_->IndexOf(t.question_id), t.response_vector).ok();
+
   auto api = MakeApi(other_);
   HttpResponse show = Call(*api, "GET", "/v1/sessions/" + id);
   ASSERT_EQ(show.status, 200);
   const json j = json::parse(show.body);
-  if (j.contains("stale")) {
+  EXPECT_EQ(j.contains("stale"), !replays) << show.body;
+  if (!replays) {
     EXPECT_THAT(j["stale"].get<std::string>(), HasSubstr("does not replay"));
     EXPECT_EQ(Call(*api, "GET", "/v1/sessions/" + id + "/next-question").status, 409);
+    EXPECT_EQ(j["transcript"].size(), store_->GetTurns(id)->size());  // still readable
   } else {
-    // The other bundle happened to make the same choices: then it may go on.
     EXPECT_EQ(Call(*api, "GET", "/v1/sessions/" + id + "/next-question").status, 200);
   }
 }
