@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "report_util.h"
 #include "screener/models/report.h"
 
 namespace screener {
@@ -13,17 +14,6 @@ std::string Pm(const nlohmann::json& m) {
   std::snprintf(buf, sizeof buf, "%.3f ± %.3f", m.at("mean").get<double>(),
                 m.at("sd").get<double>());
   return buf;
-}
-
-const char* PolicyTitle(const std::string& p) {
-  if (p == "corpus_all") return "Corpus, all turns";
-  if (p == "corpus") return "Corpus@k (first k real questions, real responses)";
-  if (p == "rl_T") return "RL(T=k): agent trained and run with budget k";
-  if (p == "pi") return "π*@k: the T=max agent's episode truncated at k";
-  if (p == "pi_real") return "π*@k with real responses where answered";
-  if (p == "random") return "Random questions @k";
-  if (p == "ranked") return "Fixed order ranked by univariate AUC @k";
-  return "?";
 }
 
 }  // namespace
@@ -52,7 +42,9 @@ Result<std::string> RenderEvaluationMarkdown(const std::string& results_json) {
       const std::string p = r.at("policy").get<std::string>();
       if (p != current) {
         current = p;
-        o << "\n### " << PolicyTitle(p) << "\n\n| k | AUC | Sensitivity | Specificity | F1 |\n"
+        o << "\n### "
+          << (report_internal::PolicyTitle(p) ? report_internal::PolicyTitle(p) : p.c_str())
+          << "\n\n| k | AUC | Sensitivity | Specificity | F1 |\n"
           << "|---|---|---|---|---|\n";
       }
       o << "| " << (p == "corpus_all" ? std::string("all") : std::to_string(r.at("k").get<int>()))

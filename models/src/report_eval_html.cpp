@@ -17,6 +17,7 @@ namespace {
 using json = nlohmann::json;
 using report_internal::Fmt;
 using report_internal::HtmlEscape;
+using report_internal::PolicyTitle;
 
 // ------------------------------------------------------------ reading
 // Field access that names the offending field (dotted path) when it is
@@ -278,17 +279,6 @@ Evaluation Read(const json& doc) {
 }
 
 // ------------------------------------------------------------ rendering
-const char* PolicyTitle(const std::string& p) {
-  if (p == "corpus_all") return "Corpus, all turns";
-  if (p == "corpus") return "Corpus@k (first k real questions, real responses)";
-  if (p == "rl_T") return "RL(T=k): agent trained and run with budget k";
-  if (p == "pi") return "π*@k: the T=max agent's episode truncated at k";
-  if (p == "pi_real") return "π*@k with real responses where answered";
-  if (p == "random") return "Random questions @k";
-  if (p == "ranked") return "Fixed order ranked by univariate AUC @k";
-  return nullptr;
-}
-
 // Policies drawn in the chart, with their legend labels and colours.
 struct ChartPolicy {
   const char* name;

@@ -49,4 +49,15 @@ std::string HtmlPageStart(const std::string& title, const std::string& extra_css
          extra_css + "</style></head><body>\n";
 }
 
+const char* PolicyTitle(const std::string& p) {
+  if (p == "corpus_all") return "Corpus, all turns";
+  if (p == "corpus") return "Corpus@k (first k real questions, real responses)";
+  if (p == "rl_T") return "RL(T=k): agent trained and run with budget k";
+  if (p == "pi") return "π*@k: the T=max agent's episode truncated at k";
+  if (p == "pi_real") return "π*@k with real responses where answered";
+  if (p == "random") return "Random questions @k";
+  if (p == "ranked") return "Fixed order ranked by univariate AUC @k";
+  return nullptr;
+}
+
 }  // namespace screener::report_internal

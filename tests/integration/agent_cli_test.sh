@@ -10,21 +10,8 @@ LAB="$BIN/screener-lab"
 V="/usr/bin/python3 $SRC/tests/integration/validate_json.py"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-check() {  # check NAME CMD...
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run CODE NAME CMD... : stdout in $TMP/out, stderr in $TMP/err
-  local code=$1 name=$2 got=0
-  shift 2
-  "$@" >"$TMP/out" 2>"$TMP/err" || got=$?
-  if [ "$got" -eq "$code" ]; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: $name: exit $got, expected $code"; cat "$TMP/err"; fi
-}
-err_has() { grep -qF -- "$1" "$TMP/err"; }
+# shellcheck source=lib.sh
+source "$SRC/tests/integration/lib.sh"
 
 run 0 "synth" "$LAB" synth --participants 12 --mci-fraction 0.4 --seed 5 --out "$TMP/raw"
 run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/labels.csv" --out "$TMP/c"
@@ -73,5 +60,4 @@ run 1 "evaluate with unknown masking" "$LAB" evaluate --corpus "$TMP/c" --out "$
 check "unknown masking named" err_has "bogus"
 check "no results for bad flags" test ! -e "$TMP/y.json"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -9,21 +9,8 @@ LAB="$BIN/screener-lab"
 V="/usr/bin/python3 $SRC/tests/integration/validate_json.py"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-check() {
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run CODE NAME CMD...
-  local code=$1 name=$2
-  shift 2
-  "$@" >"$TMP/out" 2>"$TMP/err"
-  local got=$?
-  if [ "$got" -eq "$code" ]; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: $name: exit $got, expected $code"; cat "$TMP/err"; fi
-}
+# shellcheck source=lib.sh
+source "$SRC/tests/integration/lib.sh"
 
 run 0 "synth" "$LAB" synth --participants 24 --mci-fraction 0.4 --seed 3 --out "$TMP/raw"
 run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/labels.csv" --out "$TMP/c"
@@ -81,5 +68,4 @@ run 1 "unlabelled corpus" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/x.json"
 check "labels needed" grep -q "no labels.csv" "$TMP/err"
 check "no partial results" test ! -e "$TMP/x.json"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

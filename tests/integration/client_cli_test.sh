@@ -19,21 +19,8 @@ cleanup() {
   rm -rf "$TMP"
 }
 trap cleanup EXIT
-pass=0
-fail=0
-check() {  # check NAME CMD...
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run CODE NAME CMD... : stdout in $TMP/out, stderr in $TMP/err
-  local code=$1 name=$2 got=0
-  shift 2
-  "$@" >"$TMP/out" 2>"$TMP/err" || got=$?
-  if [ "$got" -eq "$code" ]; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: $name: exit $got, expected $code"; cat "$TMP/err"; fi
-}
-err_has() { grep -qF -- "$1" "$TMP/err"; }
+# shellcheck source=lib.sh
+source "$SRC/tests/integration/lib.sh"
 json_ok() {  # json_ok NAME FILE PYTHON: assertions on d = the file's JSON
   local name=$1 file=$2 code=$3
   if /usr/bin/python3 -c "import json, sys
@@ -200,5 +187,4 @@ check "certificate failure explained" err_has "certificate verify failed"
 run 0 "https --insecure" "$CLI" sessions list "${TLS[@]}" --insecure
 run 1 "plain http to the TLS port" "$CLI" sessions list --server "http://127.0.0.1:$PORT" --token "$TOKEN" --timeout-ms 3000
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
