@@ -560,9 +560,8 @@ HttpResponse Api::Impl::CreateSession(const HttpRequest& req, const TokenRecord&
   r.created_ms = r.updated_ms = NowMs();
   auto engine = StartEngine(r);
   if (!engine.ok()) return FromStatus(engine.status());
-  Status st = store->CreateSession(r);
+  Status st = store->CreateSession(r, SessionAudit{tok.id, "session.create", r.mode});
   if (!st.ok()) return FromStatus(st);
-  (void)store->Audit(tok.id, "session.create", r.id, r.mode);
   auto ls = std::make_shared<LiveSession>();
   ls->record = r;
   ls->engine.emplace(std::move(engine).value());
@@ -691,9 +690,9 @@ HttpResponse Api::Impl::EndSession(const HttpRequest& req, const TokenRecord& to
   episode["turns"] = qs;
   if (ls->engine) episode["prediction"] = PredictionJson(ls->engine->prediction());
   episode["reason"] = reason;
-  Status st = store->EndSession(id, reason, episode.dump(), bundle->bundle_id);
+  Status st = store->EndSession(id, reason, episode.dump(), bundle->bundle_id,
+                                SessionAudit{tok.id, "session.end", reason});
   if (!st.ok()) return FromStatus(st);
-  (void)store->Audit(tok.id, "session.end", id, reason);
   ls->record.status = "ended";
   ls->record.end_reason = reason;
   json out = SessionSummary(*ls);

@@ -543,8 +543,7 @@ Status CheckLimit(int limit, std::string_view what) {
 }
 
 class SqliteStore final : public Store {
-  struct PendingAudit;  // the group commit's queue entries (defined below)
-  struct PendingWrite;
+  struct PendingWrite;  // the group commit's queue entries (defined below)
 
  public:
   SqliteStore(std::string path, StoreOptions options, sqlite3* db)
@@ -640,33 +639,47 @@ class SqliteStore final : public Store {
 
   // --- Sessions -------------------------------------------------------------
 
-  Status CreateSession(const SessionRecord& session) override {
+  Status CreateSession(const SessionRecord& session,
+                       const std::optional<SessionAudit>& audit) override {
+    // Joins the group commit (see AppendTurn); the session and its audit
+    // entry share one savepoint.
+    Status out = Status::Internal("CreateSession: not written");
+    PendingWrite me;
+    me.write = [&]() {
+      out = CreateOneLocked(session);
+      if (out.ok() && audit) {
+        out = AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
+      }
+      return out.ok();
+    };
+    if (Status batch = RunGroupCommit(&me, "CreateSession"); !batch.ok()) return batch;
+    return out;
+  }
+
+  // One session insert inside the caller's transaction (see CreateSession).
+  Status CreateOneLocked(const SessionRecord& session) {
     constexpr std::string_view kWhat = "CreateSession";
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Status {
-      SCREENER_ASSIGN_OR_RETURN(
-          Stmt s, Prepare("INSERT INTO sessions (id, token_id, participant_ref, mode, simulator, "
-                          "max_turns, bundle_id, status, created_at, updated_at) "
-                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 'open', ?8, ?8)",
-                          kWhat));
-      s.Bind(1, session.id);
-      s.Bind(2, session.token_id);
-      s.Bind(3, session.participant_ref);
-      s.Bind(4, session.mode);
-      s.BindTextOrNull(5, session.simulator);
-      s.Bind(6, session.max_turns);
-      s.Bind(7, session.bundle_id);
-      s.Bind(8, Now());
-      Status st = s.Run();
-      if (st.code() == StatusCode::kAlreadyExists) {
-        return Status::AlreadyExists("CreateSession: session " + session.id + " already exists");
-      }
-      if (!st.ok() && s.ExtendedErrcode() == SQLITE_CONSTRAINT_FOREIGNKEY) {
-        return Status::InvalidArgument("CreateSession: no token " +
-                                       std::to_string(session.token_id));
-      }
-      return st;
-    });
+    SCREENER_ASSIGN_OR_RETURN(
+        Stmt s, Prepare("INSERT INTO sessions (id, token_id, participant_ref, mode, simulator, "
+                        "max_turns, bundle_id, status, created_at, updated_at) "
+                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 'open', ?8, ?8)",
+                        kWhat));
+    s.Bind(1, session.id);
+    s.Bind(2, session.token_id);
+    s.Bind(3, session.participant_ref);
+    s.Bind(4, session.mode);
+    s.BindTextOrNull(5, session.simulator);
+    s.Bind(6, session.max_turns);
+    s.Bind(7, session.bundle_id);
+    s.Bind(8, Now());
+    Status st = s.Run();
+    if (st.code() == StatusCode::kAlreadyExists) {
+      return Status::AlreadyExists("CreateSession: session " + session.id + " already exists");
+    }
+    if (!st.ok() && s.ExtendedErrcode() == SQLITE_CONSTRAINT_FOREIGNKEY) {
+      return Status::InvalidArgument("CreateSession: no token " + std::to_string(session.token_id));
+    }
+    return st;
   }
 
   Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
@@ -744,42 +757,52 @@ class SqliteStore final : public Store {
   }
 
   Status EndSession(std::string_view id, std::string_view reason, std::string_view episode_json,
-                    std::string_view bundle_id) override {
+                    std::string_view bundle_id, const std::optional<SessionAudit>& audit) override {
+    // Joins the group commit (see AppendTurn); the status change, the episode
+    // and the audit entry share one savepoint, so they are written together
+    // or not at all.
+    Status out = Status::Internal("EndSession: not written");
+    PendingWrite me;
+    me.write = [&]() {
+      out = EndOneLocked(id, reason, episode_json, bundle_id);
+      if (out.ok() && audit) {
+        out = AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
+      }
+      return out.ok();
+    };
+    if (Status batch = RunGroupCommit(&me, "EndSession"); !batch.ok()) return batch;
+    return out;
+  }
+
+  // One session end inside the caller's transaction (see EndSession).
+  Status EndOneLocked(std::string_view id, std::string_view reason, std::string_view episode_json,
+                      std::string_view bundle_id) {
     constexpr std::string_view kWhat = "EndSession";
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Status {
-      Transaction tx(db_, kWhat);
-      SCREENER_RETURN_IF_ERROR(tx.Begin());
-      SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session, LoadSessionLocked(id, kWhat));
-      if (!session) return Status::NotFound("EndSession: no session " + std::string(id));
-      if (session->status == "ended") {
-        return Status::FailedPrecondition("EndSession: session " + std::string(id) +
-                                          " has already ended");
-      }
-      const std::int64_t now = Now();
-      {
-        SCREENER_ASSIGN_OR_RETURN(
-            Stmt s, Prepare("UPDATE sessions SET status = 'ended', ended_at = max(created_at, ?1), "
-                            "end_reason = ?2, updated_at = max(updated_at, ?1) WHERE id = ?3",
-                            kWhat));
-        s.Bind(1, now);
-        s.Bind(2, reason);
-        s.Bind(3, id);
-        SCREENER_RETURN_IF_ERROR(s.Run());
-      }
-      {
-        SCREENER_ASSIGN_OR_RETURN(Stmt s,
-                                  Prepare("INSERT INTO episodes (session_id, bundle_id, "
-                                          "episode_json, created_at) VALUES (?1, ?2, ?3, ?4)",
-                                          kWhat));
-        s.Bind(1, id);
-        s.Bind(2, bundle_id);
-        s.Bind(3, episode_json);
-        s.Bind(4, now);
-        SCREENER_RETURN_IF_ERROR(s.Run());
-      }
-      return tx.Commit();
-    });
+    SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session, LoadSessionLocked(id, kWhat));
+    if (!session) return Status::NotFound("EndSession: no session " + std::string(id));
+    if (session->status == "ended") {
+      return Status::FailedPrecondition("EndSession: session " + std::string(id) +
+                                        " has already ended");
+    }
+    const std::int64_t now = Now();
+    {
+      SCREENER_ASSIGN_OR_RETURN(
+          Stmt s, Prepare("UPDATE sessions SET status = 'ended', ended_at = max(created_at, ?1), "
+                          "end_reason = ?2, updated_at = max(updated_at, ?1) WHERE id = ?3",
+                          kWhat));
+      s.Bind(1, now);
+      s.Bind(2, reason);
+      s.Bind(3, id);
+      SCREENER_RETURN_IF_ERROR(s.Run());
+    }
+    SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO episodes (session_id, bundle_id, "
+                                              "episode_json, created_at) VALUES (?1, ?2, ?3, ?4)",
+                                              kWhat));
+    s.Bind(1, id);
+    s.Bind(2, bundle_id);
+    s.Bind(3, episode_json);
+    s.Bind(4, now);
+    return s.Run();
   }
 
   Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view session_id) override {
@@ -816,15 +839,21 @@ class SqliteStore final : public Store {
     // savepoint each, so one refusal does not undo the others) and one fsync,
     // then hands each caller its own outcome. A write is acknowledged only
     // after that commit.
+    Result<AppendOutcome> out = Status::Internal("AppendTurn: not written");
     PendingWrite me;
-    me.turn = &turn;
-    RunGroupCommit(&me, kWhat);
-    return std::move(me.result);
+    me.write = [&]() {
+      out = AppendOneLocked(turn, kWhat);
+      return out.ok() && out->kind == AppendOutcome::kInserted;
+    };
+    if (Status batch = RunGroupCommit(&me, kWhat); !batch.ok()) return batch;
+    return out;
   }
 
   // Queues `me`, then either finds it written by another caller's commit or
-  // writes the whole queue (see AppendTurn).
-  void RunGroupCommit(PendingWrite* me, std::string_view kWhat) {
+  // writes the whole queue (see AppendTurn). Returns the batch's status: OK
+  // when its transaction committed (or had nothing to commit); then each
+  // write's own outcome is what its `write` recorded.
+  Status RunGroupCommit(PendingWrite* me, std::string_view kWhat) {
     {
       std::lock_guard q(queue_mu_);
       queue_.push_back(me);
@@ -833,7 +862,7 @@ class SqliteStore final : public Store {
     std::vector<PendingWrite*> batch;
     {
       std::lock_guard q(queue_mu_);
-      if (me->done) return;
+      if (me->done) return me->batch_status;
       batch.swap(queue_);
     }
     Status batch_status = WriteLocked(kWhat, [&]() -> Status {
@@ -842,14 +871,7 @@ class SqliteStore final : public Store {
       bool any_written = false;
       for (PendingWrite* p : batch) {
         SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT write_one", kWhat));
-        bool written;
-        if (p->turn) {
-          p->result = AppendOneLocked(*p->turn, kWhat);
-          written = p->result.ok() && p->result->kind == AppendOutcome::kInserted;
-        } else {
-          p->status = AuditLocked(p->audit);
-          written = p->status.ok();
-        }
+        const bool written = p->write();
         if (!written) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO write_one", kWhat));
         SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE write_one", kWhat));
         any_written = any_written || written;
@@ -863,13 +885,11 @@ class SqliteStore final : public Store {
         // A failed transaction undoes the whole batch, and outcomes read
         // inside it (a duplicate of a turn inserted earlier in the batch) are
         // void too: every caller gets the failure and may retry.
-        if (!batch_status.ok()) {
-          p->result = batch_status;
-          p->status = batch_status;
-        }
+        p->batch_status = batch_status;
         p->done = true;
       }
     }
+    return batch_status;
   }
 
   // One append inside the caller's transaction (see AppendTurn).
@@ -976,23 +996,28 @@ class SqliteStore final : public Store {
                std::string_view session_id, std::string_view detail) override {
     // Joins the group commit of turns (see AppendTurn): the entry is durable
     // when this returns OK, usually in the same fsync as concurrent turns.
+    Status out = Status::Internal("Audit: not written");
     PendingWrite me;
-    me.audit = {token_id, std::string(action), std::string(session_id), std::string(detail)};
-    RunGroupCommit(&me, "Audit");
-    return me.status;
+    me.write = [&]() {
+      out = AuditOneLocked(token_id, action, session_id, detail);
+      return out.ok();
+    };
+    if (Status batch = RunGroupCommit(&me, "Audit"); !batch.ok()) return batch;
+    return out;
   }
 
   // One audit entry inside the caller's transaction.
-  Status AuditLocked(const PendingAudit& a) {
+  Status AuditOneLocked(std::optional<std::int64_t> token_id, std::string_view action,
+                        std::string_view session_id, std::string_view detail) {
     constexpr std::string_view kWhat = "Audit";
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO audit_log (at, token_id, action, "
                                               "session_id, detail) VALUES (?1, ?2, ?3, ?4, ?5)",
                                               kWhat));
     s.Bind(1, Now());
-    s.Bind(2, a.token_id);
-    s.Bind(3, a.action);
-    s.BindTextOrNull(4, a.session_id);
-    s.Bind(5, a.detail);
+    s.Bind(2, token_id);
+    s.Bind(3, action);
+    s.BindTextOrNull(4, session_id);
+    s.Bind(5, detail);
     return s.Run();
   }
 
@@ -1141,16 +1166,14 @@ class SqliteStore final : public Store {
   std::mutex mu_;
   // Writes waiting for the next group commit (see AppendTurn): a turn, or
   // an audit entry when `turn` is null.
-  struct PendingAudit {
-    std::optional<std::int64_t> token_id;
-    std::string action, session_id, detail;
-  };
+  // One queued write of the group commit. `write` runs inside the batch's
+  // transaction, under its own savepoint, on whichever thread commits the
+  // batch; it records its outcome in its caller's variables and returns
+  // whether it changed anything (false: its savepoint is rolled back).
   struct PendingWrite {
-    const TurnRecord* turn = nullptr;
-    PendingAudit audit;
-    Result<AppendOutcome> result = Status::Internal("AppendTurn: not written");
-    Status status = Status::Internal("Audit: not written");
-    bool done = false;  // guarded by queue_mu_
+    std::function<bool()> write;
+    Status batch_status = Status::Ok();  // guarded by queue_mu_
+    bool done = false;                   // guarded by queue_mu_
   };
   std::mutex queue_mu_;
   std::vector<PendingWrite*> queue_;  // guarded by queue_mu_

@@ -30,9 +30,9 @@ class FlakyStore final : public Store {
   }
   Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
   Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
-  Status CreateSession(const SessionRecord& s) override {
+  Status CreateSession(const SessionRecord& s, const std::optional<SessionAudit>& a) override {
     if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->CreateSession(s);
+    return inner_->CreateSession(s, a);
   }
   Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
     return inner_->GetSession(id);
@@ -42,10 +42,10 @@ class FlakyStore final : public Store {
     return inner_->ListSessions(t, l, a);
   }
   Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
-  Status EndSession(std::string_view id, std::string_view r, std::string_view e,
-                    std::string_view b) override {
+  Status EndSession(std::string_view id, std::string_view r, std::string_view e, std::string_view b,
+                    const std::optional<SessionAudit>& a) override {
     if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->EndSession(id, r, e, b);
+    return inner_->EndSession(id, r, e, b, a);
   }
   Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
     return inner_->GetEpisode(id);

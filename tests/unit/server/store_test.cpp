@@ -838,6 +838,48 @@ TEST_F(StoreTest, AuditLogIsNewestFirst) {
   EXPECT_EQ(store_->Audit(token + 100, "x", "", "").code(), StatusCode::kInvalidArgument);
 }
 
+TEST_F(StoreTest, SessionWritesAndTheirAuditEntriesAreAtomic) {
+  const std::int64_t token = NewToken();
+  auto entries = [&] { return store_->AuditLog(kStoreMaxPageSize)->size(); };
+  ASSERT_TRUE(
+      store_->CreateSession(MakeSession("a", token), SessionAudit{token, "session.create", "sim"})
+          .ok());
+  Result<std::vector<AuditRecord>> log = store_->AuditLog(1);
+  ASSERT_TRUE(log.ok() && log->size() == 1u);
+  EXPECT_EQ((*log)[0].action, "session.create");
+  EXPECT_EQ((*log)[0].session_id, "a");
+  EXPECT_EQ((*log)[0].token_id, token);
+  EXPECT_EQ((*log)[0].detail, "sim");
+
+  // A refused session writes no entry; a refused entry stores no session.
+  EXPECT_EQ(
+      store_->CreateSession(MakeSession("a", token), SessionAudit{token, "session.create", ""})
+          .code(),
+      StatusCode::kAlreadyExists);
+  EXPECT_EQ(entries(), 1u);
+  EXPECT_EQ(store_->CreateSession(MakeSession("b", token), SessionAudit{token, "", ""}).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_FALSE(store_->GetSession("b")->has_value());
+  EXPECT_EQ(entries(), 1u);
+
+  // The same for ending: a refused entry leaves the session open, no episode.
+  EXPECT_EQ(store_->EndSession("a", "done", "{}", "b", SessionAudit{token + 100, "session.end", ""})
+                .code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ((*store_->GetSession("a"))->status, "open");
+  EXPECT_FALSE(store_->GetEpisode("a")->has_value());
+  ASSERT_TRUE(
+      store_->EndSession("a", "done", "{}", "b", SessionAudit{token, "session.end", "done"}).ok());
+  log = store_->AuditLog(1);
+  ASSERT_TRUE(log.ok() && log->size() == 1u);
+  EXPECT_EQ((*log)[0].action, "session.end");
+  EXPECT_EQ((*log)[0].session_id, "a");
+  EXPECT_EQ(
+      store_->EndSession("a", "done", "{}", "b", SessionAudit{token, "session.end", ""}).code(),
+      StatusCode::kFailedPrecondition);
+  EXPECT_EQ(entries(), 2u);
+}
+
 // --- Health ---------------------------------------------------------------------
 
 TEST_F(StoreTest, IntegrityCheckAndProbeWritablePassOnAHealthyFile) {
@@ -1177,15 +1219,18 @@ TEST(StoreConcurrencyTest, ThreadsShareOneStore) {
         if (!store->Audit(id, "turn.append", sid, "").ok()) ++failures;
         if (!store->ListSessions(std::nullopt, 10, "").ok()) ++failures;
       }
+      if (!store->EndSession(sid, "done", "{}", "b", SessionAudit{id, "session.end", ""}).ok())
+        ++failures;
     });
   }
   for (std::thread& th : threads) th.join();
   EXPECT_EQ(failures.load(), 0);
   for (int t = 0; t < kThreads; ++t) {
     EXPECT_EQ(store->GetTurns("s" + std::to_string(t))->size(), static_cast<std::size_t>(kTurns));
+    EXPECT_TRUE(store->GetEpisode("s" + std::to_string(t))->has_value());
   }
   EXPECT_EQ(store->AuditLog(kStoreMaxPageSize)->size(),
-            static_cast<std::size_t>(kThreads * kTurns));
+            static_cast<std::size_t>(kThreads * (kTurns + 1)));
   EXPECT_TRUE(store->IntegrityCheck().ok());
 }
 

@@ -126,6 +126,15 @@ struct AuditRecord {
   std::string detail;
 };
 
+// An audit entry written in the same transaction as the change it records
+// (CreateSession, EndSession), so neither is ever stored without the other.
+// The session is the one being changed.
+struct SessionAudit {
+  std::optional<std::int64_t> token_id;  // the caller; nullopt: none
+  std::string action;                    // 1..100 bytes, e.g. "session.create"
+  std::string detail;
+};
+
 // One page of ListSessions.
 struct SessionPage {
   std::vector<SessionRecord> items;
@@ -205,7 +214,11 @@ class Store {
   // and times are set by the store). kAlreadyExists: the id is taken;
   // kInvalidArgument: a field breaks the schema (bad mode, simulator not
   // matching mode, max_turns < 1, unknown token...).
-  virtual Status CreateSession(const SessionRecord& session) = 0;
+  // With `audit`, its entry is written in the same transaction (a refused
+  // entry refuses the session too).
+  virtual Status CreateSession(const SessionRecord& session,
+                               const std::optional<SessionAudit>& audit) = 0;
+  Status CreateSession(const SessionRecord& session) { return CreateSession(session, {}); }
   // The session `id`, or nullopt.
   virtual Result<std::optional<SessionRecord>> GetSession(std::string_view id) = 0;
   // Up to `limit` (1..kStoreMaxPageSize) sessions ordered by (created_ms, id),
@@ -222,8 +235,14 @@ class Store {
   // bundle that produced it), all in one transaction. kNotFound: no such
   // session; kFailedPrecondition: already ended; kInvalidArgument: empty
   // reason or bundle id, invalid JSON (nothing is changed).
+  // With `audit`, its entry is written in the same transaction.
   virtual Status EndSession(std::string_view id, std::string_view reason,
-                            std::string_view episode_json, std::string_view bundle_id) = 0;
+                            std::string_view episode_json, std::string_view bundle_id,
+                            const std::optional<SessionAudit>& audit) = 0;
+  Status EndSession(std::string_view id, std::string_view reason, std::string_view episode_json,
+                    std::string_view bundle_id) {
+    return EndSession(id, reason, episode_json, bundle_id, {});
+  }
   // The episode of ended session `session_id`, or nullopt.
   virtual Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view session_id) = 0;
 
@@ -238,8 +257,8 @@ class Store {
   //   - otherwise the turn is written, the session's updated_ms bumped, and
   //     the result is kInserted once the commit is durable.
   // Error statuses: kNotFound: no such session; kFailedPrecondition: the
-  // session has ended, or turn.turn > its max_turns + 1 (the greeting is turn 1); kInvalidArgument: turn < 1,
-  // p_mci/p_nl not in [0, 1] (NaN included), empty question or bundle id.
+  // session has ended, or turn.turn > its max_turns + 1 (the greeting is turn 1); kInvalidArgument:
+  // turn < 1, p_mci/p_nl not in [0, 1] (NaN included), empty question or bundle id.
   virtual Result<AppendOutcome> AppendTurn(const TurnRecord& turn) = 0;
   // The turns of `session_id` in turn order (empty for an unknown session).
   virtual Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) = 0;
