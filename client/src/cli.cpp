@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -28,7 +29,9 @@ namespace screener::client {
 namespace {
 
 int Fail(const Status& s) {
-  std::cerr << "screener: error: " << s.message() << "\n";
+  // Ctrl-C is the user's choice, not an error: the message says what was done.
+  std::cerr << (s.code() == StatusCode::kCancelled ? "screener: " : "screener: error: ")
+            << s.message() << "\n";
   return ExitCodeFor(s);
 }
 
@@ -112,9 +115,14 @@ int RunReplay(const ReplayArgs& a) {
 
 }  // namespace
 
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;  // set by the interview's SIGINT handler
+}  // namespace
+
 int ExitCodeFor(const Status& status) {
   if (status.ok()) return kExitOk;
   if (status.code() == StatusCode::kUnavailable) return kExitUnreachable;
+  if (status.code() == StatusCode::kCancelled) return kExitInterrupted;
   return kExitFailure;
 }
 
@@ -209,6 +217,14 @@ int RunClient(int argc, char** argv) {
     io.max_turns = iv_turns;
     io.json = json;
     io.prompt = isatty(STDIN_FILENO) == 1;
+    // Ctrl-C ends the session cleanly instead of killing the client: the
+    // handler only sets a flag, and without SA_RESTART a blocked read of the
+    // next answer returns (EINTR), so RunInterview sees the flag at once.
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { g_interrupted = 1; };
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    io.interrupted = &g_interrupted;
     s = RunInterview(api, io, std::cin, std::cout, std::cerr);
   } else if (*list) {
     s = RunSessionsList(api, json, std::cout);

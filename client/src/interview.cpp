@@ -75,20 +75,23 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
   std::optional<ApiPrediction> prediction;
   std::string last_question;
   bool eof = false;
-  for (int guard = 0; !next.done; ++guard) {
+  auto interrupted = [&] { return options.interrupted != nullptr && *options.interrupted != 0; };
+  for (int guard = 0; !next.done && !interrupted(); ++guard) {
     if (guard >= kMaxTurnsGuard) {
       (void)api.EndSession(id, "client error");
       return Status::Internal("the server never finished session " + id);
     }
     talk << "\n[" << next.turn << "] " << next.question.text << "\n";
     std::optional<std::string> answer = ReadAnswer(in, talk, options.prompt);
+    if (interrupted()) break;  // Ctrl-C while reading: the read failed with EINTR
     if (!answer) {
       eof = true;
       break;
     }
     auto result = api.PostTurn(id, next.turn, next.question.id, *answer);
     if (!result.ok()) {
-      (void)api.EndSession(id, "client error");
+      (void)api.EndSession(id, interrupted() ? "interrupted" : "client error");
+      if (interrupted()) return Status::Cancelled("interrupted: session " + id + " ended");
       return result.status();
     }
     last_question = next.question.id;
@@ -96,7 +99,8 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
     talk << PredictionLine(result->prediction) << "\n";
     next = result->next_question;
   }
-  const std::string reason = eof ? "eof" : DoneReason(last_question);
+  const bool stopped = interrupted();
+  const std::string reason = stopped ? "interrupted" : eof ? "eof" : DoneReason(last_question);
   SCREENER_ASSIGN_OR_RETURN(ApiSessionEnded ended, api.EndSession(id, reason));
   if (ended.prediction) prediction = ended.prediction;
   talk << "\nsession " << id << " ended (" << reason << ")";
@@ -118,6 +122,7 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
     j["prediction"] = prediction ? PredictionJson(*prediction) : nlohmann::ordered_json(nullptr);
     out << j.dump(2) << "\n";
   }
+  if (stopped) return Status::Cancelled("interrupted: session " + id + " ended");
   return Status::Ok();
 }
 

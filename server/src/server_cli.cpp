@@ -53,6 +53,7 @@ struct ServeArgs {
   int max_connections = 512, read_timeout_ms = 10000;
   double rate = 200, burst = 400;
   int early_stop_turns = 3;
+  std::string sync = "full";
 };
 
 int Serve(const ServeArgs& a) {
@@ -87,7 +88,9 @@ int Serve(const ServeArgs& a) {
   if (!cat.ok()) return Fail(cat.status().message());
   auto bundle = LoadBundle(a.bundle, *cat);
   if (!bundle.ok()) return Fail(bundle.status().message());
-  auto store = Store::Open(a.db);
+  StoreOptions so;
+  so.synchronous_full = a.sync == "full";
+  auto store = Store::Open(a.db, so);
   if (!store.ok()) return Fail(store.status().message());
   ApiOptions ao;
   ao.rate_per_second = a.rate;
@@ -140,9 +143,16 @@ int Serve(const ServeArgs& a) {
       return;
     }
   });
-  boot->info("listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={}",
-             srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
-             (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads);
+  boot->info(
+      "listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={} sync={}",
+      srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
+      (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads, a.sync);
+  if (a.sync != "full") {
+    boot->warn(
+        "--sync {}: acknowledged turns survive a crash of this process but not a power "
+        "cut or an operating-system crash; not for clinical use",
+        a.sync);
+  }
   std::printf("listening on %s:%u\n", ho.host.c_str(), srv->port());
   std::fflush(stdout);
   srv->Run();
@@ -177,6 +187,10 @@ int RunServerCli(int argc, char** argv) {
   app.add_option("--rate", a.rate, "requests per second per token (sustained)")
       ->check(CLI::Range(0.01, 1e9));
   app.add_option("--burst", a.burst, "requests per token at once")->check(CLI::Range(1.0, 1e9));
+  app.add_option("--sync", a.sync,
+                 "full (default): every acknowledged write is fsync'ed; normal: survives a "
+                 "process crash only (throw-away simulations, benchmarks)")
+      ->check(CLI::IsMember({"full", "normal"}));
   app.add_option("--early-stop-turns", a.early_stop_turns,
                  "consecutive confident turns before early stop is advised")
       ->check(CLI::Range(1, 35));

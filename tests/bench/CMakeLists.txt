@@ -10,7 +10,7 @@ endforeach()
 add_executable(dqn_compare dqn_compare.cpp)
 target_link_libraries(dqn_compare PRIVATE screener_models screener_common)
 
-# A load client for screener-server (scripts/bench-server).
+# A load client for screener-server (scripts/bench).
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 add_executable(server_load server_load.cpp)
 target_link_libraries(server_load PRIVATE Boost::system nlohmann_json::nlohmann_json Threads::Threads)

@@ -187,4 +187,25 @@ check "certificate failure explained" err_has "certificate verify failed"
 run 0 "https --insecure" "$CLI" sessions list "${TLS[@]}" --insecure
 run 1 "plain http to the TLS port" "$CLI" sessions list --server "http://127.0.0.1:$PORT" --token "$TOKEN" --timeout-ms 3000
 
+# ---------------------------------------------------------------- interview: Ctrl-C
+# (last: it adds a session) While the interview waits for an answer: the
+# session is ended, exit 130.
+mkfifo "$TMP/iv.fifo"
+"$CLI" interview "${TLS[@]}" --cacert "$TMP/cert.pem" --participant-ref INT-C --json <"$TMP/iv.fifo" >"$TMP/ivc.json" 2>"$TMP/ivc.err" &
+ivpid=$!
+exec 7>"$TMP/iv.fifo"
+printf 'I am well thank you, I slept badly\n' >&7
+for _ in $(seq 100); do grep -q "P(MCI)" "$TMP/ivc.err" && break; sleep 0.1; done
+sleep 0.3 # blocked reading the second answer
+kill -INT "$ivpid"
+for _ in $(seq 100); do kill -0 "$ivpid" 2>/dev/null || break; sleep 0.1; done
+exec 7>&- # a client that ignored Ctrl-C ends at this EOF instead (and fails below)
+wait "$ivpid" && code=0 || code=$?
+check "Ctrl-C exits 130" test "$code" -eq 130
+json_ok "Ctrl-C ends the session" "$TMP/ivc.json" "
+assert d['end_reason'] == 'interrupted' and d['status'] == 'ended', d
+assert d['prediction']['turns'] == 1, d
+"
+check "Ctrl-C is reported, not as an error" grep -q "^screener: interrupted: session .* ended" "$TMP/ivc.err"
+
 finish

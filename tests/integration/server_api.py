@@ -350,6 +350,15 @@ code = srv.stop(signal.SIGTERM)
 check("SIGTERM exits 0", code == 0, str(code))
 check("SIGTERM drains and logs a clean stop", "stopped cleanly" in srv.logtext())
 
+# ---------------------------------------------------------------- --sync
+r = run(SERVER, "--bundle", f"{TMP}/bundle", "--db", f"{TMP}/sync.db", "--sync", "sometimes")
+check("--sync refuses an unknown level", r.returncode != 0 and "--sync" in r.stderr, r.stderr)
+fast = Server(f"{TMP}/sync.db", "--sync", "normal")
+check("--sync normal warns at start that it is not for clinical use",
+      "sync=normal" in fast.logtext() and "not for clinical use" in fast.logtext(), fast.logtext())
+check("--sync full is the default", "sync=full" in srv.logtext())
+fast.stop()
+
 # ---------------------------------------------------------------- kill -9 under load, restart
 srv = Server(DB)
 acked = {}  # session -> last acknowledged turn

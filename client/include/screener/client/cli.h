@@ -23,9 +23,11 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitUnreachable = 3;
+inline constexpr int kExitInterrupted = 130;  // Ctrl-C (128 + SIGINT), work ended cleanly
 
 // The exit code for the outcome of a command: 0 for OK, 3 for kUnavailable
-// (the server could not be reached, see http_client.h), 1 otherwise.
+// (the server could not be reached, see http_client.h), 130 for kCancelled
+// (Ctrl-C in interview, after ending the session), 1 otherwise.
 int ExitCodeFor(const Status& status);
 
 // Parses `argv` and runs one command; results on stdout, errors on stderr.

@@ -12,6 +12,7 @@
 // Thread-safety: functions; one call per ScreeningApi at a time.
 #pragma once
 
+#include <csignal>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -76,6 +77,10 @@ struct InterviewOptions {
   std::optional<int> max_turns;               // nullopt: the server's default
   bool json = false;    // conversation on `err`, the final result as JSON on `out`
   bool prompt = false;  // print "> " before reading (when stdin is a terminal)
+  // Set (by a SIGINT handler) when the user presses Ctrl-C; null: never. Read
+  // after every answer and every request: the session is then ended with
+  // reason "interrupted" and RunInterview returns kCancelled.
+  const volatile std::sig_atomic_t* interrupted = nullptr;
 };
 
 // A live screening at the terminal: creates a live session, shows each
@@ -83,8 +88,9 @@ struct InterviewOptions {
 // prediction (P(MCI), label, tau, the early-stop hint). Empty (blank) lines
 // are asked again, not sent; so are lines over 16 KiB or not UTF-8. Ends
 // when the server says done (reason "goodbye" or "budget") or at the end of
-// `in` (Ctrl-D; reason "eof"), always with POST end, so the session is
-// closed cleanly.
+// `in` (Ctrl-D; reason "eof") or on Ctrl-C (`interrupted`; reason
+// "interrupted", kCancelled), always with POST end, so the session is closed
+// cleanly.
 Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
                     std::ostream& out, std::ostream& err);
 

@@ -26,6 +26,7 @@ enum class StatusCode {
   kIOError,             // the operating system refused a read or write
   kUnavailable,         // transient: retry may succeed (disk full, busy)
   kInternal,            // a bug: an invariant did not hold
+  kCancelled,           // the user stopped the operation (Ctrl-C)
 };
 
 // Returns a stable lower-case name for `code`, e.g. "invalid_argument".
@@ -52,6 +53,7 @@ class [[nodiscard]] Status {
   static Status IOError(std::string msg) { return {StatusCode::kIOError, std::move(msg)}; }
   static Status Unavailable(std::string msg) { return {StatusCode::kUnavailable, std::move(msg)}; }
   static Status Internal(std::string msg) { return {StatusCode::kInternal, std::move(msg)}; }
+  static Status Cancelled(std::string msg) { return {StatusCode::kCancelled, std::move(msg)}; }
 
   bool ok() const { return code_ == StatusCode::kOk; }
   StatusCode code() const { return code_; }
