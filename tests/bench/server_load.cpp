@@ -102,11 +102,28 @@ struct TurnsRun {
   std::vector<double> latencies;
 };
 
-net::awaitable<http::response<http::string_body>> AsyncDo(TurnsRun& run, beast::tcp_stream& stream,
-                                                          beast::flat_buffer& buffer,
+// One keep-alive connection; reconnects when the server closed the last one
+// (Werkzeug, the Flask comparison's server, closes after every response).
+struct AsyncConnection {
+  explicit AsyncConnection(net::any_io_executor ex) : stream(ex), resolver(ex) {}
+  beast::tcp_stream stream;
+  tcp::resolver resolver;
+  beast::flat_buffer buffer;
+  bool open = false;
+};
+
+net::awaitable<http::response<http::string_body>> AsyncDo(TurnsRun& run, AsyncConnection& c,
                                                           http::verb verb,
                                                           const std::string& target,
                                                           const std::string& body) {
+  if (!c.open) {
+    co_await c.stream.async_connect(
+        co_await c.resolver.async_resolve(run.host, run.port, net::use_awaitable),
+        net::use_awaitable);
+    c.stream.socket().set_option(tcp::no_delay(true));
+    c.buffer.clear();
+    c.open = true;
+  }
   http::request<http::string_body> req{verb, target, 11};
   req.set(http::field::host, run.host);
   req.set(http::field::authorization, "Bearer " + run.token);
@@ -114,20 +131,20 @@ net::awaitable<http::response<http::string_body>> AsyncDo(TurnsRun& run, beast::
   req.body() = body;
   req.prepare_payload();
   req.keep_alive(true);
-  co_await http::async_write(stream, req, net::use_awaitable);
+  co_await http::async_write(c.stream, req, net::use_awaitable);
   http::response<http::string_body> res;
-  co_await http::async_read(stream, buffer, res, net::use_awaitable);
+  co_await http::async_read(c.stream, c.buffer, res, net::use_awaitable);
+  if (!res.keep_alive()) {
+    beast::error_code ec;
+    c.stream.socket().close(ec);
+    c.open = false;
+  }
   co_return res;
 }
 
 net::awaitable<void> Screenings(TurnsRun& run, int i) {
   auto ex = co_await net::this_coro::executor;
-  beast::tcp_stream stream(ex);
-  tcp::resolver resolver(ex);
-  co_await stream.async_connect(
-      co_await resolver.async_resolve(run.host, run.port, net::use_awaitable), net::use_awaitable);
-  stream.socket().set_option(tcp::no_delay(true));
-  beast::flat_buffer buffer;
+  AsyncConnection conn(ex);
   net::steady_timer timer(ex);
   // Staggered start, then one turn per interval.
   auto due =
@@ -137,7 +154,7 @@ net::awaitable<void> Screenings(TurnsRun& run, int i) {
       "was lovely";
   while (Clock::now() < run.stop_at) {
     auto created = co_await AsyncDo(
-        run, stream, buffer, http::verb::post, "/v1/sessions",
+        run, conn, http::verb::post, "/v1/sessions",
         "{\"participant_ref\":\"load-" + std::to_string(i) + "\",\"mode\":\"live\"}");
     if (created.result_int() != 201) {
       ++run.errors;
@@ -159,8 +176,8 @@ net::awaitable<void> Screenings(TurnsRun& run, int i) {
                              {"question_id", next["question"]["id"]},
                              {"response_text", answer}};
       const auto t0 = Clock::now();
-      auto res = co_await AsyncDo(run, stream, buffer, http::verb::post,
-                                  "/v1/sessions/" + id + "/turns", body.dump());
+      auto res = co_await AsyncDo(run, conn, http::verb::post, "/v1/sessions/" + id + "/turns",
+                                  body.dump());
       const auto t1 = Clock::now();
       if (res.result_int() != 200) {
         ++run.errors;
@@ -172,7 +189,7 @@ net::awaitable<void> Screenings(TurnsRun& run, int i) {
       }
       next = nlohmann::json::parse(res.body())["next_question"];
     }
-    co_await AsyncDo(run, stream, buffer, http::verb::post, "/v1/sessions/" + id + "/end",
+    co_await AsyncDo(run, conn, http::verb::post, "/v1/sessions/" + id + "/end",
                      "{\"reason\":\"load\"}");
     ++run.screenings;
   }
