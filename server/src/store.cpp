@@ -643,17 +643,11 @@ class SqliteStore final : public Store {
                        const std::optional<SessionAudit>& audit) override {
     // Joins the group commit (see AppendTurn); the session and its audit
     // entry share one savepoint.
-    Status out = Status::Internal("CreateSession: not written");
-    PendingWrite me;
-    me.write = [&]() {
-      out = CreateOneLocked(session);
-      if (out.ok() && audit) {
-        out = AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
-      }
-      return out.ok();
-    };
-    if (Status batch = RunGroupCommit(&me, "CreateSession"); !batch.ok()) return batch;
-    return out;
+    return InGroupCommit<Status>("CreateSession", [&]() -> Status {
+      SCREENER_RETURN_IF_ERROR(CreateOneLocked(session));
+      if (!audit) return Status::Ok();
+      return AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
+    });
   }
 
   // One session insert inside the caller's transaction (see CreateSession).
@@ -761,17 +755,11 @@ class SqliteStore final : public Store {
     // Joins the group commit (see AppendTurn); the status change, the episode
     // and the audit entry share one savepoint, so they are written together
     // or not at all.
-    Status out = Status::Internal("EndSession: not written");
-    PendingWrite me;
-    me.write = [&]() {
-      out = EndOneLocked(id, reason, episode_json, bundle_id);
-      if (out.ok() && audit) {
-        out = AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
-      }
-      return out.ok();
-    };
-    if (Status batch = RunGroupCommit(&me, "EndSession"); !batch.ok()) return batch;
-    return out;
+    return InGroupCommit<Status>("EndSession", [&]() -> Status {
+      SCREENER_RETURN_IF_ERROR(EndOneLocked(id, reason, episode_json, bundle_id));
+      if (!audit) return Status::Ok();
+      return AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
+    });
   }
 
   // One session end inside the caller's transaction (see EndSession).
@@ -839,13 +827,28 @@ class SqliteStore final : public Store {
     // savepoint each, so one refusal does not undo the others) and one fsync,
     // then hands each caller its own outcome. A write is acknowledged only
     // after that commit.
-    Result<AppendOutcome> out = Status::Internal("AppendTurn: not written");
+    return InGroupCommit<Result<AppendOutcome>>(
+        kWhat, [&] { return AppendOneLocked(turn, kWhat); },
+        [](const Result<AppendOutcome>& r) {
+          return r.ok() && r->kind == AppendOutcome::kInserted;
+        });
+  }
+
+  // Runs `write` inside the next group commit (see AppendTurn) and returns its
+  // outcome, or the batch's failure. `changed(outcome)`: whether the write
+  // must be kept (default: the outcome is OK); otherwise its savepoint is
+  // rolled back.
+  template <typename R>
+  R InGroupCommit(
+      std::string_view what, const std::function<R()>& write,
+      const std::function<bool(const R&)>& changed = [](const R& r) { return r.ok(); }) {
+    R out = Status::Internal(std::string(what) + ": not written");
     PendingWrite me;
-    me.write = [&]() {
-      out = AppendOneLocked(turn, kWhat);
-      return out.ok() && out->kind == AppendOutcome::kInserted;
+    me.write = [&] {
+      out = write();
+      return changed(out);
     };
-    if (Status batch = RunGroupCommit(&me, kWhat); !batch.ok()) return batch;
+    if (Status batch = RunGroupCommit(&me, what); !batch.ok()) return batch;
     return out;
   }
 
@@ -996,14 +999,8 @@ class SqliteStore final : public Store {
                std::string_view session_id, std::string_view detail) override {
     // Joins the group commit of turns (see AppendTurn): the entry is durable
     // when this returns OK, usually in the same fsync as concurrent turns.
-    Status out = Status::Internal("Audit: not written");
-    PendingWrite me;
-    me.write = [&]() {
-      out = AuditOneLocked(token_id, action, session_id, detail);
-      return out.ok();
-    };
-    if (Status batch = RunGroupCommit(&me, "Audit"); !batch.ok()) return batch;
-    return out;
+    return InGroupCommit<Status>(
+        "Audit", [&] { return AuditOneLocked(token_id, action, session_id, detail); });
   }
 
   // One audit entry inside the caller's transaction.
