@@ -47,7 +47,8 @@ std::string SessionIdOf(const std::string& target) {
 struct ServeArgs {
   std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
   // Handlers block on the store's fsync; 4 threads keep 2 cores busy
-  // (docs/benchmarks.md: 1,277 turns/s with 2, 1,531 with 4 and 8).
+  // (docs/benchmarks.md: 2 threads gave 1,276 turns/s, 4 and 8 about 1,530;
+  // 32 no better than 4 in paced runs).
   int threads = 4;
   std::size_t body_limit = 64 * 1024;
   int max_connections = 512, read_timeout_ms = 10000;
