@@ -69,7 +69,8 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
   SCREENER_ASSIGN_OR_RETURN(ApiSessionCreated created, api.CreateSession(request));
   const std::string id = created.summary.session_id;
   talk << "session " << id << " (live, up to " << created.summary.max_turns
-       << " questions after the greeting). Answer each question on one line; Ctrl-D ends.\n";
+       << " questions after the greeting). Answer each question on one line; Ctrl-D or Ctrl-C ends "
+          "it.\n";
 
   ApiNextQuestion next = created.next_question;
   std::optional<ApiPrediction> prediction;
