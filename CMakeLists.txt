@@ -24,6 +24,28 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# One library per folder; docs/architecture.md gives the layers and the rule
+# for each. Every target includes from the source root ("models/agent/dqn.h"),
+# so an include line names the layer it reaches into; tests/layers_test.py
+# refuses an include from a lower layer into a higher one.
+#
+# screener_library(NAME [TORCH] DEPS ...): the *.cpp of the current folder
+# (not its subfolders, not *_main.cpp) as the static library NAME.
+function(screener_library name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  list(FILTER _srcs EXCLUDE REGEX "_main\\.cpp$")
+  add_library(${name} STATIC ${_srcs})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_definitions(${name} PRIVATE SCREENER_VERSION="${PROJECT_VERSION}")
+endfunction()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS system)
+find_package(OpenSSL REQUIRED)
+find_package(SQLite3 REQUIRED)
+
 add_subdirectory(common)
 add_subdirectory(models)
 add_subdirectory(server)

@@ -1,12 +1,9 @@
-# screener_common: catalogue, corpus formats, CHAT reader, question mapping,
-# import pipeline. Depends on nothing of ours.
-find_package(OpenSSL REQUIRED)
-
-file(GLOB SCREENER_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(screener_common STATIC ${SCREENER_COMMON_SOURCES})
-target_include_directories(screener_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(screener_common
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto spdlog::spdlog)
-target_compile_definitions(screener_common PRIVATE
-  SCREENER_SCHEMA_DIR_DEFAULT="${SCREENER_SCHEMA_DIR}")
+# screener_common: status, catalogue, corpus formats, CHAT reader, question
+# mapping, import pipeline, stats, progress. Depends on nothing of ours.
+screener_library(screener_common
+  DEPS nlohmann_json::nlohmann_json
+  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog)
+# Only the file that needs the schema path gets it (the other objects stay the
+# same across checkouts, which keeps compiler caches warm).
+set_source_files_properties(catalogue.cpp PROPERTIES
+  COMPILE_DEFINITIONS SCREENER_SCHEMA_DIR_DEFAULT="${SCREENER_SCHEMA_DIR}")

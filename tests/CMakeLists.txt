@@ -1,31 +1,64 @@
-include(GoogleTest)
-
 # One unit-test executable per library; tests mirror sources
-# (tests/unit/<library>/<source>_test.cpp).
+# (tests/unit/<folder>/<source>_test.cpp tests <folder>/<source>.cpp). Each
+# executable runs as one ctest process, or as SHARDS processes (GoogleTest's
+# GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX) where it is long: libtorch's start-up
+# costs about 0.6 s a process, so one process per test would cost minutes.
 # SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
 set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
-foreach(lib common models store client)
-  # unit_<lib> tests screener_<lib>; the tests live in the folder of the library's sources.
-  set(_dir ${lib})
-  set(_target screener_${lib})
-  if(lib STREQUAL "store")
-    # tests/unit/server covers the store and the server core (API, transport).
-    set(_dir server)
-    set(_target screener_server_core)
+
+# screener_unit_tests(FOLDER LIBRARY [SHARDS n] [LINK extra libraries...])
+function(screener_unit_tests folder library)
+  cmake_parse_arguments(ARG "" "SHARDS" "LINK" ${ARGN})
+  if(NOT ARG_SHARDS)
+    set(ARG_SHARDS 1)
   endif()
-  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_dir}/*_test.cpp)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/*_test.cpp)
   if(SCREENER_UNIT_FILTER)
     list(FILTER _srcs INCLUDE REGEX "${SCREENER_UNIT_FILTER}")
   endif()
-  if(_srcs)
-    add_executable(unit_${lib} ${_srcs})
-    target_link_libraries(unit_${lib} PRIVATE ${_target} GTest::gtest GTest::gtest_main
-                                              GTest::gmock)
-    target_compile_definitions(unit_${lib} PRIVATE
-      SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    gtest_discover_tests(unit_${lib} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  if(NOT _srcs)
+    return()
   endif()
-endforeach()
+  string(REPLACE "/" "_" _name ${folder})
+  add_executable(unit_${_name} ${_srcs})
+  target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} GTest::gtest
+                                               GTest::gtest_main GTest::gmock)
+  target_compile_definitions(unit_${_name} PRIVATE SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  math(EXPR _last "${ARG_SHARDS} - 1")
+  foreach(_i RANGE ${_last})
+    set(_test unit.${_name})
+    if(ARG_SHARDS GREATER 1)
+      set(_test unit.${_name}.${_i})
+    endif()
+    add_test(NAME ${_test} COMMAND unit_${_name} --gtest_brief=1)
+    set_tests_properties(${_test} PROPERTIES LABELS unit TIMEOUT 600
+      ENVIRONMENT "GTEST_TOTAL_SHARDS=${ARG_SHARDS};GTEST_SHARD_INDEX=${_i}")
+  endforeach()
+endfunction()
+
+screener_unit_tests(common screener_common)
+screener_unit_tests(models/text screener_text)
+screener_unit_tests(models/torchscript screener_torchscript)
+screener_unit_tests(models/learn screener_learn LINK screener_torchscript screener_cohort)
+screener_unit_tests(models/cohort screener_cohort)
+# Tests above the learning layers train small fixtures (tests/unit/tiny_bundle.h)
+# with the trainer and the synthetic generator; the libraries under test do not
+# link those.
+set(_fixture_libs screener_trainer screener_cohort)
+screener_unit_tests(models/agent screener_agent LINK ${_fixture_libs})
+screener_unit_tests(models/trainer screener_trainer SHARDS 2 LINK ${_fixture_libs})
+screener_unit_tests(models/runtime screener_runtime LINK ${_fixture_libs})
+screener_unit_tests(models/eval screener_eval SHARDS 2 LINK ${_fixture_libs})
+screener_unit_tests(server/store screener_store)
+screener_unit_tests(server screener_server LINK ${_fixture_libs})
+screener_unit_tests(client screener_client LINK ${_fixture_libs})
+
+# Static checks (scripts/test's lint stage): the layer rule.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME lint.layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lint/layers_test.py
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(lint.layers PROPERTIES LABELS lint TIMEOUT 120)
 
 # Integration tests: drive the real executables (build/bin) on real files.
 file(GLOB _itests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.sh)

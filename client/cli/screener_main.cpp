@@ -1,3 +1,3 @@
-#include "screener/client/cli.h"
+#include "client/cli.h"
 
 int main(int argc, char** argv) { return screener::client::RunClient(argc, argv); }

@@ -1,3 +1,3 @@
-#include "screener/models/lab_cli.h"
+#include "models/tools/lab_cli.h"
 
 int main(int argc, char** argv) { return screener::RunLab(argc, argv); }

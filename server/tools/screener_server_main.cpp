@@ -1,3 +1,3 @@
-#include "screener/server/server_cli.h"
+#include "server/server_cli.h"
 
 int main(int argc, char** argv) { return screener::server::RunServerCli(argc, argv); }

@@ -3,12 +3,12 @@ file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(b ${_benches})
   get_filename_component(_name ${b} NAME_WE)
   add_executable(${_name} ${b})
-  target_link_libraries(${_name} PRIVATE screener_models screener_common benchmark::benchmark)
+  target_link_libraries(${_name} PRIVATE screener_lab benchmark::benchmark)
 endforeach()
 
 # The DQN step against PyTorch (scripts/bench runs both on the same file).
 add_executable(dqn_compare dqn_compare.cpp)
-target_link_libraries(dqn_compare PRIVATE screener_models screener_common)
+target_link_libraries(dqn_compare PRIVATE screener_lab)
 
 # A load client for screener-server (scripts/bench).
 find_package(Boost 1.74 REQUIRED COMPONENTS system)

@@ -4,9 +4,10 @@
 // Run through scripts/bench (pinned to one core).
 #include <benchmark/benchmark.h>
 
-#include "screener/common/random.h"
-#include "screener/models/dqn.h"
-#include "screener/models/user_simulator.h"
+#include "common/random.h"
+#include "models/agent/user_simulator.h"
+#include "models/trainer/dqn.h"
+#include "models/trainer/user_simulator_trainer.h"
 
 namespace screener {
 namespace {
@@ -62,7 +63,7 @@ void BM_SimulatorTrain(benchmark::State& state) {
   o.patience = 1000;  // run every epoch: a fixed amount of work
   o.max_epochs = static_cast<int>(state.range(0));
   for (auto _ : state)
-    benchmark::DoNotOptimize(UserSimulator::Train(qs, ys, kActions, kResponse, o, 4));
+    benchmark::DoNotOptimize(TrainUserSimulator(qs, ys, kActions, kResponse, o, 4));
 }
 BENCHMARK(BM_SimulatorTrain)->Arg(100)->Unit(benchmark::kMillisecond);
 

@@ -17,8 +17,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "screener/common/random.h"
-#include "screener/models/dqn.h"
+#include "common/random.h"
+#include "models/trainer/dqn.h"
 
 int main(int argc, char** argv) {
   using namespace screener;

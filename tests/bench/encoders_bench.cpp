@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "screener/models/counts_encoder.h"
-#include "screener/models/encoding_cache.h"
-#include "screener/models/fasttext_encoder.h"
+#include "models/text/counts_encoder.h"
+#include "models/text/encoding_cache.h"
+#include "models/text/fasttext_encoder.h"
 
 namespace screener {
 namespace {

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <string>
 
-#include "screener/common/catalogue.h"
-#include "screener/common/corpus.h"
-#include "screener/common/importer.h"
-#include "screener/models/synthetic_cohort.h"
+#include "common/catalogue.h"
+#include "common/corpus.h"
+#include "common/importer.h"
+#include "models/cohort/synthetic_cohort.h"
 
 namespace screener {
 namespace {

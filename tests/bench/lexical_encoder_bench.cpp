@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "screener/models/lexical_encoder.h"
-#include "screener/models/word_tokens.h"
+#include "models/text/lexical_encoder.h"
+#include "models/text/word_tokens.h"
 
 namespace screener {
 namespace {

@@ -24,8 +24,8 @@
 #include <system_error>
 #include <vector>
 
-#include "screener/models/torchscript_encoder.h"
-#include "screener/models/wordpiece.h"
+#include "models/text/wordpiece.h"
+#include "models/torchscript/torchscript_encoder.h"
 
 namespace screener {
 namespace {

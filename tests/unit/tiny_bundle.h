@@ -5,11 +5,12 @@
 #include <cstdint>
 #include <string>
 
-#include "screener/common/catalogue.h"
-#include "screener/common/corpus.h"
-#include "screener/models/bundle.h"
-#include "screener/models/synthetic_cohort.h"
-#include "test_paths.h"
+#include "common/catalogue.h"
+#include "common/corpus.h"
+#include "models/cohort/synthetic_cohort.h"
+#include "models/runtime/bundle.h"
+#include "models/trainer/bundle_writer.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener::testing {
 

@@ -1,8 +1,8 @@
-#include "screener/client/api_client.h"
+#include "client/api_client.h"
 
 #include <gtest/gtest.h>
 
-#include "scripted_server.h"
+#include "tests/unit/client/scripted_server.h"
 
 namespace screener::client {
 namespace {

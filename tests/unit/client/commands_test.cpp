@@ -1,4 +1,4 @@
-#include "screener/client/commands.h"
+#include "client/commands.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "../test_paths.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener::client {
 namespace {

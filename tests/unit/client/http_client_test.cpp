@@ -1,10 +1,10 @@
-#include "screener/client/http_client.h"
+#include "client/http_client.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "scripted_server.h"
+#include "tests/unit/client/scripted_server.h"
 
 namespace screener::client {
 namespace {

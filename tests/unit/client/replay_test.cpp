@@ -1,11 +1,12 @@
-#include "screener/client/replay.h"
+#include "client/replay.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include "../tiny_bundle.h"
-#include "screener/models/screening.h"
+#include "models/runtime/screening.h"
+#include "models/trainer/bundle_writer.h"
+#include "tests/unit/tiny_bundle.h"
 
 namespace screener::client {
 namespace {

@@ -1,11 +1,11 @@
-#include "screener/common/catalogue.h"
+#include "common/catalogue.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "../test_paths.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {

@@ -1,7 +1,7 @@
 // Tests for the CHAT reader (common/src/chat.cpp). The ChatCleanChecklist
 // table is the 44-item checklist of /work/shared/docs/chat-format.md (items 36
 // and 44 need a whole file and are in ChatParseChecklist).
-#include "screener/common/chat.h"
+#include "common/chat.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "screener/common/corpus.h"
+#include "common/corpus.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "screener/common/catalogue.h"
-#include "../test_paths.h"
+#include "common/catalogue.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {

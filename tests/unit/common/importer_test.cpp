@@ -1,4 +1,4 @@
-#include "screener/common/importer.h"
+#include "common/importer.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "screener/common/corpus.h"
-#include "../test_paths.h"
+#include "common/corpus.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {

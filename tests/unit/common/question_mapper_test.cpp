@@ -1,12 +1,12 @@
-#include "screener/common/question_mapper.h"
+#include "common/question_mapper.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "screener/common/corpus.h"
-#include "../test_paths.h"
+#include "common/corpus.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {

@@ -1,4 +1,4 @@
-#include "screener/server/api.h"
+#include "server/api.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,8 +6,9 @@
 #include <atomic>
 #include <nlohmann/json.hpp>
 
-#include "../tiny_bundle.h"
-#include "screener/models/screening.h"
+#include "models/runtime/screening.h"
+#include "models/trainer/bundle_writer.h"
+#include "tests/unit/tiny_bundle.h"
 
 namespace screener::server {
 namespace {

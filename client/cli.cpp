@@ -1,0 +1,244 @@
+#include "client/cli.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "client/api_client.h"
+#include "client/commands.h"
+#include "client/http_client.h"
+#include "client/replay.h"
+#include "common/catalogue.h"
+#include "common/progress.h"
+#include "models/runtime/bundle.h"
+#include "server/store/store.h"
+
+#ifndef SCREENER_VERSION
+#define SCREENER_VERSION "dev"
+#endif
+
+namespace screener::client {
+namespace {
+
+int Fail(const Status& s) {
+  // Ctrl-C is the user's choice, not an error: the message says what was done.
+  std::cerr << (s.code() == StatusCode::kCancelled ? "screener: " : "screener: error: ")
+            << s.message() << "\n";
+  return ExitCodeFor(s);
+}
+
+int Usage(const std::string& message) {
+  std::cerr << "screener: error: " << message << "\nRun with --help for more information.\n";
+  return kExitUsage;
+}
+
+// The flags of every command that talks to the server.
+struct ConnectionFlags {
+  std::string server;
+  std::string token;
+  std::string cacert;
+  bool insecure = false;
+  int timeout_ms = HttpClientOptions{}.timeout_ms;
+
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--server", server,
+                    "the screening server: http://HOST:PORT or https://HOST:PORT")
+        ->required();
+    cmd->add_option("--token", token, "bearer token (screener-server token create)")
+        ->envname("SCREENER_TOKEN")
+        ->required();
+    auto* ca = cmd->add_option("--cacert", cacert, "https: PEM CA file to verify the server with")
+                   ->check(CLI::ExistingFile);
+    auto* insecure_flag =
+        cmd->add_flag("--insecure", insecure, "https: do not verify the certificate (tests only)");
+    ca->excludes(insecure_flag);
+    cmd->add_option("--timeout-ms", timeout_ms, "bound on connecting and on each request")
+        ->check(CLI::Range(1, 3600 * 1000));
+  }
+};
+
+// The API client for the flags, or the exit code of the failure (2 for a
+// bad --server, 1 otherwise).
+std::variant<std::unique_ptr<HttpScreeningApi>, int> Connect(const ConnectionFlags& f) {
+  auto url = ParseServerUrl(f.server);
+  if (!url.ok()) return Usage("--server: " + url.status().message());
+  HttpClientOptions o;
+  o.bearer_token = f.token;
+  o.timeout_ms = f.timeout_ms;
+  o.insecure = f.insecure;
+  o.ca_file = f.cacert;
+  o.user_agent = std::string("screener/") + SCREENER_VERSION;
+  auto http = HttpClient::Create(*url, o);
+  if (!http.ok()) return Fail(http.status());
+  return std::make_unique<HttpScreeningApi>(std::move(http).value());
+}
+
+struct ReplayArgs {
+  std::string db, bundle, catalogue, session;
+  bool all = false, json = false, quiet = false;
+};
+
+int RunReplay(const ReplayArgs& a) {
+  auto catalogue =
+      QuestionCatalogue::Load(a.catalogue.empty() ? DefaultCataloguePath() : a.catalogue);
+  if (!catalogue.ok()) return Fail(catalogue.status());
+  auto bundle = LoadBundle(a.bundle, *catalogue);
+  if (!bundle.ok()) return Fail(bundle.status());
+  // Store::Open creates a missing file; replay must never write, so a
+  // missing database is an error here.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(a.db, ec))
+    return Fail(Status::NotFound(a.db + ": no such database file"));
+  auto store = Store::Open(a.db);
+  if (!store.ok()) return Fail(store.status().WithContext(a.db));
+  ReplayOptions o;
+  std::unique_ptr<ProgressBar> bar;
+  if (a.all) {
+    bar = std::make_unique<ProgressBar>("replay", a.quiet);
+    o.progress = [&bar](long long done, long long total) { bar->Update(done, total); };
+  }
+  auto report = ReplayStore(**store, **bundle, *catalogue,
+                            a.all ? std::nullopt : std::optional<std::string>(a.session), o);
+  bar.reset();
+  if (!report.ok()) return Fail(report.status());
+  std::cout << (a.json ? ReplayReportJson(*report) : ReplayReportText(*report));
+  return kExitOk;
+}
+
+}  // namespace
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;  // set by the interview's SIGINT handler
+}  // namespace
+
+int ExitCodeFor(const Status& status) {
+  if (status.ok()) return kExitOk;
+  if (status.code() == StatusCode::kUnavailable) return kExitUnreachable;
+  if (status.code() == StatusCode::kCancelled) return kExitInterrupted;
+  return kExitFailure;
+}
+
+int RunClient(int argc, char** argv) {
+  CLI::App app{"screener: command-line client of the Screener MCI screening service"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("screener ") + SCREENER_VERSION);
+
+  ConnectionFlags conn;
+  bool json = false, quiet = false;
+
+  SimulateOptions so;
+  std::optional<int> sim_turns;
+  auto* sim = app.add_subcommand("simulate", "simulated screenings of bundle participants");
+  conn.Add(sim);
+  auto* sim_part = sim->add_option("--participant", so.participants,
+                                   "a participant id of the bundle (repeatable)");
+  auto* sim_all = sim->add_flag("--all", so.all, "every participant of the bundle (GET /v1/model)");
+  sim_all->excludes(sim_part);
+  sim->add_option("--turns", sim_turns, "questions after the greeting (default: the bundle's T)")
+      ->check(CLI::Range(1, 35));
+  sim->add_flag("--json", json, "print JSON");
+  sim->add_flag("--quiet", quiet, "no progress bar");
+
+  InterviewOptions io;
+  std::optional<int> iv_turns;
+  auto* iv = app.add_subcommand("interview", "a live screening at the terminal");
+  conn.Add(iv);
+  iv->add_option("--participant-ref", io.participant_ref,
+                 "pseudonymous reference stored with the session (default 'interview')");
+  iv->add_option("--turns", iv_turns, "questions after the greeting (default: the bundle's T)")
+      ->check(CLI::Range(1, 35));
+  iv->add_flag("--json", json, "conversation on stderr, the result as JSON on stdout");
+
+  auto* ses = app.add_subcommand("sessions", "sessions stored on the server");
+  ses->require_subcommand(1);
+  auto* list = ses->add_subcommand("list", "every session visible to the token");
+  conn.Add(list);
+  list->add_flag("--json", json, "print JSON");
+  std::string show_id;
+  auto* show = ses->add_subcommand("show", "one session: transcript and state");
+  conn.Add(show);
+  show->add_option("id", show_id, "session id")->required();
+  show->add_flag("--json", json, "print the server's JSON");
+  ExportOptions eo;
+  auto* exp = ses->add_subcommand("export", "live sessions as JSONL for screener-lab import");
+  conn.Add(exp);
+  auto* exp_ids = exp->add_option("ids", eo.session_ids, "session ids");
+  auto* exp_all = exp->add_flag("--all", eo.all, "every session visible to the token");
+  exp_all->excludes(exp_ids);
+  exp->add_option("--out", eo.out_path, "JSONL file to write")->required();
+  exp->add_flag("--json", json, "print the export summary as JSON");
+
+  ReplayArgs ra;
+  auto* rep = app.add_subcommand("replay", "re-run stored sessions offline through a bundle");
+  rep->add_option("--db", ra.db, "the server's SQLite session store (only read)")->required();
+  rep->add_option("--bundle", ra.bundle, "bundle directory (screener-lab train)")->required();
+  rep->add_option("--catalogue", ra.catalogue,
+                  "question catalogue (default schema/questions.json)");
+  auto* rep_session = rep->add_option("--session", ra.session, "one session id");
+  auto* rep_all = rep->add_flag("--all", ra.all, "every session of the store");
+  rep_all->excludes(rep_session);
+  rep->add_flag("--json", ra.json, "print JSON");
+  rep->add_flag("--quiet", ra.quiet, "no progress bar");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  if (*rep) {
+    if (!ra.all && ra.session.empty()) return Usage("replay: give --session ID or --all");
+    return RunReplay(ra);
+  }
+  if (*sim && !so.all && so.participants.empty())
+    return Usage("simulate: give --participant ID or --all");
+  if (*exp && !eo.all && eo.session_ids.empty())
+    return Usage("sessions export: give session IDs or --all");
+
+  auto connected = Connect(conn);
+  if (std::holds_alternative<int>(connected)) return std::get<int>(connected);
+  HttpScreeningApi& api = *std::get<0>(connected);
+  Status s;
+  if (*sim) {
+    so.max_turns = sim_turns;
+    so.json = json;
+    so.quiet = quiet;
+    s = RunSimulate(api, so, std::cout, std::cerr);
+  } else if (*iv) {
+    io.max_turns = iv_turns;
+    io.json = json;
+    io.prompt = isatty(STDIN_FILENO) == 1;
+    // Ctrl-C ends the session cleanly instead of killing the client: the
+    // handler only sets a flag, and without SA_RESTART a blocked read of the
+    // next answer returns (EINTR), so RunInterview sees the flag at once.
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { g_interrupted = 1; };
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    io.interrupted = &g_interrupted;
+    s = RunInterview(api, io, std::cin, std::cout, std::cerr);
+  } else if (*list) {
+    s = RunSessionsList(api, json, std::cout);
+  } else if (*show) {
+    s = RunSessionsShow(api, show_id, json, std::cout);
+  } else if (*exp) {
+    eo.json = json;
+    s = RunSessionsExport(api, eo, std::cout, std::cerr);
+  } else {
+    return kExitUsage;
+  }
+  std::cout.flush();
+  if (!s.ok()) return Fail(s);
+  return kExitOk;
+}
+
+}  // namespace screener::client

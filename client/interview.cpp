@@ -1,0 +1,130 @@
+// screener interview: a live screening at the terminal.
+#include <cstdio>
+#include <istream>
+#include <ostream>
+#include <string>
+
+#include "client/commands.h"
+
+namespace screener::client {
+namespace {
+
+// The API's limit on response_text (schema/openapi.yaml, PostTurn).
+constexpr std::size_t kMaxAnswerBytes = 16 * 1024;
+constexpr int kMaxTurnsGuard = 1000;
+
+std::string Trim(const std::string& s) {
+  const char* ws = " \t\r\n\f\v";
+  const std::size_t b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  const std::size_t e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::string PredictionLine(const ApiPrediction& p) {
+  char buf[256];
+  if (!p.p_mci) return "  no prediction yet";
+  std::snprintf(buf, sizeof buf, "  P(MCI) %.3f -> %s   tau %d   confident %d turn%s in a row",
+                *p.p_mci, p.label.c_str(), p.tau, p.confident_streak,
+                p.confident_streak == 1 ? "" : "s");
+  std::string line = buf;
+  if (p.early_stop)
+    line += "\n  early stop suggested: confident for " + std::to_string(p.confident_streak) +
+            " turns in a row; you may end the interview (Ctrl-D)";
+  return line;
+}
+
+// Reads the next non-empty, sendable answer; nullopt at the end of input.
+std::optional<std::string> ReadAnswer(std::istream& in, std::ostream& talk, bool prompt) {
+  std::string line;
+  for (;;) {
+    if (prompt) talk << "> " << std::flush;
+    if (!std::getline(in, line)) return std::nullopt;
+    std::string answer = Trim(line);
+    if (answer.empty()) {
+      talk << "  (an empty answer is not sent: type the answer, or Ctrl-D to stop)\n";
+      continue;
+    }
+    if (answer.size() > kMaxAnswerBytes) {
+      talk << "  (the answer is over 16 KiB: type a shorter one)\n";
+      continue;
+    }
+    if (!IsValidUtf8(answer)) {
+      talk << "  (the answer is not valid UTF-8: type it again)\n";
+      continue;
+    }
+    return answer;
+  }
+}
+
+}  // namespace
+
+Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
+                    std::ostream& out, std::ostream& err) {
+  std::ostream& talk = options.json ? err : out;
+  ApiCreateSession request;
+  request.participant_ref = options.participant_ref;
+  request.mode = "live";
+  request.max_turns = options.max_turns;
+  SCREENER_ASSIGN_OR_RETURN(ApiSessionCreated created, api.CreateSession(request));
+  const std::string id = created.summary.session_id;
+  talk << "session " << id << " (live, up to " << created.summary.max_turns
+       << " questions after the greeting). Answer each question on one line; Ctrl-D or Ctrl-C ends "
+          "it.\n";
+
+  ApiNextQuestion next = created.next_question;
+  std::optional<ApiPrediction> prediction;
+  std::string last_question;
+  bool eof = false;
+  auto interrupted = [&] { return options.interrupted != nullptr && *options.interrupted != 0; };
+  for (int guard = 0; !next.done && !interrupted(); ++guard) {
+    if (guard >= kMaxTurnsGuard) {
+      (void)api.EndSession(id, "client error");
+      return Status::Internal("the server never finished session " + id);
+    }
+    talk << "\n[" << next.turn << "] " << next.question.text << "\n";
+    std::optional<std::string> answer = ReadAnswer(in, talk, options.prompt);
+    if (interrupted()) break;  // Ctrl-C while reading: the read failed with EINTR
+    if (!answer) {
+      eof = true;
+      break;
+    }
+    auto result = api.PostTurn(id, next.turn, next.question.id, *answer);
+    if (!result.ok()) {
+      (void)api.EndSession(id, interrupted() ? "interrupted" : "client error");
+      if (interrupted()) return Status::Cancelled("interrupted: session " + id + " ended");
+      return result.status();
+    }
+    last_question = next.question.id;
+    prediction = result->prediction;
+    talk << PredictionLine(result->prediction) << "\n";
+    next = result->next_question;
+  }
+  const bool stopped = interrupted();
+  const std::string reason = stopped ? "interrupted" : eof ? "eof" : DoneReason(last_question);
+  SCREENER_ASSIGN_OR_RETURN(ApiSessionEnded ended, api.EndSession(id, reason));
+  if (ended.prediction) prediction = ended.prediction;
+  talk << "\nsession " << id << " ended (" << reason << ")";
+  if (prediction && prediction->p_mci) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, ": P(MCI) %.3f -> %s after %d turn%s", *prediction->p_mci,
+                  prediction->label.c_str(), prediction->turns, prediction->turns == 1 ? "" : "s");
+    talk << buf;
+  } else {
+    talk << ": no answers, no prediction";
+  }
+  talk << "\n";
+  if (options.json) {
+    nlohmann::ordered_json j;
+    j["session_id"] = id;
+    j["participant_ref"] = options.participant_ref;
+    j["end_reason"] = reason;
+    j["status"] = ended.summary.status;
+    j["prediction"] = prediction ? PredictionJson(*prediction) : nlohmann::ordered_json(nullptr);
+    out << j.dump(2) << "\n";
+  }
+  if (stopped) return Status::Cancelled("interrupted: session " + id + " ended");
+  return Status::Ok();
+}
+
+}  // namespace screener::client

@@ -1,0 +1,185 @@
+// screener sessions list | show | export.
+#include <cstdio>
+#include <ctime>
+#include <ostream>
+#include <set>
+#include <string>
+
+#include "client/commands.h"
+
+namespace screener::client {
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+// "2026-12-14 10:11:12Z" for a time in ms since the epoch (UTC).
+std::string FormatTime(std::int64_t ms) {
+  const std::time_t t = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
+
+ordered_json ListItemJson(const ApiSessionSummary& s) {
+  return {{"session_id", s.session_id},
+          {"participant_ref", s.participant_ref},
+          {"mode", s.mode},
+          {"status", s.status},
+          {"max_turns", s.max_turns},
+          {"bundle_id", s.bundle_id},
+          {"created_ms", s.created_ms}};
+}
+
+std::string PredictionText(const ApiPrediction& p) {
+  if (!p.p_mci) return "none yet";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "P(MCI) %.3f -> %s after %d turn%s, tau %d%s", *p.p_mci,
+                p.label.c_str(), p.turns, p.turns == 1 ? "" : "s", p.tau,
+                p.early_stop ? ", early stop suggested" : "");
+  return buf;
+}
+
+}  // namespace
+
+Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {
+  SCREENER_ASSIGN_OR_RETURN(std::vector<ApiSessionSummary> sessions, api.ListSessions());
+  if (json) {
+    ordered_json items = ordered_json::array();
+    for (const ApiSessionSummary& s : sessions) items.push_back(ListItemJson(s));
+    out << ordered_json{{"sessions", items}}.dump(2) << "\n";
+    return Status::Ok();
+  }
+  char line[512];
+  std::snprintf(line, sizeof line, "%-32s %-20s %-9s %-6s %9s %-20s %s\n", "session",
+                "participant_ref", "mode", "status", "max_turns", "created (UTC)", "bundle");
+  out << line;
+  for (const ApiSessionSummary& s : sessions) {
+    std::snprintf(line, sizeof line, "%-32s %-20s %-9s %-6s %9d %-20s %s\n", s.session_id.c_str(),
+                  s.participant_ref.c_str(), s.mode.c_str(), s.status.c_str(), s.max_turns,
+                  FormatTime(s.created_ms).c_str(), Short(s.bundle_id).c_str());
+    out << line;
+  }
+  out << sessions.size() << " session" << (sessions.size() == 1 ? "" : "s") << "\n";
+  return Status::Ok();
+}
+
+Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool json,
+                       std::ostream& out) {
+  SCREENER_ASSIGN_OR_RETURN(ApiSessionDetail d, api.GetSession(session_id));
+  if (json) {
+    out << d.raw.dump(2) << "\n";
+    return Status::Ok();
+  }
+  const ApiSessionSummary& s = d.summary;
+  out << "session " << s.session_id << "\n";
+  out << "  participant_ref " << s.participant_ref << ", " << s.mode;
+  if (!s.simulator.empty()) out << " (simulator " << s.simulator << ")";
+  out << ", " << s.status << ", max_turns " << s.max_turns << ", bundle " << Short(s.bundle_id)
+      << ", created " << FormatTime(s.created_ms) << "\n";
+  if (d.prediction) out << "  prediction: " << PredictionText(*d.prediction) << "\n";
+  if (!d.stale.empty()) out << "  stale: " << d.stale << "\n";
+  for (const ApiTranscriptTurn& t : d.transcript) {
+    char p[64];
+    std::snprintf(p, sizeof p, "P(MCI) %.3f, tau %d", t.p_mci, t.tau);
+    out << "  [" << t.turn << "] " << t.question_id << ": " << t.question_text << "\n";
+    out << "      " << (t.response_text.empty() ? "(simulated answer)" : t.response_text) << "\n";
+    out << "      " << p << "\n";
+  }
+  if (d.next_question && s.status == "open") {
+    if (d.next_question->done) {
+      out << "  next: done (end the session)\n";
+    } else {
+      out << "  next: [" << d.next_question->turn << "] " << d.next_question->question.id << ": "
+          << d.next_question->question.text << "\n";
+    }
+  }
+  return Status::Ok();
+}
+
+std::vector<TranscriptLine> SessionTranscriptLines(const ApiSessionDetail& session) {
+  std::vector<TranscriptLine> lines;
+  if (session.summary.mode != "live") return lines;
+  for (const ApiTranscriptTurn& t : session.transcript) {
+    TranscriptLine q;
+    q.participant = session.summary.participant_ref;
+    q.conversation = session.summary.session_id;
+    q.turn = 2 * static_cast<std::int64_t>(t.turn) - 1;
+    q.speaker = Speaker::kInterviewer;
+    // The server sends the catalogue's text; an id it no longer knows has
+    // none, and the importer wants interviewer words, so the id stands in.
+    q.text = t.question_text.empty() ? t.question_id : t.question_text;
+    q.question_id = t.question_id;
+    lines.push_back(std::move(q));
+    TranscriptLine a;
+    a.participant = session.summary.participant_ref;
+    a.conversation = session.summary.session_id;
+    a.turn = 2 * static_cast<std::int64_t>(t.turn);
+    a.speaker = Speaker::kParticipant;
+    a.text = t.response_text;
+    lines.push_back(std::move(a));
+  }
+  return lines;
+}
+
+Status RunSessionsExport(ScreeningApi& api, const ExportOptions& options, std::ostream& out,
+                         std::ostream& err) {
+  if (options.out_path.empty()) return Status::InvalidArgument("--out FILE is required");
+  std::vector<std::string> ids;
+  if (options.all) {
+    SCREENER_ASSIGN_OR_RETURN(std::vector<ApiSessionSummary> sessions, api.ListSessions());
+    for (const ApiSessionSummary& s : sessions) ids.push_back(s.session_id);
+  } else {
+    std::set<std::string> seen;
+    for (const std::string& id : options.session_ids)
+      if (seen.insert(id).second) ids.push_back(id);
+  }
+  if (ids.empty()) return Status::InvalidArgument("no sessions to export (give IDs or --all)");
+  std::string text;
+  int exported = 0;
+  long long lines = 0;
+  ordered_json skipped = ordered_json::array();
+  for (const std::string& id : ids) {
+    SCREENER_ASSIGN_OR_RETURN(ApiSessionDetail d, api.GetSession(id));
+    std::string why;
+    if (d.summary.mode != "live") {
+      why = "simulated: no text";
+    } else if (d.transcript.empty()) {
+      why = "no turns";
+    }
+    if (!why.empty()) {
+      err << "note: skipping session " << id << " (" << why << ")\n";
+      skipped.push_back({{"session_id", id}, {"reason", why}});
+      continue;
+    }
+    for (const TranscriptLine& l : SessionTranscriptLines(d)) {
+      text += FormatTranscriptLine(l);
+      text += '\n';
+      ++lines;
+    }
+    ++exported;
+  }
+  if (exported == 0)
+    return Status::InvalidArgument("nothing to export: none of the " + std::to_string(ids.size()) +
+                                   " selected sessions is a live session with turns");
+  SCREENER_RETURN_IF_ERROR(WriteFileAtomically(options.out_path, text));
+  if (options.json) {
+    out << ordered_json{{"out", options.out_path},
+                        {"sessions", exported},
+                        {"lines", lines},
+                        {"skipped", skipped}}
+               .dump(2)
+        << "\n";
+  } else {
+    out << "exported " << exported << " session" << (exported == 1 ? "" : "s") << " (" << lines
+        << " lines) to " << options.out_path;
+    if (!skipped.empty()) out << "; skipped " << skipped.size();
+    out << "\n";
+  }
+  return Status::Ok();
+}
+
+}  // namespace screener::client

@@ -1,0 +1,79 @@
+// The screening bundle: everything the server needs to screen, trained on
+// every participant of a corpus by `screener-lab train`
+// (models/trainer/bundle_writer.h; docs/formats.md, "Bundle";
+// schema/bundle-manifest.schema.json). Loading is plain C++.
+//
+// A bundle directory holds manifest.json and:
+//   encoder/            the encoder's own files (lexical: its category file)
+//   scaler.bin          the response scaler (ResponseScaler)
+//   scorer.bin          the MCI scorer (MciScorer)
+//   qnet.bin            the Q-network (QPolicy)
+//   simulators/NNNN.bin one user simulator per participant (UserSimulator)
+// The manifest lists every file with its SHA-256. LoadBundle checks the
+// format version, every file's presence and hash, the catalogue's hash, that
+// the encoder rebuilt from encoder/ has the recorded id, and that every
+// component's dimensions agree; any mismatch is refused with a message that
+// names the file and both values.
+//
+// Thread-safety: a loaded Bundle is immutable and safe to share.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/catalogue.h"
+#include "common/corpus.h"
+#include "common/status.h"
+#include "models/agent/dialogue_env.h"
+#include "models/agent/mci_scorer.h"
+#include "models/agent/q_policy.h"
+#include "models/agent/user_simulator.h"
+#include "models/text/encoder.h"
+#include "models/text/encoder_factory.h"
+#include "models/text/response_scaler.h"
+
+namespace screener {
+
+inline constexpr int kBundleFormatVersion = 1;
+
+struct BundleParticipant {
+  std::string id;
+  int label = 0;  // 1 = MCI, 0 = NL (the training label)
+  UserSimulator simulator;
+  std::vector<float> summary;  // the state's simulator summary
+};
+
+struct Bundle {
+  std::string dir;
+  nlohmann::ordered_json manifest;
+  std::string bundle_id;  // manifest "bundle_id" (SHA-256 over the file hashes)
+  std::unique_ptr<Encoder> encoder;
+  ResponseScaler scaler;
+  MciScorer scorer;
+  QPolicy policy;
+  EnvironmentOptions environment;
+  std::size_t greeting = 0;
+  std::vector<BundleParticipant> participants;
+  // Index into participants of `id`, or -1.
+  int FindParticipant(const std::string& id) const;
+  // The participant summary live (real) sessions use: the mean of every
+  // training participant's summary.
+  std::vector<float> mean_summary;
+};
+
+// Loads and validates `dir` against `catalogue` (see above). Errors:
+// kNotFound (a missing file), kCorruption (a hash or content mismatch),
+// kFailedPrecondition (format version, catalogue or encoder mismatch, or an
+// encoder kind `make_encoder` cannot build: the plain MakeEncoder builds every
+// kind but torchscript, which needs models/torchscript's MakeAnyEncoder).
+Result<std::unique_ptr<Bundle>> LoadBundle(const std::string& dir,
+                                           const QuestionCatalogue& catalogue,
+                                           const EncoderMaker& make_encoder = MakeEncoder);
+
+// The encoder spec of a bundle's encoder/ directory for `kind` (the files
+// the writer stores there).
+EncoderSpec EncoderSpecInBundle(const std::string& kind, const std::string& encoder_dir);
+
+}  // namespace screener

@@ -1,0 +1,138 @@
+// One screening conversation driven by a loaded bundle: the state machine the
+// server runs per session and `screener replay` re-runs offline.
+//
+// Turn numbering (the API's): turn 1 is the greeting (the environment's turn
+// 0, which does not count towards the budget); turns 2, 3, ... are the
+// agent's questions, at most max_turns of them. The session is done after
+// the answer to goodbye or to the max_turns-th agent question.
+//
+// Live sessions encode each typed answer with the bundle's encoder and
+// scaler, and use the mean participant summary of the bundle (a new person
+// has no simulator). Simulated sessions answer with a bundle participant's
+// simulator and use that participant's summary.
+//
+// Next() is const and has no observable side effects: asking twice gives the
+// same question (the answer is computed once per state and cached).
+//
+// A turn is one decision: Preview() validates the answer and computes the
+// state after it without changing the session; Commit() makes that state the
+// session's. The server previews, writes the turn to the store, and commits
+// only once the write is durable, so memory never runs ahead of the store.
+//
+// Thread-safety: one session per caller at a time (the server serialises
+// requests per session); the bundle is shared read-only.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "common/catalogue.h"
+#include "common/status.h"
+#include "models/agent/dialogue_env.h"
+#include "models/runtime/bundle.h"
+
+namespace screener {
+
+struct ScreeningOptions {
+  int max_turns = 35;  // agent questions after the greeting (1..bundle T)
+  // Index into bundle.participants for a simulated session; -1 for live.
+  int simulator = -1;
+  // Consecutive confident turns (max P >= the bundle's threshold) after
+  // which the prediction recommends stopping early.
+  int early_stop_turns = 3;
+};
+
+struct NextQuestion {
+  bool done = false;
+  int turn = 0;              // the API turn this question is (when !done)
+  std::size_t question = 0;  // catalogue index (when !done)
+  // The agent's three best allowed questions with their Q-values (reward
+  // units); empty for the greeting, which the manager always asks first.
+  std::vector<std::pair<std::size_t, float>> top;
+  std::vector<Category> masked_categories;
+};
+
+struct ScreeningPrediction {
+  double p_mci = 0.5, p_nl = 0.5;
+  std::string label;  // "MCI" or "NL" (P(MCI) >= 0.5), "" before any answer
+  int turns = 0;      // answered API turns
+  int tau = 0;
+  int confident_streak = 0;
+  bool early_stop = false;  // confident for early_stop_turns consecutive turns
+};
+
+// The session's state after one more answer (ScreeningSession::Preview).
+class TurnPreview {
+ public:
+  std::size_t question() const { return question_; }
+  const std::vector<float>& vector() const { return vector_; }
+  // The prediction after this answer.
+  const ScreeningPrediction& prediction() const { return prediction_; }
+
+ private:
+  friend class ScreeningSession;
+  std::size_t question_ = 0;
+  std::vector<float> vector_;
+  ScreeningPrediction prediction_;
+  std::optional<DialogueEnvironment> env_;
+  int streak_ = 0;
+  std::uint64_t base_ = 0;  // the session's turn count it was made from
+};
+
+class ScreeningSession {
+ public:
+  // Errors (kInvalidArgument): max_turns outside 1..bundle T, a simulator
+  // index outside the bundle, early_stop_turns < 1.
+  static Result<ScreeningSession> Start(const Bundle& bundle, const QuestionCatalogue& catalogue,
+                                        const ScreeningOptions& options);
+  ScreeningSession(ScreeningSession&&) noexcept;
+  ScreeningSession& operator=(ScreeningSession&&) noexcept;
+  ~ScreeningSession();
+
+  NextQuestion Next() const;
+  bool done() const;
+  bool simulated() const { return options_.simulator >= 0; }
+  int answered() const { return answered_; }
+
+  // The response vector for an answer to the pending question: live: the
+  // encoded, scaled text (kInvalidArgument for text that is not UTF-8 or
+  // empty); simulated: the simulator's output (text ignored).
+  Result<std::vector<float>> ResponseVector(std::string_view text) const;
+  // The state after `vector` answers the pending question `question`; the
+  // session is unchanged. kFailedPrecondition when done; kInvalidArgument
+  // when `question` is not the pending one or the vector has the wrong width.
+  Result<TurnPreview> Preview(std::size_t question, std::vector<float> vector) const;
+  // Makes a preview of the current state the session's state.
+  // kFailedPrecondition when the session has changed since the preview.
+  Status Commit(TurnPreview preview);
+  // Preview() then Commit() (replaying stored turns).
+  Status Apply(std::size_t question, const std::vector<float>& vector);
+
+  ScreeningPrediction prediction() const;
+  // Questions asked so far (answered), greeting first.
+  const std::vector<std::size_t>& asked() const;
+
+ private:
+  ScreeningSession() = default;
+  const Bundle* bundle_ = nullptr;
+  const QuestionCatalogue* catalogue_ = nullptr;
+  ScreeningOptions options_;
+  ScreeningPrediction PredictionOf(const DialogueEnvironment& env, int answered, int streak) const;
+  // The participant the environment points at: on the heap, so that moving
+  // the session keeps the pointer valid.
+  std::unique_ptr<EnvParticipant> participant_;
+  std::optional<DialogueEnvironment> env_;
+  std::vector<std::size_t> asked_;
+  int answered_ = 0;
+  int streak_ = 0;
+  // Next() of the current state (the Q-network forward runs once per turn).
+  mutable std::optional<NextQuestion> next_cache_;
+};
+
+}  // namespace screener

@@ -1,0 +1,334 @@
+#include "models/torchscript/torchscript_encoder.h"
+
+#include <ATen/Parallel.h>
+#include <caffe2/serialize/read_adapter_interface.h>
+#include <torch/script.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
+#include "common/corpus.h"
+#include "common/hash.h"
+
+namespace screener {
+namespace {
+
+constexpr std::size_t kIdHashChars = 12;
+constexpr std::size_t kMaxErrorChars = 400;
+
+// One line of a libtorch exception for a Status: no C++ backtrace; for
+// TorchScript interpreter errors (which start with a TorchScript traceback),
+// the last line, which holds the Python-level error ("RuntimeError: ...").
+std::string TorchErrorSummary(const std::exception& e) {
+  const auto* c10_error = dynamic_cast<const c10::Error*>(&e);
+  const std::string text = c10_error ? c10_error->what_without_backtrace() : e.what();
+  std::vector<std::string_view> lines;
+  std::string_view rest = text;
+  while (!rest.empty()) {
+    const std::size_t nl = rest.find('\n');
+    std::string_view line = rest.substr(0, nl);
+    rest.remove_prefix(nl == std::string_view::npos ? rest.size() : nl + 1);
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.remove_suffix(1);
+    if (!line.empty()) lines.push_back(line);
+  }
+  if (lines.empty()) return "unknown libtorch error";
+  const bool interpreter = text.find("Traceback of TorchScript") != std::string::npos;
+  std::string summary(interpreter ? lines.back() : lines.front());
+  if (summary.size() > kMaxErrorChars) summary = summary.substr(0, kMaxErrorChars) + "...";
+  return summary;
+}
+
+// Lets torch::jit::load read the bytes already in memory (no second copy, and
+// exactly the bytes that were hashed).
+class BytesReadAdapter : public caffe2::serialize::ReadAdapterInterface {
+ public:
+  explicit BytesReadAdapter(std::string_view bytes) : bytes_(bytes) {}
+  size_t size() const override { return bytes_.size(); }
+  size_t read(uint64_t pos, void* buf, size_t n, const char* /*what*/) const override {
+    if (pos >= bytes_.size()) return 0;
+    const size_t count = std::min<size_t>(n, bytes_.size() - pos);
+    std::copy_n(bytes_.data() + pos, count, static_cast<char*>(buf));
+    return count;
+  }
+
+ private:
+  std::string_view bytes_;
+};
+
+std::string ShapeString(const torch::Tensor& t) {
+  std::string s = "[";
+  for (std::int64_t d = 0; d < t.dim(); ++d) {
+    if (d > 0) s += ", ";
+    s += std::to_string(t.size(d));
+  }
+  return s + "]";
+}
+
+// Builds an int64 rows x cols tensor owning a copy of `values`.
+torch::Tensor ToTensor(const std::vector<std::int64_t>& values, std::size_t rows,
+                       std::size_t cols) {
+  return torch::from_blob(const_cast<std::int64_t*>(values.data()),
+                          {static_cast<std::int64_t>(rows), static_cast<std::int64_t>(cols)},
+                          torch::kLong)
+      .clone();
+}
+
+// Checks forward's schema: (self, input_ids: Tensor, attention_mask: Tensor),
+// further parameters allowed only with defaults. Returns the problem, or "".
+std::string CheckForwardSchema(const torch::jit::Method& forward) {
+  const c10::FunctionSchema& schema = forward.function().getSchema();
+  const std::vector<c10::Argument>& args = schema.arguments();
+  std::ostringstream signature;
+  signature << schema;
+  const std::string expected =
+      "; expected forward(self, input_ids: Tensor, attention_mask: Tensor)";
+  // args[0] is self.
+  const std::size_t inputs = args.empty() ? 0 : args.size() - 1;
+  std::size_t required = 0;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (!args[i].default_value().has_value()) ++required;
+  }
+  if (inputs < 2 || required > 2) {
+    return "forward takes " + std::to_string(inputs) + " input(s) (" + signature.str() + ")" +
+           expected;
+  }
+  for (std::size_t i = 1; i <= 2; ++i) {
+    if (!args[i].type()->isSubtypeOf(*c10::TensorType::get())) {
+      return "forward parameter '" + args[i].name() + "' has type " + args[i].type()->str() + " (" +
+             signature.str() + ")" + expected;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+// libtorch state, kept out of the public header.
+struct TorchscriptEncoder::Model {
+  torch::jit::Module module;
+  bool serialize_forward = true;
+  std::mutex mutex;
+
+  // Runs forward on `batch` and checks the output: a 2-D floating tensor
+  // with batch.rows rows and `dim` columns (dim = 0: any positive number),
+  // all finite. Returns it as a contiguous float32 CPU tensor. Messages do
+  // not name the file (callers add it).
+  Result<torch::Tensor> Forward(const WordpieceBatch& batch, std::size_t dim);
+};
+
+Result<torch::Tensor> TorchscriptEncoder::Model::Forward(const WordpieceBatch& batch,
+                                                         std::size_t dim) {
+  const std::string batch_desc = std::to_string(batch.rows) + " x " + std::to_string(batch.cols);
+  try {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::jit::IValue> inputs;
+    inputs.emplace_back(ToTensor(batch.input_ids, batch.rows, batch.cols));
+    inputs.emplace_back(ToTensor(batch.attention_mask, batch.rows, batch.cols));
+    torch::jit::IValue output;
+    {
+      std::unique_lock<std::mutex> lock(mutex, std::defer_lock);
+      if (serialize_forward) lock.lock();
+      output = module.forward(std::move(inputs));
+    }
+    if (!output.isTensor()) {
+      std::string msg = "forward returned " + output.tagKind() +
+                        ", expected Tensor[float, B x dim] (batch " + batch_desc + ")";
+      if (output.isTuple() || output.isList() || output.isGenericDict()) {
+        msg += "; export a wrapper whose forward returns only the pooled embedding";
+      }
+      return Status::InvalidArgument(msg);
+    }
+    torch::Tensor t = output.toTensor();
+    const std::string got = "forward returned " + std::string(c10::toString(t.scalar_type())) +
+                            " tensor of shape " + ShapeString(t) + " for a batch of " + batch_desc +
+                            " ids";
+    if (t.dim() != 2) return Status::InvalidArgument(got + "; expected 2-D [B x dim]");
+    if (t.size(0) != static_cast<std::int64_t>(batch.rows)) {
+      return Status::InvalidArgument(got + "; expected " + std::to_string(batch.rows) +
+                                     " rows (one per text)");
+    }
+    if (!t.is_floating_point()) {
+      return Status::InvalidArgument(got + "; expected a floating-point tensor");
+    }
+    if (t.size(1) == 0) return Status::InvalidArgument(got + "; expected dim > 0");
+    if (dim != 0 && t.size(1) != static_cast<std::int64_t>(dim)) {
+      return Status::InvalidArgument(got + "; expected dim " + std::to_string(dim) +
+                                     " (as at load)");
+    }
+    t = t.to(torch::kCPU, torch::kFloat).contiguous();
+    const float* data = t.data_ptr<float>();
+    const std::size_t cols = static_cast<std::size_t>(t.size(1));
+    for (std::size_t k = 0; k < batch.rows * cols; ++k) {
+      if (!std::isfinite(data[k])) {
+        return Status::InvalidArgument(got + "; value [" + std::to_string(k / cols) + ", " +
+                                       std::to_string(k % cols) + "] is " +
+                                       std::to_string(data[k]) + " (expected finite values)");
+      }
+    }
+    return t;
+  } catch (const std::exception& e) {
+    return Status::InvalidArgument("forward failed on a batch of " + batch_desc +
+                                   " ids: " + TorchErrorSummary(e));
+  }
+}
+
+TorchscriptEncoder::TorchscriptEncoder(std::unique_ptr<Model> model, WordpieceTokenizer tokenizer,
+                                       TorchscriptOptions options, std::string module_path)
+    : model_(std::move(model)),
+      tokenizer_(std::move(tokenizer)),
+      options_(options),
+      module_path_(std::move(module_path)) {}
+
+TorchscriptEncoder::~TorchscriptEncoder() = default;
+
+Result<std::unique_ptr<TorchscriptEncoder>> TorchscriptEncoder::Load(const std::string& module_path,
+                                                                     const std::string& vocab_path,
+                                                                     TorchscriptOptions options) {
+  if (options.max_len < 2) {
+    return Status::InvalidArgument("torchscript: max_len must be at least 2, got " +
+                                   std::to_string(options.max_len));
+  }
+  if (options.batch_size < 1) {
+    return Status::InvalidArgument("torchscript: batch_size must be at least 1");
+  }
+  if (options.num_threads < 0) {
+    return Status::InvalidArgument("torchscript: num_threads must be >= 0, got " +
+                                   std::to_string(options.num_threads));
+  }
+
+  // Hash, tokenise and load from the same bytes (no re-read between them).
+  SCREENER_ASSIGN_OR_RETURN(std::string module_bytes, ReadFile(module_path));
+  SCREENER_ASSIGN_OR_RETURN(const std::string vocab_bytes, ReadFile(vocab_path));
+  const std::string id = "torchscript/v1/" + Sha256Hex(module_bytes).substr(0, kIdHashChars) + "/" +
+                         Sha256Hex(vocab_bytes).substr(0, kIdHashChars) +
+                         "/len=" + std::to_string(options.max_len) +
+                         (options.do_lower_case ? "" : "/cased");
+  WordpieceOptions wordpiece_options;
+  wordpiece_options.do_lower_case = options.do_lower_case;
+  SCREENER_ASSIGN_OR_RETURN(
+      WordpieceTokenizer tokenizer,
+      WordpieceTokenizer::FromVocabText(vocab_bytes, vocab_path, wordpiece_options));
+
+  // at::set_num_threads is what torch::set_num_threads (torch/utils.h) calls.
+  if (options.num_threads > 0) at::set_num_threads(options.num_threads);
+
+  auto model = std::make_unique<Model>();
+  model->serialize_forward = options.serialize_forward;
+  const auto error = [&](const std::string& problem) {
+    return Status::InvalidArgument(module_path + ": " + problem);
+  };
+  try {
+    model->module = torch::jit::load(std::make_shared<BytesReadAdapter>(module_bytes),
+                                     torch::Device(torch::kCPU));
+    std::string().swap(module_bytes);  // the weights now live in the module
+    model->module.eval();
+    const auto forward = model->module.find_method("forward");
+    if (!forward) return error("TorchScript module has no forward method");
+    const std::string schema_problem = CheckForwardSchema(*forward);
+    if (!schema_problem.empty()) return error(schema_problem);
+  } catch (const std::exception& e) {
+    return error("not a loadable TorchScript module: " + TorchErrorSummary(e));
+  }
+
+  std::unique_ptr<TorchscriptEncoder> encoder(
+      new TorchscriptEncoder(std::move(model), std::move(tokenizer), options, module_path));
+
+  // Probe 1: the empty text, one row; learns dim.
+  WordpieceEncoding empty;
+  SCREENER_RETURN_IF_ERROR(encoder->tokenizer_.Encode("", options.max_len, &empty));
+  const WordpiecePadding padding =
+      options.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest;
+  WordpieceBatch batch;
+  encoder->tokenizer_.PackBatch({&empty}, options.max_len, padding, &batch);
+  {
+    Result<torch::Tensor> out = encoder->model_->Forward(batch, 0);
+    if (!out.ok()) return error("load probe (1 row, \"[CLS] [SEP]\"): " + out.status().message());
+    encoder->dim_ = static_cast<std::size_t>(out->size(1));
+  }
+  // Probe 2: max_len ids of the highest vocab id, after the empty text as a
+  // second, shorter row (alone when batch_size is 1).
+  {
+    const std::int64_t highest_id = static_cast<std::int64_t>(encoder->tokenizer_.vocab_size()) - 1;
+    WordpieceEncoding full;
+    full.input_ids.assign(options.max_len, highest_id);
+    full.input_ids.front() = encoder->tokenizer_.cls_id();
+    full.input_ids.back() = encoder->tokenizer_.sep_id();
+    full.attention_mask.assign(full.input_ids.size(), 1);
+    std::vector<const WordpieceEncoding*> rows = {&full};
+    if (options.batch_size > 1) rows.insert(rows.begin(), &empty);
+    encoder->tokenizer_.PackBatch(rows, options.max_len, padding, &batch);
+    Result<torch::Tensor> out = encoder->model_->Forward(batch, encoder->dim_);
+    if (!out.ok()) {
+      return error(
+          "load probe (" + std::to_string(rows.size()) + " row(s), the last of max_len " +
+          std::to_string(options.max_len) + " ids, highest vocab id " + std::to_string(highest_id) +
+          "): " + out.status().message() +
+          " (does the vocab belong to this model? is max_len within the model's limit?" +
+          (rows.size() > 1 ? " a module that only accepts batch size 1 needs batch_size 1" : "") +
+          ")");
+    }
+  }
+
+  encoder->id_ = id;
+  return encoder;
+}
+
+Status TorchscriptEncoder::RunBatch(const WordpieceBatch& batch, float* out) const {
+  Result<torch::Tensor> t = model_->Forward(batch, dim_);
+  if (!t.ok()) return Status::Internal(module_path_ + ": " + t.status().message());
+  const float* data = t->data_ptr<float>();
+  std::copy(data, data + batch.rows * dim_, out);
+  return Status::Ok();
+}
+
+Status TorchscriptEncoder::Encode(std::string_view text, float* out) const {
+  WordpieceEncoding encoding;
+  SCREENER_RETURN_IF_ERROR(tokenizer_.Encode(text, options_.max_len, &encoding));
+  WordpieceBatch batch;
+  tokenizer_.PackBatch(
+      {&encoding}, options_.max_len,
+      options_.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest, &batch);
+  return RunBatch(batch, out);
+}
+
+Status TorchscriptEncoder::EncodeBatch(const std::vector<std::string_view>& texts,
+                                       std::vector<float>* out) const {
+  out->assign(texts.size() * dim_, 0.0f);
+  std::vector<WordpieceEncoding> encodings(texts.size());
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    Status s = tokenizer_.Encode(texts[i], options_.max_len, &encodings[i]);
+    if (!s.ok()) return s.WithContext("text " + std::to_string(i));
+  }
+  // Longest first, so each batch pads to similar lengths; stable for ties.
+  std::vector<std::size_t> order(texts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return encodings[a].input_ids.size() > encodings[b].input_ids.size();
+  });
+  const WordpiecePadding padding =
+      options_.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest;
+  std::vector<const WordpieceEncoding*> rows;
+  std::vector<float> batch_out;
+  WordpieceBatch batch;
+  for (std::size_t begin = 0; begin < order.size(); begin += options_.batch_size) {
+    const std::size_t end = std::min(order.size(), begin + options_.batch_size);
+    rows.clear();
+    for (std::size_t k = begin; k < end; ++k) rows.push_back(&encodings[order[k]]);
+    tokenizer_.PackBatch(rows, options_.max_len, padding, &batch);
+    batch_out.resize(batch.rows * dim_);
+    SCREENER_RETURN_IF_ERROR(RunBatch(batch, batch_out.data()));
+    for (std::size_t k = begin; k < end; ++k) {
+      std::copy_n(batch_out.data() + (k - begin) * dim_, dim_, out->data() + order[k] * dim_);
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace screener

@@ -1,0 +1,34 @@
+// Writes a screening bundle (models/runtime/bundle.h): trains the user
+// simulators, the MCI scorer and the DQN agent on every labelled participant
+// of a corpus, then stages the files and renames them into place.
+//
+// Thread-safety: TrainBundle may run concurrently for different out_dirs.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "common/catalogue.h"
+#include "common/corpus.h"
+#include "common/status.h"
+#include "models/trainer/agent_pipeline.h"
+#include "models/trainer/dqn.h"
+
+namespace screener {
+
+struct BundleTrainOptions {
+  AgentPipelineOptions pipeline;
+  bool overwrite = false;  // replace an existing bundle directory
+  std::function<void(const std::string&, int, int)> progress;
+  std::function<void(const TrainProgress&)> agent_progress;
+};
+
+// Trains on every labelled participant of `corpus` and writes the bundle to
+// `out_dir` (staged next to it and renamed into place only when complete; an
+// existing directory is refused unless options.overwrite). `corpus_dir` is
+// recorded in the manifest. Returns the manifest text.
+Result<std::string> TrainBundle(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                const std::string& corpus_dir, const std::string& out_dir,
+                                const BundleTrainOptions& options);
+
+}  // namespace screener

@@ -1,0 +1,162 @@
+// User simulator training with libtorch; the weights are exported to the
+// plain-C++ UserSimulator.
+#include "models/trainer/user_simulator_trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "common/random.h"
+#include "models/learn/fused_adam.h"
+#include "models/learn/torch_util.h"
+
+namespace screener {
+namespace {
+
+struct SimNetImpl : torch::nn::Module {
+  SimNetImpl(std::int64_t d, std::int64_t h, std::int64_t c)
+      : l1(register_module("l1", torch::nn::Linear(d, h))),
+        l2(register_module("l2", torch::nn::Linear(h, h))),
+        l3(register_module("l3", torch::nn::Linear(h, c))) {}
+
+  void Initialize(at::Generator gen) { InitializeUniform({&l1, &l2, &l3}, gen); }
+
+  torch::Tensor forward(const torch::Tensor& x) {
+    return l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
+  }
+
+  torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr};
+};
+TORCH_MODULE(SimNet);
+
+// One-hot rows for `idx` (into `questions`) and their targets.
+void Batch(const std::vector<std::size_t>& questions, const std::vector<float>& targets,
+           const std::vector<std::size_t>& idx, std::size_t d, std::size_t c, torch::Tensor* x,
+           torch::Tensor* y) {
+  const auto n = static_cast<std::int64_t>(idx.size());
+  *x = torch::zeros({n, static_cast<std::int64_t>(d)}, torch::kFloat32);
+  *y = torch::empty({n, static_cast<std::int64_t>(c)}, torch::kFloat32);
+  float* xp = x->data_ptr<float>();
+  float* yp = y->data_ptr<float>();
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    xp[k * d + questions[idx[k]]] = 1.0f;
+    std::memcpy(yp + k * c, targets.data() + idx[k] * c, c * sizeof(float));
+  }
+}
+
+}  // namespace
+
+Result<UserSimulator> TrainUserSimulator(const std::vector<std::size_t>& questions,
+                                         const std::vector<float>& targets,
+                                         std::size_t num_questions, std::size_t dim,
+                                         const UserSimulatorOptions& options, std::uint64_t seed) {
+  if (questions.empty()) return Status::InvalidArgument("user simulator: no turns to train on");
+  if (num_questions == 0 || dim == 0)
+    return Status::InvalidArgument("user simulator: catalogue size and dimension must be > 0");
+  if (targets.size() != questions.size() * dim)
+    return Status::InvalidArgument("user simulator: " + std::to_string(targets.size()) +
+                                   " target values for " + std::to_string(questions.size()) +
+                                   " turns of dimension " + std::to_string(dim));
+  for (std::size_t i = 0; i < questions.size(); ++i)
+    if (questions[i] >= num_questions)
+      return Status::InvalidArgument("user simulator: turn " + std::to_string(i) +
+                                     " asks question " + std::to_string(questions[i]) +
+                                     ", catalogue has " + std::to_string(num_questions));
+  for (float v : targets)
+    if (!std::isfinite(v)) return Status::InvalidArgument("user simulator: non-finite target");
+  if (options.hidden < 1 || options.max_epochs < 1 || options.batch_size < 1 ||
+      options.patience < 1 || !(options.learning_rate > 0) || options.l2 < 0 ||
+      options.holdout_fraction < 0 || options.holdout_fraction >= 1)
+    return Status::InvalidArgument("user simulator: options out of range");
+
+  try {
+    torch::NoGradGuard no_grad;  // evaluation; training steps re-enable autograd
+    const std::size_t n = questions.size();
+    Rng rng(DeriveSeed(seed, 1));
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    rng.Shuffle(&order);
+    std::size_t n_hold = 0;
+    if (n >= 8 && options.holdout_fraction > 0)
+      n_hold = std::max<std::size_t>(1, static_cast<std::size_t>(options.holdout_fraction * n));
+    std::vector<std::size_t> hold(order.begin(), order.begin() + n_hold);
+    std::vector<std::size_t> train(order.begin() + n_hold, order.end());
+
+    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, 2));
+    SimNet net(static_cast<std::int64_t>(num_questions), options.hidden,
+               static_cast<std::int64_t>(dim));
+    net->Initialize(gen);
+    // Adam on MSE + l2 * (sum of squared weights); the penalty's gradient is
+    // added inside the fused step.
+    FusedAdam opt(net->parameters(), options.learning_rate, options.l2);
+
+    torch::Tensor hx, hy, tx, ty;
+    if (n_hold) Batch(questions, targets, hold, num_questions, dim, &hx, &hy);
+    Batch(questions, targets, train, num_questions, dim, &tx, &ty);
+
+    std::vector<torch::Tensor> best;
+    double best_hold = std::numeric_limits<double>::infinity();
+    int since_best = 0, epochs = 0;
+    for (int epoch = 0; epoch < options.max_epochs; ++epoch) {
+      ++epochs;
+      rng.Shuffle(&train);
+      for (std::size_t start = 0; start < train.size();
+           start += static_cast<std::size_t>(options.batch_size)) {
+        const std::size_t end =
+            std::min(train.size(), start + static_cast<std::size_t>(options.batch_size));
+        std::vector<std::size_t> idx(train.begin() + static_cast<std::ptrdiff_t>(start),
+                                     train.begin() + static_cast<std::ptrdiff_t>(end));
+        torch::Tensor bx, by;
+        Batch(questions, targets, idx, num_questions, dim, &bx, &by);
+        torch::AutoGradMode grad(true);
+        opt.ZeroGrad();
+        torch::Tensor loss = torch::mse_loss(net->forward(bx), by);
+        if (!std::isfinite(loss.item<double>()))
+          return Status::Internal("user simulator: training loss became non-finite");
+        loss.backward();
+        {
+          torch::NoGradGuard step_guard;
+          opt.Step();
+        }
+      }
+      if (!n_hold) continue;
+      const double h = torch::mse_loss(net->forward(hx), hy).item<double>();
+      if (h < best_hold) {
+        best_hold = h;
+        since_best = 0;
+        best.clear();
+        for (const auto& p : net->parameters()) best.push_back(p.detach().clone());
+      } else if (++since_best >= options.patience) {
+        break;
+      }
+    }
+    if (!best.empty()) {
+      auto params = net->parameters();
+      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best[i]);
+    }
+    UserSimulator::Weights w;
+    w.num_questions = num_questions;
+    w.dim = dim;
+    w.hidden = static_cast<std::size_t>(options.hidden);
+    w.w1 = ToVector(net->l1->weight);
+    w.b1 = ToVector(net->l1->bias);
+    w.w2 = ToVector(net->l2->weight);
+    w.b2 = ToVector(net->l2->bias);
+    w.w3 = ToVector(net->l3->weight);
+    w.b3 = ToVector(net->l3->bias);
+    UserSimulatorReport report;
+    report.turns = static_cast<int>(n);
+    report.epochs = epochs;
+    report.train_mse = torch::mse_loss(net->forward(tx), ty).item<double>();
+    report.holdout_mse = n_hold ? torch::mse_loss(net->forward(hx), hy).item<double>() : 0.0;
+    return UserSimulator::FromWeights(std::move(w), report);
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("user simulator: libtorch failed: ") + e.what());
+  }
+}
+
+}  // namespace screener

@@ -1,0 +1,254 @@
+#include "server/server_cli.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <spdlog/async.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "common/catalogue.h"
+#include "models/runtime/bundle.h"
+#include "models/torchscript/any_encoder.h"
+#include "server/api.h"
+#include "server/http_server.h"
+#include "server/store/store.h"
+
+namespace screener::server {
+namespace {
+
+int g_signal_pipe[2] = {-1, -1};
+
+void OnSignal(int sig) {
+  const unsigned char c = static_cast<unsigned char>(sig);
+  [[maybe_unused]] const ssize_t n = write(g_signal_pipe[1], &c, 1);
+}
+
+int Fail(const std::string& what) {
+  std::cerr << "screener-server: error: " << what << "\n";
+  return 1;
+}
+
+// The session id of a /v1/sessions/{id}... target, or "".
+std::string SessionIdOf(const std::string& target) {
+  const std::string prefix = "/v1/sessions/";
+  if (target.rfind(prefix, 0) != 0) return "";
+  std::string rest = target.substr(prefix.size());
+  const std::size_t end = rest.find_first_of("/?");
+  return rest.substr(0, end);
+}
+
+struct ServeArgs {
+  std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
+  // Handlers block on the store's fsync; 4 threads keep 2 cores busy
+  // (docs/benchmarks.md: 2 threads gave 1,276 turns/s, 4 and 8 about 1,530;
+  // 32 no better than 4 in paced runs).
+  int threads = 4;
+  std::size_t body_limit = 64 * 1024;
+  int max_connections = 512, read_timeout_ms = 10000;
+  double rate = 200, burst = 400;
+  int early_stop_turns = 3;
+  std::string sync = "full";
+};
+
+int Serve(const ServeArgs& a) {
+  // Asynchronous: request threads only queue their log line; one thread
+  // writes them to stderr (flushed at start-up and at shutdown).
+  spdlog::init_thread_pool(8192, 1);
+  auto log = spdlog::create_async<spdlog::sinks::stderr_sink_mt>("screener-server");
+  // Start-up and shutdown lines are written synchronously (a supervisor or a
+  // test reading the log right after start sees them).
+  auto boot = spdlog::stderr_logger_mt("screener-server-boot");
+  boot->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
+  log->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
+  const std::size_t colon = a.listen.rfind(':');
+  if (colon == std::string::npos) return Fail("--listen must be HOST:PORT, got '" + a.listen + "'");
+  HttpServerOptions ho;
+  ho.host = a.listen.substr(0, colon);
+  try {
+    const int port = std::stoi(a.listen.substr(colon + 1));
+    if (port < 0 || port > 65535) throw std::out_of_range("port");
+    ho.port = static_cast<std::uint16_t>(port);
+  } catch (const std::exception&) {
+    return Fail("--listen: bad port in '" + a.listen + "'");
+  }
+  ho.threads = a.threads;
+  ho.body_limit = a.body_limit;
+  ho.max_connections = a.max_connections;
+  ho.read_timeout_ms = a.read_timeout_ms;
+  ho.tls_cert = a.tls_cert;
+  ho.tls_key = a.tls_key;
+
+  auto cat = QuestionCatalogue::Load(a.catalogue.empty() ? DefaultCataloguePath() : a.catalogue);
+  if (!cat.ok()) return Fail(cat.status().message());
+  auto bundle = LoadBundle(a.bundle, *cat, MakeAnyEncoder);
+  if (!bundle.ok()) return Fail(bundle.status().message());
+  StoreOptions so;
+  so.synchronous_full = a.sync == "full";
+  auto store = Store::Open(a.db, so);
+  if (!store.ok()) return Fail(store.status().message());
+  ApiOptions ao;
+  ao.rate_per_second = a.rate;
+  ao.rate_burst = a.burst;
+  ao.early_stop_turns = a.early_stop_turns;
+  auto api = Api::Create(bundle->get(), &*cat, store->get(), ao);
+  if (!api.ok()) return Fail(api.status().message());
+  Api* api_ptr = api->get();
+
+  // SIGTERM/SIGINT: the handler (on whichever thread the kernel picks; some
+  // library threads exist before main) only writes the signal number to a
+  // pipe; a watcher thread reads it and starts the graceful shutdown.
+  if (pipe(g_signal_pipe) != 0) return Fail("cannot create the signal pipe");
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+
+  auto handler = [api_ptr, log](const HttpRequest& req) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string route = Api::RouteOf(req.method, req.target);
+    HttpResponse r = api_ptr->Handle(req);
+    if (route == "GET /metrics" && r.status == 200) r.body = api_ptr->MetricsText();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    api_ptr->Observe(route, r.status, secs);
+    // One line per request; never the response text or participant reference.
+    log->info("request route=\"{}\" status={} latency_ms={:.3f} session={}", route, r.status,
+              secs * 1000, SessionIdOf(req.target));
+    return r;
+  };
+  auto transport = [api_ptr, log](int status, const std::string& why) {
+    api_ptr->Observe("transport", status, 0.0);
+    log->warn("transport status={} reason=\"{}\"", status, why);
+  };
+  auto server = HttpServer::Create(ho, handler, transport);
+  if (!server.ok()) return Fail(server.status().message());
+  HttpServer* srv = server->get();
+
+  std::atomic<bool> done{false};
+  std::thread signals([&] {
+    while (!done) {
+      pollfd pfd{g_signal_pipe[0], POLLIN, 0};
+      if (poll(&pfd, 1, 200) <= 0) continue;
+      unsigned char sig = 0;
+      if (read(g_signal_pipe[0], &sig, 1) != 1) continue;
+      log->info("signal {}: draining and shutting down", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      srv->Shutdown();
+      return;
+    }
+  });
+  boot->info(
+      "listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={} sync={}",
+      srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
+      (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads, a.sync);
+  if (a.sync != "full") {
+    boot->warn(
+        "--sync {}: acknowledged turns survive a crash of this process but not a power "
+        "cut or an operating-system crash; not for clinical use",
+        a.sync);
+  }
+  std::printf("listening on %s:%u\n", ho.host.c_str(), srv->port());
+  std::fflush(stdout);
+  srv->Run();
+  done = true;
+  signals.join();
+  server->reset();
+  api->reset();
+  store->reset();      // closes the database (WAL checkpoint)
+  spdlog::shutdown();  // drains the request-log queue first
+  boot->info("stopped cleanly");
+  return 0;
+}
+
+}  // namespace
+
+int RunServerCli(int argc, char** argv) {
+  CLI::App app{"screener-server: the MCI screening service (HTTP/JSON)"};
+  ServeArgs a;
+  app.add_option("--bundle", a.bundle, "trained bundle directory (screener-lab train)");
+  app.add_option("--db", a.db, "SQLite session store (created if missing)");
+  app.add_option("--listen", a.listen, "HOST:PORT (default 127.0.0.1:8080; port 0 = any free)");
+  app.add_option("--threads", a.threads, "worker threads")->check(CLI::Range(1, 256));
+  app.add_option("--catalogue", a.catalogue, "question catalogue (default schema/questions.json)");
+  app.add_option("--tls-cert", a.tls_cert, "PEM certificate chain: serve HTTPS");
+  app.add_option("--tls-key", a.tls_key, "PEM private key for --tls-cert");
+  app.add_option("--body-limit", a.body_limit, "largest request body in bytes (413 above)")
+      ->check(CLI::Range(1024, 64 * 1024 * 1024));
+  app.add_option("--max-connections", a.max_connections, "open connections cap (503 above)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--read-timeout-ms", a.read_timeout_ms, "per-request read timeout")
+      ->check(CLI::Range(10, 600000));
+  app.add_option("--rate", a.rate, "requests per second per token (sustained)")
+      ->check(CLI::Range(0.01, 1e9));
+  app.add_option("--burst", a.burst, "requests per token at once")->check(CLI::Range(1.0, 1e9));
+  app.add_option("--sync", a.sync,
+                 "full (default): every acknowledged write is fsync'ed; normal: survives a "
+                 "process crash only (throw-away simulations, benchmarks)")
+      ->check(CLI::IsMember({"full", "normal"}));
+  app.add_option("--early-stop-turns", a.early_stop_turns,
+                 "consecutive confident turns before early stop is advised")
+      ->check(CLI::Range(1, 35));
+
+  auto* token = app.add_subcommand("token", "manage bearer tokens");
+  std::string t_db, t_role, t_label;
+  std::int64_t t_id = 0;
+  auto* create = token->add_subcommand("create", "create a token (printed once, last word)");
+  create->add_option("--db", t_db, "SQLite session store")->required();
+  create->add_option("--role", t_role, "clinician or admin")
+      ->required()
+      ->check(CLI::IsMember({"clinician", "admin"}));
+  create->add_option("--label", t_label, "who the token is for");
+  auto* list = token->add_subcommand("list", "list tokens (never their values)");
+  list->add_option("--db", t_db, "SQLite session store")->required();
+  auto* revoke = token->add_subcommand("revoke", "revoke a token by id");
+  revoke->add_option("--db", t_db, "SQLite session store")->required();
+  revoke->add_option("--id", t_id, "token id")->required();
+  token->require_subcommand(1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (*token) {
+    auto store = Store::Open(t_db);
+    if (!store.ok()) return Fail(store.status().message());
+    if (*create) {
+      auto t = (*store)->CreateToken(t_role, t_label);
+      if (!t.ok()) return Fail(t.status().message());
+      (void)(*store)->Audit(std::nullopt, "token.create", "", t_role);
+      std::cout << "created " << t_role << " token (store it now; it is not shown again): " << *t
+                << "\n";
+      return 0;
+    }
+    if (*list) {
+      auto ts = (*store)->ListTokens();
+      if (!ts.ok()) return Fail(ts.status().message());
+      for (const auto& r : *ts)
+        std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
+                  << r.label << "\n";
+      return 0;
+    }
+    if (*revoke) {
+      Status s = (*store)->RevokeToken(t_id);
+      if (!s.ok()) return Fail(s.message());
+      (void)(*store)->Audit(std::nullopt, "token.revoke", "", std::to_string(t_id));
+      return 0;
+    }
+  }
+  if (a.bundle.empty() || a.db.empty()) {
+    std::cerr << "screener-server: --bundle and --db are required to serve\n" << app.help();
+    return 2;
+  }
+  return Serve(a);
+}
+
+}  // namespace screener::server

@@ -1,0 +1,173 @@
+#include "models/runtime/bundle.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/hash.h"
+#include "models/trainer/bundle_writer.h"
+#include "tests/unit/tiny_bundle.h"
+
+namespace screener {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// One small bundle trained once for the suite; tests copy it before damaging it.
+class BundleTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto cat = testing::ShippedCatalogue();
+    ASSERT_TRUE(cat.ok());
+    catalogue_ = new QuestionCatalogue(std::move(cat).value());
+    dir_ = new testing::TempDir();
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->File("cohort"), 10, 0.4);
+    ASSERT_TRUE(corpus.ok());
+    corpus_ = new Corpus(std::move(corpus).value());
+    auto manifest = TrainBundle(*corpus_, *catalogue_, "cohort", dir_->File("bundle"), Options());
+    ASSERT_TRUE(manifest.ok()) << manifest.status().ToString();
+  }
+  static void TearDownTestSuite() {
+    delete corpus_;
+    delete catalogue_;
+    delete dir_;
+  }
+  static BundleTrainOptions Options() { return testing::TinyBundleOptions(); }
+  // A copy of the bundle to damage.
+  std::string Copy() {
+    const std::string to = scratch_.File("copy");
+    fs::copy(dir_->File("bundle"), to, fs::copy_options::recursive);
+    return to;
+  }
+  static void Write(const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+  }
+  static nlohmann::ordered_json Manifest(const std::string& dir) {
+    return nlohmann::ordered_json::parse(*ReadFile(dir + "/manifest.json"));
+  }
+
+  static QuestionCatalogue* catalogue_;
+  static Corpus* corpus_;
+  static testing::TempDir* dir_;
+  testing::TempDir scratch_;
+};
+QuestionCatalogue* BundleTest::catalogue_ = nullptr;
+Corpus* BundleTest::corpus_ = nullptr;
+testing::TempDir* BundleTest::dir_ = nullptr;
+
+TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
+  auto b = LoadBundle(dir_->File("bundle"), *catalogue_);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  const Bundle& bundle = **b;
+  EXPECT_EQ(bundle.participants.size(), 10u);
+  EXPECT_EQ(bundle.encoder->dim(), bundle.scorer.dim());
+  EXPECT_EQ(bundle.policy.state_dim(), 2 * bundle.encoder->dim() + 16 + 3);
+  EXPECT_EQ(bundle.policy.num_actions(), catalogue_->size());
+  EXPECT_EQ(bundle.manifest["format_version"], kBundleFormatVersion);
+  EXPECT_EQ(bundle.manifest["corpus"]["transcripts_sha256"], corpus_->transcripts_sha256);
+  EXPECT_EQ(bundle.manifest["catalogue_sha256"], catalogue_->content_hash());
+  EXPECT_GE(bundle.FindParticipant("S001"), 0);
+  EXPECT_EQ(bundle.FindParticipant("nobody"), -1);
+  EXPECT_EQ(bundle.mean_summary.size(), 16u);
+  // The loaded pieces work together: a greedy episode with participant 0.
+  auto env = DialogueEnvironment::Create(*catalogue_, bundle.scorer, bundle.encoder->dim(), 16,
+                                         bundle.greeting, bundle.environment);
+  ASSERT_TRUE(env.ok());
+  EnvParticipant ep{&bundle.participants[0].simulator, bundle.participants[0].summary,
+                    bundle.participants[0].label, nullptr};
+  const EpisodeTrace tr = RunGreedyEpisode(&*env, bundle.policy, &ep);
+  EXPECT_FALSE(tr.questions.empty());
+  EXPECT_EQ(tr.p_mci.size(), tr.questions.size() + 1);
+}
+
+TEST_F(BundleTest, SameSeedGivesTheSameWeights) {
+  auto again = TrainBundle(*corpus_, *catalogue_, "cohort", scratch_.File("again"), Options());
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(Manifest(scratch_.File("again"))["files"], Manifest(dir_->File("bundle"))["files"]);
+}
+
+TEST_F(BundleTest, RefusesToReplaceAnExistingDirectoryUnlessAsked) {
+  fs::create_directories(scratch_.File("taken"));
+  auto r = TrainBundle(*corpus_, *catalogue_, "cohort", scratch_.File("taken"), Options());
+  EXPECT_EQ(r.status().code(), StatusCode::kAlreadyExists);
+}
+
+TEST_F(BundleTest, RefusesAMismatchedCatalogue) {
+  std::string text = *ReadFile(testing::SourcePath("schema/questions.json"));
+  text.replace(text.find("where did you grow up?"), 22, "where were you brought up?");
+  auto other = QuestionCatalogue::FromJson(text, "edited");
+  ASSERT_TRUE(other.ok()) << other.status().ToString();
+  auto b = LoadBundle(dir_->File("bundle"), *other);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_THAT(b.status().message(), HasSubstr("catalogue"));
+}
+
+TEST_F(BundleTest, RefusesAChangedFile) {
+  const std::string d = Copy();
+  std::string q = *ReadFile(d + "/qnet.bin");
+  q[q.size() / 2] ^= 1;
+  Write(d + "/qnet.bin", q);
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("qnet.bin"));
+}
+
+TEST_F(BundleTest, RefusesAMissingFile) {
+  const std::string d = Copy();
+  fs::remove(d + "/simulators/0003.bin");
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kNotFound);
+  EXPECT_THAT(b.status().message(), HasSubstr("0003.bin"));
+  EXPECT_EQ(LoadBundle(scratch_.File("none"), *catalogue_).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(BundleTest, RefusesAnotherFormatVersion) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["format_version"] = 99;
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_THAT(b.status().message(), HasSubstr("format 99"));
+}
+
+TEST_F(BundleTest, RefusesAMismatchedEncoder) {
+  // A different (valid) category file with its hash updated: the rebuilt
+  // encoder's id no longer matches the recorded one.
+  const std::string d = Copy();
+  const std::string path = d + "/encoder/lexical-categories.json";
+  auto cats = nlohmann::ordered_json::parse(*ReadFile(path));
+  cats["categories"][0]["words"].push_back("zyzzyva");
+  const std::string text = cats.dump(2);
+  Write(path, text);
+  auto m = Manifest(d);
+  m["files"]["encoder/lexical-categories.json"] = Sha256Hex(text);
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_THAT(b.status().message(), HasSubstr("encoder id"));
+}
+
+TEST_F(BundleTest, RefusesInconsistentDimensions) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["dimensions"]["simulator_hidden"] = 17;
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("qnet.bin state width"));
+}
+
+TEST_F(BundleTest, RefusesAFileNameOutsideTheBundle) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["files"]["../escape"] = "00";
+  Write(d + "/manifest.json", m.dump());
+  EXPECT_EQ(LoadBundle(d, *catalogue_).status().code(), StatusCode::kCorruption);
+}
+
+}  // namespace
+}  // namespace screener
