@@ -1,12 +1,22 @@
 // Private to the synthetic cohort generator: the fact ids used by answer
-// templates, the word lists personal facts are drawn from, and the answer
-// templates per question (intents). The model is documented in
-// docs/synthetic-cohort.md; changing anything here changes the output, so
-// bump kSyntheticCohortVersion.
+// templates, and the lexicon: answer templates per question (intents), shared
+// clause pools and the word lists personal facts are drawn from.
+//
+// The lexicon is data, models/cohort/lexicon.json, compiled into the library
+// at build time (models/cohort/CMakeLists.txt writes it into a generated .inc
+// as a raw string), so the generator needs no file at run time. The model is
+// documented in docs/synthetic-cohort.md; changing anything in the lexicon
+// changes the output, so bump kSyntheticCohortVersion.
+//
+// Thread-safety: ParseLexicon is a pure function; EmbeddedLexicon parses once
+// (thread-safe static initialisation) and returns an immutable object.
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <vector>
+
+#include "common/status.h"
 
 namespace screener::synth {
 
@@ -121,87 +131,100 @@ int LookupFact(std::string_view name);
 // Answer templates for one question (key = catalogue id) or, as fallback,
 // for a category (key = "category:<name>").
 struct IntentSource {
-  std::string_view key;
-  double weight;          // how strongly cognitive status shows in the answer (0..1)
-  bool recall;            // episodic / autobiographical recall
-  bool description;       // picture description (content units)
-  double length;          // median number of clauses for an average speaker
-  std::string_view like;  // borrow `more` clauses from this key too ("" = none)
-  std::vector<std::string_view> main;
-  std::vector<std::string_view> more;
+  std::string key;
+  double weight = 0;              // how strongly cognitive status shows in the answer (0..1)
+  bool recall = false;            // episodic / autobiographical recall
+  bool description = false;       // picture description (content units)
+  double length = 1;              // median number of clauses for an average speaker (> 0)
+  std::string like;               // borrow `more` clauses from this key too ("" = none)
+  std::vector<std::string> main;  // at least one
+  std::vector<std::string> more;
 };
-const std::vector<IntentSource>& IntentSources();
 
-// Clause pools shared by all answers.
-const std::vector<std::string_view>& DriftClauses();         // off-topic digressions
-const std::vector<std::string_view>& ForgetClauses();        // "i don't remember"
-const std::vector<std::string_view>& EmptyPictureClauses();  // low-information description
-const std::vector<std::string_view>& ShortTags();            // pads very short answers
-const std::vector<std::string_view>& ForgetTags();           // pads "i don't remember"
-const std::vector<std::string_view>& Openers();              // "well,", "oh," ...
-const std::vector<std::string_view>& Closers();              // "so yeah." ...
+// Clause pools shared by all answers (all non-empty).
+struct ClausePools {
+  std::vector<std::string> drift;          // off-topic digressions
+  std::vector<std::string> forget;         // "i don't remember"
+  std::vector<std::string> empty_picture;  // low-information description
+  std::vector<std::string> short_tags;     // pads very short answers
+  std::vector<std::string> forget_tags;    // pads "i don't remember"
+  std::vector<std::string> openers;        // "well,", "oh," ...
+  std::vector<std::string> closers;        // "so yeah." ...
+  std::vector<std::string> empty_tags;     // ", and stuff", ", or something" ...
+  std::vector<std::string> connectives;    // "and", "and then", "so", "but" joining clauses
+};
 
-// Word lists for personal facts.
 struct Occupation {
-  std::string_view lexicon;  // how the interviewer says it ("teaching")
-  bool in_catalogue;         // lexicon form is a catalogue <occupation> value
-  std::string_view job;      // "a teacher"
-  std::vector<std::string_view> workplaces;
-  std::vector<std::string_view> tasks;
+  std::string lexicon;        // how the interviewer says it ("teaching")
+  bool in_catalogue = false;  // lexicon form is a catalogue <occupation> value
+  std::string job;            // "a teacher"
+  std::vector<std::string> workplaces;
+  std::vector<std::string> tasks;
 };
-const std::vector<Occupation>& Occupations();
 
 struct Hobby {
-  std::string_view name;  // "gardening"
-  bool in_catalogue;
-  std::vector<std::string_view> details;
+  std::string name;  // "gardening"
+  bool in_catalogue = false;
+  std::vector<std::string> details;
 };
-const std::vector<Hobby>& Hobbies();
 
 struct Show {
-  std::string_view name;
-  bool in_catalogue;
-  std::string_view plot;
+  std::string name;
+  bool in_catalogue = false;
+  std::string plot;
 };
-const std::vector<Show>& Shows();
 
 struct PictureObject {
-  std::string_view name;  // catalogue <picture_object> value
-  std::string_view use;
+  std::string name;  // catalogue <picture_object> value
+  std::string use;
 };
 struct Picture {
-  std::string_view name;                // for truth.json
-  std::vector<std::string_view> units;  // content units ("a family standing by an old car")
+  std::string name;                // for truth.json
+  std::vector<std::string> units;  // content units ("a family standing by an old car")
   std::vector<PictureObject> objects;
-  int year_lo, year_hi;
-  std::vector<std::string_view> places;
-  std::vector<std::string_view> people;
-  int capacity_lo, capacity_hi;  // 0: nothing to fit people in
+  int year_lo = 0, year_hi = 0;  // year_lo <= year_hi
+  std::vector<std::string> places;
+  std::vector<std::string> people;
+  int capacity_lo = 0, capacity_hi = 0;  // 0: nothing to fit people in
 };
-const std::vector<Picture>& Pictures();
 
-const std::vector<std::string_view>& FemaleNames();
-const std::vector<std::string_view>& MaleNames();
-const std::vector<std::string_view>& ChildFemaleNames();
-const std::vector<std::string_view>& ChildMaleNames();
-const std::vector<std::string_view>& GrandchildFemaleNames();
-const std::vector<std::string_view>& GrandchildMaleNames();
-const std::vector<std::string_view>& PetNames();
-const std::vector<std::string_view>& PetKinds();  // catalogue <pet> values used
-const std::vector<std::string_view>& Hometowns();
-const std::vector<std::string_view>& Towns();
-const std::vector<std::string_view>& TravelPlaces();  // mostly catalogue <place> values
-const std::vector<std::string_view>& Stores();        // local places
-const std::vector<std::string_view>& MealPlaces();
-const std::vector<std::string_view>& FirstJobs();
-const std::vector<std::string_view>& MetWheres();
-const std::vector<std::string_view>& Activities();  // mostly catalogue <activity> values
-const std::vector<std::string_view>& Foods();
-const std::vector<std::string_view>& Movies();
-const std::vector<std::string_view>& Books();
-const std::vector<std::string_view>& MusicKinds();
-const std::vector<std::string_view>& Weekdays();
-const std::vector<std::string_view>& Clocks();
-const std::vector<std::string_view>& Wages();
+// Word lists for personal facts (all non-empty).
+struct WordLists {
+  std::vector<std::string> female_names, male_names, child_female_names, child_male_names,
+      grandchild_female_names, grandchild_male_names, pet_names,
+      pet_kinds,  // catalogue <pet> values used
+      hometowns, towns,
+      child_towns,    // where children and grandchildren live
+      travel_places,  // mostly catalogue <place> values
+      stores,         // local places
+      meal_places, first_jobs, met_wheres,
+      activities,  // mostly catalogue <activity> values
+      foods, movies, books, music_kinds, weekdays, clocks, wages,
+      durations;  // "about an hour"
+};
+
+struct Lexicon {
+  std::vector<IntentSource> intents;  // unique keys; every `like` names one of them
+  ClausePools clauses;
+  std::vector<Occupation> occupations;
+  std::vector<Hobby> hobbies;
+  std::vector<Show> shows;
+  std::vector<Picture> pictures;
+  WordLists words;
+};
+
+// Parses and validates a lexicon document (the format of
+// models/cohort/lexicon.json: {"format": "screener-synth-lexicon", "version":
+// 1, "intents", "clauses", "occupations", "hobbies", "shows", "pictures",
+// "words"}). Every template must compile (synth_text.h) with LookupFact.
+// Errors: kInvalidArgument "<source_name>:<field path>: <problem>", e.g.
+// "lexicon.json:intents[3].weight: expected a number in [0.0, 1.0], got \"high\"";
+// unknown fields are errors too (they are usually typos).
+Result<Lexicon> ParseLexicon(std::string_view json_text, std::string_view source_name);
+
+// The lexicon compiled into the library, parsed on first use and kept for the
+// life of the process. Errors: kInternal when the embedded file does not
+// parse (a bug: the unit tests parse it).
+Result<const Lexicon*> EmbeddedLexicon();
 
 }  // namespace screener::synth

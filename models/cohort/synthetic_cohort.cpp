@@ -137,7 +137,7 @@ struct Participant {
   int num_grandchildren = 0, num_siblings = 0;
   std::string_view hometown, town;
   int moved_year = 0;
-  std::vector<std::string_view> places, stores, activities, foods;
+  std::vector<std::string> places, stores, activities, foods;
   std::vector<int> trip_years;  // one per travel place
   std::vector<const synth::Hobby*> hobbies;
   std::vector<const synth::Show*> shows;
@@ -166,8 +166,8 @@ std::vector<T> PickDistinct(Rng* rng, const std::vector<T>& pool, std::size_t n)
   return out;
 }
 
-std::string_view PickName(Rng* rng, bool female, const std::vector<std::string_view>& f,
-                          const std::vector<std::string_view>& m,
+std::string_view PickName(Rng* rng, bool female, const std::vector<std::string>& f,
+                          const std::vector<std::string>& m,
                           const std::vector<std::string>& avoid) {
   const auto& pool = female ? f : m;
   for (int attempt = 0; attempt < 8; ++attempt) {
@@ -175,13 +175,6 @@ std::string_view PickName(Rng* rng, bool female, const std::vector<std::string_v
     if (std::find(avoid.begin(), avoid.end(), n) == avoid.end()) return n;
   }
   return rng->Pick(pool);
-}
-
-const std::vector<std::string_view>& ChildTowns() {
-  static const std::vector<std::string_view> v = {
-      "seattle", "sacramento", "denver",    "phoenix", "boise",     "spokane", "salem",
-      "bend",    "portland",   "beaverton", "eugene",  "san diego", "texas",   "chicago"};
-  return v;
 }
 
 std::string JoinNames(const std::vector<Member>& people) {
@@ -193,7 +186,7 @@ std::string JoinNames(const std::vector<Member>& people) {
   return out;
 }
 
-void MakeParticipant(Rng* rng, Participant* p) {
+void MakeParticipant(Rng* rng, const synth::Lexicon& lex, Participant* p) {
   using synth::NumberWords;
   using synth::YearWords;
   p->severity =
@@ -215,7 +208,7 @@ void MakeParticipant(Rng* rng, Participant* p) {
   p->syn_alpha = Draw(rng, kSynAlpha);
 
   // Work.
-  const auto& occs = synth::Occupations();
+  const auto& occs = lex.occupations;
   if (!p->female && rng->Bernoulli(0.7)) {
     // Avoid homemaker for most men of this generation; otherwise uniform.
     do {
@@ -225,8 +218,8 @@ void MakeParticipant(Rng* rng, Participant* p) {
     p->occupation = &rng->Pick(occs);
   }
   p->workplace = rng->Pick(p->occupation->workplaces);
-  p->first_job = rng->Pick(synth::FirstJobs());
-  p->wage = rng->Pick(synth::Wages());
+  p->first_job = rng->Pick(lex.words.first_jobs);
+  p->wage = rng->Pick(lex.words.wages);
   p->start_age = rng->Int(14, 22);
   p->start_year = p->birth_year + p->start_age;
   p->years_worked = rng->Int(15, 45);
@@ -238,12 +231,13 @@ void MakeParticipant(Rng* rng, Participant* p) {
 
   // Spouse.
   p->spouse_female = !p->female;
-  p->spouse = std::string(rng->Pick(p->spouse_female ? synth::FemaleNames() : synth::MaleNames()));
+  p->spouse =
+      std::string(rng->Pick(p->spouse_female ? lex.words.female_names : lex.words.male_names));
   p->widowed = rng->Bernoulli(0.40);
   p->met_age = rng->Int(16, 28);
   p->met_year = p->birth_year + p->met_age;
   p->married_year = p->met_year + rng->Int(0, 3);
-  p->met_where = rng->Pick(synth::MetWheres());
+  p->met_where = rng->Pick(lex.words.met_wheres);
   if (p->widowed) p->death_year = rng->Int(std::min(p->married_year + 20, 2014), 2014);
 
   // Children (0 or 2-6), grandchildren (0 or 2-12), siblings (0 or 2-7).
@@ -254,12 +248,12 @@ void MakeParticipant(Rng* rng, Participant* p) {
   for (int i = 0; i < nchildren; ++i) {
     Member m;
     m.female = rng->Bernoulli(0.5);
-    m.name = std::string(
-        PickName(rng, m.female, synth::ChildFemaleNames(), synth::ChildMaleNames(), used_names));
+    m.name = std::string(PickName(rng, m.female, lex.words.child_female_names,
+                                  lex.words.child_male_names, used_names));
     used_names.push_back(m.name);
     m.rel = m.female ? "my daughter" : "my son";
     m.asked = m.female ? "your daughter" : "your son";
-    m.town = std::string(rng->Pick(ChildTowns()));
+    m.town = std::string(rng->Pick(lex.words.child_towns));
     p->children.push_back(std::move(m));
   }
   if (nchildren > 0 && rng->Bernoulli(0.85)) {
@@ -268,12 +262,12 @@ void MakeParticipant(Rng* rng, Participant* p) {
     for (int i = 0; i < named; ++i) {
       Member m;
       m.female = rng->Bernoulli(0.5);
-      m.name = std::string(PickName(rng, m.female, synth::GrandchildFemaleNames(),
-                                    synth::GrandchildMaleNames(), used_names));
+      m.name = std::string(PickName(rng, m.female, lex.words.grandchild_female_names,
+                                    lex.words.grandchild_male_names, used_names));
       used_names.push_back(m.name);
       m.rel = m.female ? "my granddaughter" : "my grandson";
       m.asked = m.female ? "your granddaughter" : "your grandson";
-      m.town = std::string(rng->Pick(ChildTowns()));
+      m.town = std::string(rng->Pick(lex.words.child_towns));
       p->grandchildren.push_back(std::move(m));
     }
   }
@@ -284,48 +278,49 @@ void MakeParticipant(Rng* rng, Participant* p) {
       Member m;
       m.female = rng->Bernoulli(0.5);
       m.name = std::string(
-          PickName(rng, m.female, synth::FemaleNames(), synth::MaleNames(), used_names));
+          PickName(rng, m.female, lex.words.female_names, lex.words.male_names, used_names));
       used_names.push_back(m.name);
       m.rel = m.female ? "my sister" : "my brother";
       m.asked = m.female ? "your sister" : "your brother";
-      m.town = std::string(rng->Pick(synth::Hometowns()));
+      m.town = std::string(rng->Pick(lex.words.hometowns));
       p->siblings.push_back(std::move(m));
     }
   }
 
   // Places and interests.
-  p->hometown = rng->Pick(synth::Hometowns());
-  p->town = rng->Pick(synth::Towns());
+  p->hometown = rng->Pick(lex.words.hometowns);
+  p->town = rng->Pick(lex.words.towns);
   p->moved_year = rng->Int(std::min(p->birth_year + 25, 2012), 2012);
-  p->places = PickDistinct(rng, synth::TravelPlaces(), 3 + rng->Index(2));
+  p->places = PickDistinct(rng, lex.words.travel_places, 3 + rng->Index(2));
   for (std::size_t i = 0; i < p->places.size(); ++i)
     p->trip_years.push_back(rng->Int(std::min(std::max(p->birth_year + 25, 1960), 2014), 2014));
-  p->stores = PickDistinct(rng, synth::Stores(), 4);
-  p->activities = PickDistinct(rng, synth::Activities(), 2 + rng->Index(2));
-  p->foods = PickDistinct(rng, synth::Foods(), 4);
+  p->stores = PickDistinct(rng, lex.words.stores, 4);
+  p->activities = PickDistinct(rng, lex.words.activities, 2 + rng->Index(2));
+  p->foods = PickDistinct(rng, lex.words.foods, 4);
   {
     std::vector<const synth::Hobby*> all;
-    for (const auto& h : synth::Hobbies()) all.push_back(&h);
+    for (const auto& h : lex.hobbies) all.push_back(&h);
     p->hobbies = PickDistinct(rng, all, 2 + rng->Index(2));
     std::vector<const synth::Show*> shows;
-    for (const auto& s : synth::Shows()) shows.push_back(&s);
+    for (const auto& s : lex.shows) shows.push_back(&s);
     p->shows = PickDistinct(rng, shows, 3);
   }
   for (int i = 0; i < 2; ++i) {
     const bool f = rng->Bernoulli(p->female ? 0.85 : 0.3);
-    p->friends.emplace_back(PickName(rng, f, synth::FemaleNames(), synth::MaleNames(), used_names));
+    p->friends.emplace_back(
+        PickName(rng, f, lex.words.female_names, lex.words.male_names, used_names));
     used_names.push_back(p->friends.back());
     p->friend_female.push_back(f);
   }
   p->has_pet = rng->Bernoulli(0.45);
-  p->pet = rng->Pick(synth::PetKinds());
-  p->pet_name = rng->Pick(synth::PetNames());
+  p->pet = rng->Pick(lex.words.pet_kinds);
+  p->pet_name = rng->Pick(lex.words.pet_names);
   p->pet_female = rng->Bernoulli(0.5);
   p->pet_years = rng->Int(2, 14);
   p->hobby_years = rng->Int(3, 60);
-  p->movie = rng->Pick(synth::Movies());
-  p->book = rng->Pick(synth::Books());
-  p->music = rng->Pick(synth::MusicKinds());
+  p->movie = rng->Pick(lex.words.movies);
+  p->book = rng->Pick(lex.words.books);
+  p->music = rng->Pick(lex.words.music_kinds);
 
   // Words.
   p->w_start_age = NumberWords(p->start_age);
@@ -412,6 +407,7 @@ struct PlanItem {
 
 struct Model {
   const QuestionCatalogue* cat = nullptr;
+  const synth::Lexicon* lex = nullptr;
   std::vector<Intent> intents;
   std::vector<std::size_t> intent_of_question;
   std::vector<Template> drift, forget, empty_units, tags, forget_tags;
@@ -434,7 +430,7 @@ struct Model {
               q_how_long_pet = std::string::npos, q_how_many_fit = std::string::npos;
 };
 
-Status CompileList(const std::vector<std::string_view>& src, std::vector<Template>* out) {
+Status CompileList(const std::vector<std::string>& src, std::vector<Template>* out) {
   for (std::string_view s : src) {
     Template t;
     std::string err;
@@ -448,7 +444,9 @@ Status CompileList(const std::vector<std::string_view>& src, std::vector<Templat
 Result<Model> BuildModel(const QuestionCatalogue& cat) {
   Model model;
   model.cat = &cat;
-  const auto& sources = synth::IntentSources();
+  SCREENER_ASSIGN_OR_RETURN(model.lex, synth::EmbeddedLexicon());
+  const synth::Lexicon& lex = *model.lex;
+  const auto& sources = lex.intents;
   model.intents.resize(sources.size());
   std::unordered_map<std::string_view, std::size_t> by_key;
   for (std::size_t i = 0; i < sources.size(); ++i) {
@@ -476,11 +474,11 @@ Result<Model> BuildModel(const QuestionCatalogue& cat) {
         head == "confirmation" || head == "clarification" || head == "unspecified";
     in.sets_topic = !in.follows_previous && head != "greetings" && head != "goodbye";
   }
-  SCREENER_RETURN_IF_ERROR(CompileList(synth::DriftClauses(), &model.drift));
-  SCREENER_RETURN_IF_ERROR(CompileList(synth::ForgetClauses(), &model.forget));
-  SCREENER_RETURN_IF_ERROR(CompileList(synth::EmptyPictureClauses(), &model.empty_units));
-  SCREENER_RETURN_IF_ERROR(CompileList(synth::ShortTags(), &model.tags));
-  SCREENER_RETURN_IF_ERROR(CompileList(synth::ForgetTags(), &model.forget_tags));
+  SCREENER_RETURN_IF_ERROR(CompileList(lex.clauses.drift, &model.drift));
+  SCREENER_RETURN_IF_ERROR(CompileList(lex.clauses.forget, &model.forget));
+  SCREENER_RETURN_IF_ERROR(CompileList(lex.clauses.empty_picture, &model.empty_units));
+  SCREENER_RETURN_IF_ERROR(CompileList(lex.clauses.short_tags, &model.tags));
+  SCREENER_RETURN_IF_ERROR(CompileList(lex.clauses.forget_tags, &model.forget_tags));
 
   // Question -> intent: exact id, else the same id tail in another category
   // ("activity_check.start_working" ~ "occupation.start_working"), else the
@@ -732,8 +730,8 @@ std::string DecadeWords(int year) {
   return out;
 }
 
-void ShowPicture(Rng* rng, Participant* p, Conversation* c) {
-  const auto& pics = synth::Pictures();
+void ShowPicture(Rng* rng, const synth::Lexicon& lex, Participant* p, Conversation* c) {
+  const auto& pics = lex.pictures;
   std::vector<const synth::Picture*> fresh;
   for (const auto& pic : pics)
     if (std::find(p->pictures_seen.begin(), p->pictures_seen.end(), pic.name) ==
@@ -765,7 +763,8 @@ void ShowPicture(Rng* rng, Participant* p, Conversation* c) {
 // {child_rel} in one clause are the same person.
 class AnswerFacts : public FactSource {
  public:
-  AnswerFacts(Rng* rng, Participant* p, Conversation* c) : rng_(rng), p_(*p), c_(*c) {}
+  AnswerFacts(Rng* rng, const synth::Lexicon& lex, Participant* p, Conversation* c)
+      : rng_(rng), lex(lex), p_(*p), c_(*c) {}
 
   void ResetClause() {
     child_ = grandchild_ = sibling_ = friend_ = store_ = place_ = hobby_ = show_ = task_ = -1;
@@ -882,20 +881,17 @@ class AnswerFacts : public FactSource {
         c_.last_place = std::string(p_.stores[store_]);
         return {p_.stores[store_], VC::kPlace};
       case sf::kMealPlace:
-        return {rng_->Pick(synth::MealPlaces()), VC::kPlace};
+        return {rng_->Pick(lex.words.meal_places), VC::kPlace};
       case sf::kFriend:
         if (friend_ < 0) friend_ = static_cast<int>(rng_->Index(p_.friends.size()));
         return {p_.friends[friend_], VC::kPerson, p_.friend_female[friend_]};
       case sf::kWeekday:
-        return {rng_->Pick(synth::Weekdays()), VC::kWhen};
+        return {rng_->Pick(lex.words.weekdays), VC::kWhen};
       case sf::kDuration: {
-        static const std::vector<std::string_view> kDurations = {
-            "about an hour", "two hours",    "a couple of hours",  "about forty five minutes",
-            "three hours",   "half an hour", "an hour and a half", "most of the morning"};
-        return {rng_->Pick(kDurations), VC::kDuration};
+        return {rng_->Pick(lex.words.durations), VC::kDuration};
       }
       case sf::kClock:
-        return {rng_->Pick(synth::Clocks()), VC::kClock};
+        return {rng_->Pick(lex.words.clocks), VC::kClock};
       case sf::kActivity:
         if (!c_.asked_activity.empty()) return {c_.asked_activity, VC::kActivity};
         c_.last_activity = std::string(rng_->Pick(p_.activities));
@@ -915,7 +911,7 @@ class AnswerFacts : public FactSource {
       case sf::kHobbyDetail: {
         const synth::Hobby* h = nullptr;
         if (!c_.asked_hobby.empty()) {
-          for (const auto& x : synth::Hobbies())
+          for (const auto& x : lex.hobbies)
             if (x.name == c_.asked_hobby) h = &x;
           if (!h) return {"a little bit of everything", VC::kThing};
         } else {
@@ -936,7 +932,7 @@ class AnswerFacts : public FactSource {
         std::string_view name = !c_.asked_show.empty()
                                     ? std::string_view(c_.asked_show)
                                     : (!c_.last_show.empty() ? std::string_view(c_.last_show) : "");
-        for (const auto& s : synth::Shows())
+        for (const auto& s : lex.shows)
           if (s.name == name) return {s.plot, VC::kPlain};
         if (name.empty()) {
           if (show_ < 0) show_ = static_cast<int>(rng_->Index(p_.shows.size()));
@@ -1023,11 +1019,11 @@ class AnswerFacts : public FactSource {
                                                : std::max(2, kReferenceYear - p_.moved_year)) +
                                           rng_->Int(1, 3)));
       case sf::kWeekday:
-        return rng_->Pick(synth::Weekdays());
+        return rng_->Pick(lex.words.weekdays);
       case sf::kStore:
-        return rng_->Pick(synth::Stores());
+        return rng_->Pick(lex.words.stores);
       case sf::kPlace:
-        return rng_->Pick(synth::TravelPlaces());
+        return rng_->Pick(lex.words.travel_places);
       case sf::kChild:
         return p_.children.empty() ? std::string_view() : rng_->Pick(p_.children).name;
       case sf::kGrandchild:
@@ -1088,6 +1084,7 @@ class AnswerFacts : public FactSource {
 
   static constexpr int kScratch = 8;
   Rng* rng_;
+  const synth::Lexicon& lex;
   const Participant& p_;
   Conversation& c_;
   int child_ = -1, grandchild_ = -1, sibling_ = -1, friend_ = -1, store_ = -1, place_ = -1,
@@ -1104,7 +1101,12 @@ class Generator {
  public:
   Generator(const Model& model, const SynthOptions& options,
             const std::function<void(const TranscriptLine&)>& on_line)
-      : model_(model), cat_(*model.cat), options_(options), on_line_(on_line), rng_(options.seed) {}
+      : model_(model),
+        lex(*model.lex),
+        cat_(*model.cat),
+        options_(options),
+        on_line_(on_line),
+        rng_(options.seed) {}
 
   SynthSummary Run(std::map<std::string, Label>* labels, std::string* truth_people);
 
@@ -1124,6 +1126,7 @@ class Generator {
   void Emit(Speaker speaker, std::string text, std::string_view question_id);
 
   const Model& model_;
+  const synth::Lexicon& lex;
   const QuestionCatalogue& cat_;
   const SynthOptions& options_;
   const std::function<void(const TranscriptLine&)>& on_line_;
@@ -1217,7 +1220,7 @@ std::string Generator::FillSlot(const std::string& slot, Participant* p, Convers
       v = std::string(rng_.Pick(p->places));
     } else {
       // A catalogue place that is not a local errand (a trip destination).
-      const auto& locals = synth::Stores();
+      const auto& locals = lex.words.stores;
       for (int attempt = 0; attempt < 8; ++attempt) {
         v = lexicon();
         if (std::find(locals.begin(), locals.end(), v) == locals.end() && v != "the casino") break;
@@ -1238,10 +1241,10 @@ std::string Generator::FillSlot(const std::string& slot, Participant* p, Convers
       c->generic_member = Member();
       c->generic_member.female = rng_.Bernoulli(0.5);
       c->generic_member.name = std::string(
-          rng_.Pick(c->generic_member.female ? synth::FemaleNames() : synth::MaleNames()));
+          rng_.Pick(c->generic_member.female ? lex.words.female_names : lex.words.male_names));
       c->generic_member.rel = c->generic_member.female ? "my cousin" : "my nephew";
       c->generic_member.asked = c->generic_member.female ? "your cousin" : "your nephew";
-      c->generic_member.town = std::string(rng_.Pick(ChildTowns()));
+      c->generic_member.town = std::string(rng_.Pick(lex.words.child_towns));
       c->asked_member = &c->generic_member;
       return c->generic_member.asked;
     }
@@ -1401,7 +1404,7 @@ std::string Generator::Answer(const Intent& intent, Participant* p, Conversation
   text.reserve(256);
   Writer w(&rng_, &text);
   w.set_rates(r);
-  AnswerFacts facts(&rng_, p, c);
+  AnswerFacts facts(&rng_, lex, p, c);
   std::string first_clause;
   const int topic =
       intent.follows_previous && c->prev_topical ? c->prev_topical->topic : intent.topic;
@@ -1426,16 +1429,8 @@ std::string Generator::Answer(const Intent& intent, Participant* p, Conversation
     remember(w.ClauseText());
     if (rng_.Bernoulli(p_echo)) w.Echo();
     if (rng_.Bernoulli(p_tag)) {
-      static constexpr std::string_view kTags[] = {"you know",
-                                                   "and stuff",
-                                                   "and things like that",
-                                                   "or something",
-                                                   "or something like that",
-                                                   "and all that",
-                                                   "or whatever",
-                                                   "and that kind of thing"};
       w.EndSentence(',');
-      w.Literal(rng_.Pick(kTags));
+      w.Literal(rng_.Pick(lex.clauses.empty_tags));
     }
   };
   auto join = [&]() {
@@ -1444,14 +1439,13 @@ std::string Generator::Answer(const Intent& intent, Participant* p, Conversation
       w.EndSentence('.');
     } else if (u < 0.8) {
       w.EndSentence(',');
-      static constexpr std::string_view kConn[] = {"and", "and", "and then", "so", "but"};
-      w.Literal(rng_.Pick(kConn));
+      w.Literal(rng_.Pick(lex.clauses.connectives));
     } else {
       w.EndSentence(',');
     }
   };
 
-  if (rng_.Bernoulli(0.15)) w.Literal(rng_.Pick(synth::Openers()));
+  if (rng_.Bernoulli(0.15)) w.Literal(rng_.Pick(lex.clauses.openers));
 
   // Which elaboration pool: follow-ups continue the previous topic.
   const std::vector<const Template*>* more = &intent.more;
@@ -1503,7 +1497,7 @@ std::string Generator::Answer(const Intent& intent, Participant* p, Conversation
   }
   if (w.words() < kMaxAnswerWords - 6 && rng_.Bernoulli(0.12)) {
     w.EndSentence(',');
-    w.Literal(rng_.Pick(synth::Closers()));
+    w.Literal(rng_.Pick(lex.clauses.closers));
   }
   while (w.words() < kMinAnswerWords) {
     if (!w.empty()) w.EndSentence(',');
@@ -1669,7 +1663,7 @@ int Generator::RunConversation(Participant* p, int index, nlohmann::ordered_json
     }
     for (int b : order) {
       if (turns_ >= target - 1) break;
-      if (b == kPictureBlock) ShowPicture(&rng_, p, &c);
+      if (b == kPictureBlock) ShowPicture(&rng_, lex, p, &c);
       RunBlock(b, p, &c, target);
     }
   }
@@ -1694,7 +1688,7 @@ int Generator::RunConversation(Participant* p, int index, nlohmann::ordered_json
 }
 
 void Generator::RunParticipant(Participant* p, std::string* truth) {
-  MakeParticipant(&rng_, p);
+  MakeParticipant(&rng_, lex, p);
   static constexpr double kConvWeights[] = {0.35, 0.50, 0.15};  // 2, 3, 4 conversations
   const int conversations = 2 + static_cast<int>(rng_.Categorical(kConvWeights));
   line_.participant = p->id;
