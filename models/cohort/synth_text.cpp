@@ -309,37 +309,45 @@ std::string_view Writer::LastWord() const {
   return w;
 }
 
+// A name becomes a pronoun, or "uh, what's her name" (12%).
+void Writer::IndefinitePerson(bool object_case, const FactValue* v) {
+  const bool plural = v && v->plural;
+  const bool female = v && v->female;
+  const double u = rng_->Uniform();
+  if (u < 0.12) {
+    EmitWords(plural ? "uh, what's their names"
+                     : (female ? "uh, what's her name" : "uh, what's his name"),
+              0.0);
+  } else if (object_case) {
+    EmitWords(plural ? "them" : (female ? "her" : "him"), 1.0);
+  } else {
+    EmitWords(plural ? "they" : (female ? "she" : "he"), 1.0);
+  }
+}
+
+// A thing becomes "stuff", "thing", "something" ..., fitting the word before.
+void Writer::IndefiniteThing() {
+  const std::string_view last = LastWord();
+  if (last == "some") {
+    EmitWords(PickOf(rng_, kThingAfterSome), 1.0);
+  } else if (last == "the" || last == "a" || last == "my" || last == "that" || last == "this" ||
+             last == "his" || last == "her" || last == "our") {
+    EmitWords(PickOf(rng_, kThingAfterDet), 1.0);
+  } else {
+    EmitWords(PickOf(rng_, kThingForms), 1.0);
+  }
+}
+
 void Writer::Indefinite(ValueClass cls, std::string_view prefix, bool object_case,
                         const FactValue* v) {
   const bool has_prefix = !prefix.empty();
   switch (cls) {
-    case ValueClass::kPerson: {
-      const bool plural = v && v->plural;
-      const bool female = v && v->female;
-      const double u = rng_->Uniform();
-      if (u < 0.12) {
-        EmitWords(plural ? "uh, what's their names"
-                         : (female ? "uh, what's her name" : "uh, what's his name"),
-                  0.0);
-      } else if (object_case) {
-        EmitWords(plural ? "them" : (female ? "her" : "him"), 1.0);
-      } else {
-        EmitWords(plural ? "they" : (female ? "she" : "he"), 1.0);
-      }
+    case ValueClass::kPerson:
+      IndefinitePerson(object_case, v);
       return;
-    }
-    case ValueClass::kThing: {
-      const std::string_view last = LastWord();
-      if (last == "some") {
-        EmitWords(PickOf(rng_, kThingAfterSome), 1.0);
-      } else if (last == "the" || last == "a" || last == "my" || last == "that" || last == "this" ||
-                 last == "his" || last == "her" || last == "our") {
-        EmitWords(PickOf(rng_, kThingAfterDet), 1.0);
-      } else {
-        EmitWords(PickOf(rng_, kThingForms), 1.0);
-      }
+    case ValueClass::kThing:
+      IndefiniteThing();
       return;
-    }
     case ValueClass::kActivity:
       EmitWords(PickOf(rng_, kActivityForms), 1.0);
       return;
@@ -381,87 +389,100 @@ void Writer::Indefinite(ValueClass cls, std::string_view prefix, bool object_cas
   }
 }
 
+// [a|b]: a speaker's habitual phrasings, skewed towards the front by alt_alpha.
+void Writer::Alt(const Node& n, FactSource* facts) {
+  std::size_t k = n.alts.size() == 1 ? 0 : rng_->Index(n.alts.size());
+  if (rates_.alt_alpha != 1.0 && n.alts.size() > 1) {
+    // Re-map the uniform index through u^alpha (keeps one draw per node).
+    const double u =
+        (static_cast<double>(k) + rng_->Uniform()) / static_cast<double>(n.alts.size());
+    k = static_cast<std::size_t>(static_cast<double>(n.alts.size()) *
+                                 std::pow(u, rates_.alt_alpha));
+    if (k >= n.alts.size()) k = n.alts.size() - 1;
+  }
+  Seq(n.alts[k], facts);
+}
+
+// ~[a|b]: skewed towards the frequent (front) synonyms: index = n * u^alpha.
+void Writer::Syn(const Node& n, FactSource* facts) {
+  const double u = rng_->Uniform();
+  auto k =
+      static_cast<std::size_t>(static_cast<double>(n.alts.size()) * std::pow(u, rates_.syn_alpha));
+  if (k >= n.alts.size()) k = n.alts.size() - 1;
+  Seq(n.alts[k], facts);
+}
+
+// ^[a|b]: a specific noun phrase, or an indefinite in its place.
+void Writer::Indef(const Node& n, FactSource* facts) {
+  const auto& alt = n.alts[rng_->Index(n.alts.size())];
+  BeforeContent();
+  if (rng_->Bernoulli(rates_.indefinite)) {
+    Indefinite(ValueClass::kThing, {}, false, nullptr);
+  } else {
+    Seq(alt, facts);
+  }
+}
+
+// Self-correction: a wrong value first, then the right one ("on tuesday, no,
+// on wednesday"); false when the fact has no distractor.
+bool Writer::SelfCorrect(const Node& n, const FactValue& v, FactSource* facts) {
+  std::string_view wrong = facts->Distractor(n.fact);
+  if (wrong.empty() || wrong == v.text) return false;
+  const bool has_prefix = !n.word.empty();
+  if (has_prefix) EmitWords(n.word, 0.6);
+  EmitWords(wrong, 1.0);
+  Literal(PickOf(rng_, kCorrections));
+  if (has_prefix) EmitWords(n.word, 0.3);
+  EmitWords(v.text, 0.3);
+  return true;
+}
+
+// {fact}: the value, a self-correction, or its vague/generic form.
+void Writer::Slot(const Node& n, FactSource* facts) {
+  FactValue v = facts->Get(n.fact);
+  if (v.text.empty()) return;
+  const bool has_prefix = !n.word.empty();
+  if (v.cls != ValueClass::kPlain && !n.keep) {
+    BeforeContent();
+    if (rng_->Bernoulli(rates_.self_correction) && SelfCorrect(n, v, facts)) return;
+    double p = rates_.vague;
+    if (v.cls == ValueClass::kPerson) p = rates_.pronoun;
+    if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace ||
+        v.cls == ValueClass::kActivity || v.cls == ValueClass::kDoing)
+      p = rates_.indefinite;
+    if (rng_->Bernoulli(p)) {
+      const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
+                               v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration ||
+                               v.cls == ValueClass::kClock;
+      if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+      Indefinite(v.cls, n.word, n.object_case, &v);
+      return;
+    }
+  }
+  if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
+  EmitWords(v.text, 1.5);
+}
+
 void Writer::Seq(const std::vector<Node>& seq, FactSource* facts) {
   for (const Node& n : seq) {
     switch (n.kind) {
       case Node::kWord:
         Emit(n.word, clause_words_ == 0 ? 2.5 : 0.35);
         break;
-      case Node::kAlt: {
-        // A speaker's habitual phrasings: skewed towards the front by alt_alpha.
-        std::size_t k = n.alts.size() == 1 ? 0 : rng_->Index(n.alts.size());
-        if (rates_.alt_alpha != 1.0 && n.alts.size() > 1) {
-          // Re-map the uniform index through u^alpha (keeps one draw per node).
-          const double u =
-              (static_cast<double>(k) + rng_->Uniform()) / static_cast<double>(n.alts.size());
-          k = static_cast<std::size_t>(static_cast<double>(n.alts.size()) *
-                                       std::pow(u, rates_.alt_alpha));
-          if (k >= n.alts.size()) k = n.alts.size() - 1;
-        }
-        Seq(n.alts[k], facts);
+      case Node::kAlt:
+        Alt(n, facts);
         break;
-      }
-      case Node::kSyn: {
-        // Skewed towards the frequent (front) synonyms: index = n * u^alpha.
-        const double u = rng_->Uniform();
-        auto k = static_cast<std::size_t>(static_cast<double>(n.alts.size()) *
-                                          std::pow(u, rates_.syn_alpha));
-        if (k >= n.alts.size()) k = n.alts.size() - 1;
-        Seq(n.alts[k], facts);
+      case Node::kSyn:
+        Syn(n, facts);
         break;
-      }
-      case Node::kIndef: {
-        const auto& alt = n.alts[rng_->Index(n.alts.size())];
-        BeforeContent();
-        if (rng_->Bernoulli(rates_.indefinite)) {
-          Indefinite(ValueClass::kThing, {}, false, nullptr);
-        } else {
-          Seq(alt, facts);
-        }
+      case Node::kIndef:
+        Indef(n, facts);
         break;
-      }
       case Node::kCond:
         break;
-      case Node::kSlot: {
-        FactValue v = facts->Get(n.fact);
-        if (v.text.empty()) break;
-        const bool has_prefix = !n.word.empty();
-        if (v.cls == ValueClass::kPlain || n.keep) {
-          if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
-          EmitWords(v.text, 1.5);
-          break;
-        }
-        BeforeContent();
-        // Self-correction: a wrong value first, then the right one
-        // ("on tuesday, no, on wednesday").
-        if (rng_->Bernoulli(rates_.self_correction)) {
-          std::string_view wrong = facts->Distractor(n.fact);
-          if (!wrong.empty() && wrong != v.text) {
-            if (has_prefix) EmitWords(n.word, 0.6);
-            EmitWords(wrong, 1.0);
-            Literal(PickOf(rng_, kCorrections));
-            if (has_prefix) EmitWords(n.word, 0.3);
-            EmitWords(v.text, 0.3);
-            break;
-          }
-        }
-        double p = rates_.vague;
-        if (v.cls == ValueClass::kPerson) p = rates_.pronoun;
-        if (v.cls == ValueClass::kThing || v.cls == ValueClass::kPlace ||
-            v.cls == ValueClass::kActivity || v.cls == ValueClass::kDoing)
-          p = rates_.indefinite;
-        if (rng_->Bernoulli(p)) {
-          const bool drop_prefix = v.cls == ValueClass::kYear || v.cls == ValueClass::kWhen ||
-                                   v.cls == ValueClass::kPlace || v.cls == ValueClass::kDuration ||
-                                   v.cls == ValueClass::kClock;
-          if (has_prefix && !drop_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
-          Indefinite(v.cls, n.word, n.object_case, &v);
-          break;
-        }
-        if (has_prefix) EmitWords(n.word, clause_words_ == 0 ? 2.5 : 0.6);
-        EmitWords(v.text, 1.5);
+      case Node::kSlot:
+        Slot(n, facts);
         break;
-      }
     }
   }
 }

@@ -155,6 +155,13 @@ class Writer {
 
  private:
   void Seq(const std::vector<Node>& seq, FactSource* facts);
+  void Alt(const Node& n, FactSource* facts);
+  void Syn(const Node& n, FactSource* facts);
+  void Indef(const Node& n, FactSource* facts);
+  void Slot(const Node& n, FactSource* facts);
+  bool SelfCorrect(const Node& n, const FactValue& v, FactSource* facts);
+  void IndefinitePerson(bool object_case, const FactValue* v);
+  void IndefiniteThing();
   void Emit(std::string_view word, double filler_weight);
   void EmitWords(std::string_view words, double filler_weight);
   void BeforeContent();

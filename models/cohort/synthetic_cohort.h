@@ -26,7 +26,9 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "common/catalogue.h"
 #include "common/corpus.h"
@@ -36,6 +38,19 @@ namespace screener {
 
 // Version of the generative model; bump on any change to its output.
 inline constexpr int kSyntheticCohortVersion = 1;
+
+// Which questions carry the MCI signal (docs/synthetic-cohort.md, "Yield
+// profiles"). kDefault: the per-question weights of the lexicon. kAlt: the
+// same weights permuted across questions of different categories (frozen
+// seed synth::kAltYieldSeed), so that low-yield questions become high-yield
+// and vice versa; participants, labels and the interviews' course are those
+// of kDefault for the same seed, only the MCI participants' answers differ.
+enum class YieldProfile { kDefault, kAlt };
+
+// "default" / "alt".
+std::string_view YieldProfileName(YieldProfile profile);
+// Inverse of YieldProfileName; nullopt for any other name.
+std::optional<YieldProfile> ParseYieldProfile(std::string_view name);
 
 struct SynthOptions {
   // Seed of the single random engine. Default: the product's default seed.
@@ -48,10 +63,16 @@ struct SynthOptions {
   double mci_fraction = 14.0 / 41.0;
   // Write question_id on interviewer lines (default off: import must map them).
   bool with_question_ids = false;
+  // Per-question diagnostic weights (default kDefault, the output of
+  // generator version 1 unchanged). Recorded in truth.json as
+  // options.yield_profile when not kDefault (absent means default, so default
+  // output stays byte-identical to what it was before profiles existed).
+  YieldProfile yield_profile = YieldProfile::kDefault;
 };
 
 // Summary of what was generated (for the CLI and scripts/serve).
 struct SynthSummary {
+  YieldProfile yield_profile = YieldProfile::kDefault;
   int participants = 0;
   int mci = 0;
   int nl = 0;
@@ -62,6 +83,14 @@ struct SynthSummary {
   std::int64_t lines = 0;              // transcript lines (2 per question turn)
   std::int64_t participant_words = 0;  // words in participant lines
 };
+
+// Checks `options` as GenerateCohort does. Errors: kInvalidArgument for
+// participants < 1 or mci_fraction outside [0, 1] (NaN included).
+Status ValidateSynthOptions(const SynthOptions& options);
+
+// Id of the index-th (0-based) participant of a cohort of `participants`:
+// "S" and index + 1 zero-padded to max(3, digits of participants).
+std::string SyntheticParticipantId(int index, int participants);
 
 // Streams the cohort: calls `on_line` (may be empty) for every transcript line
 // in order; lines are not kept, so memory does not grow with the transcript.
