@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "models/cohort/synth_generator.h"
 #include "models/cohort/synth_interview.h"
 #include "models/cohort/synth_model.h"
 #include "models/cohort/synth_participant.h"
@@ -60,6 +61,8 @@ class Generator {
         alt_interview_(model, &alt_rng_, YieldProfile::kAlt) {}
 
   SynthSummary Run(std::map<std::string, Label>* labels, std::string* truth_people);
+  // Collects each participant as drawn, before its conversations (may be null).
+  void set_captured(std::vector<Participant>* captured) { captured_ = captured; }
 
  private:
   std::vector<bool> AssignLabels();
@@ -87,6 +90,7 @@ class Generator {
   Rng alt_rng_;  // draws only the alt profile's answers, so the interview flow is unchanged
   synth::Interview alt_interview_;
   AltMemory alt_;
+  std::vector<Participant>* captured_ = nullptr;
   TranscriptLine line_;
   int turns_ = 0;  // question turns in the current conversation
   SynthSummary summary_;
@@ -324,6 +328,7 @@ int Generator::RunConversation(Participant* p, int index, nlohmann::ordered_json
 
 void Generator::RunParticipant(Participant* p, std::string* truth) {
   MakeParticipant(&rng_, *model_.lex, p);
+  if (captured_) captured_->push_back(*p);
   static constexpr double kConvWeights[] = {0.35, 0.50, 0.15};  // 2, 3, 4 conversations
   const int conversations = 2 + static_cast<int>(rng_.Categorical(kConvWeights));
   line_.participant = p->id;
@@ -475,6 +480,17 @@ std::string TruthJson(const QuestionCatalogue& catalogue, const SynthOptions& op
 }
 
 }  // namespace
+
+namespace synth {
+std::vector<Participant> CohortParticipants(const Model& model, const SynthOptions& options) {
+  std::vector<Participant> out;
+  const std::function<void(const TranscriptLine&)> no_output;  // outlives gen (held by reference)
+  Generator gen(model, options, no_output);
+  gen.set_captured(&out);
+  gen.Run(nullptr, nullptr);
+  return out;
+}
+}  // namespace synth
 
 std::string_view YieldProfileName(YieldProfile profile) {
   return profile == YieldProfile::kAlt ? "alt" : "default";
