@@ -1,0 +1,161 @@
+#include "models/agent/answer_model.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "common/binary_io.h"
+
+namespace screener {
+namespace {
+
+constexpr std::string_view kMagic = "SCRANSW1";
+
+// 10-point Gauss-Hermite rule for the integral of exp(-x^2) f(x).
+constexpr double kHermiteNodes[] = {-3.4361591188377376, -2.5327316742327897, -1.7566836492998818,
+                                    -1.0366108297895136, -0.3429013272237046, 0.3429013272237046,
+                                    1.0366108297895136,  1.7566836492998818,  2.5327316742327897,
+                                    3.4361591188377376};
+constexpr double kHermiteWeights[] = {
+    7.640432855232621e-06, 0.0013436457467812327, 0.033874394455481063, 0.2401386110823147,
+    0.6108626337353258,    0.6108626337353258,    0.2401386110823147,   0.033874394455481063,
+    0.0013436457467812327, 7.640432855232621e-06};
+
+double Logistic(double z) {
+  return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
+}
+
+double Entropy(double p) {
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -p * std::log(p) - (1.0 - p) * std::log(1.0 - p);
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+Status CheckSizes(const AnswerModel::Parameters& p) {
+  const std::size_t qd = p.num_questions * p.dim;
+  if (p.dim == 0 || p.num_questions == 0)
+    return Status::InvalidArgument("answer model: empty dimensions");
+  if (p.question_mean.size() != qd || p.question_sd.size() != qd || p.direction.size() != p.dim ||
+      p.class_mean[0].size() != p.num_questions || p.class_mean[1].size() != p.num_questions ||
+      p.noise_var.size() != p.num_questions)
+    return Status::InvalidArgument("answer model: parameter sizes disagree");
+  return Status::Ok();
+}
+
+Status CheckValues(const AnswerModel::Parameters& p) {
+  for (const auto* v : {&p.question_mean, &p.question_sd, &p.direction, &p.class_mean[0],
+                        &p.class_mean[1], &p.noise_var})
+    if (!AllFinite(*v)) return Status::InvalidArgument("answer model: non-finite parameter");
+  for (double sd : p.question_sd)
+    if (!(sd > 0)) return Status::InvalidArgument("answer model: question sd must be > 0");
+  for (double v : p.noise_var)
+    if (!(v > 0)) return Status::InvalidArgument("answer model: noise variance must be > 0");
+  if (!(p.person_var >= 0) || !std::isfinite(p.person_var))
+    return Status::InvalidArgument("answer model: person variance must be finite and >= 0");
+  for (double x : {p.prior_log_odds, p.calibration_a, p.calibration_b})
+    if (!std::isfinite(x)) return Status::InvalidArgument("answer model: non-finite scalar");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<AnswerModel> AnswerModel::Create(Parameters parameters) {
+  SCREENER_RETURN_IF_ERROR(CheckSizes(parameters));
+  SCREENER_RETURN_IF_ERROR(CheckValues(parameters));
+  return AnswerModel(std::move(parameters));
+}
+
+double AnswerModel::Score(std::size_t question, const float* answer) const {
+  const double* mean = p_.question_mean.data() + question * p_.dim;
+  const double* sd = p_.question_sd.data() + question * p_.dim;
+  double s = 0.0;
+  for (std::size_t j = 0; j < p_.dim; ++j) s += p_.direction[j] * (answer[j] - mean[j]) / sd[j];
+  return s;
+}
+
+AnswerModel::Evidence AnswerModel::Add(const Evidence& evidence, std::size_t question,
+                                       double score) const {
+  Evidence e = evidence;
+  const double w = 1.0 / p_.noise_var[question];
+  ++e.answers;
+  e.precision += w;
+  for (int c = 0; c < 2; ++c) {
+    const double r = score - p_.class_mean[c][question];
+    e.weighted_sum[c] += w * r;
+    e.weighted_square[c] += w * r * r;
+  }
+  return e;
+}
+
+double AnswerModel::LogOdds(const Evidence& e) const {
+  // log N(r | 0, D + tau2 11') per class, without the terms both share.
+  const double shrink = p_.person_var / (1.0 + p_.person_var * e.precision);
+  double loglik[2];
+  for (int c = 0; c < 2; ++c)
+    loglik[c] = -0.5 * (e.weighted_square[c] - shrink * e.weighted_sum[c] * e.weighted_sum[c]);
+  return p_.prior_log_odds + loglik[1] - loglik[0];
+}
+
+double AnswerModel::Calibrated(double log_odds) const {
+  return Logistic(p_.calibration_a * log_odds + p_.calibration_b);
+}
+
+double AnswerModel::ProbabilityMci(const Evidence& evidence) const {
+  return Calibrated(LogOdds(evidence));
+}
+
+double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question) const {
+  const double p = ProbabilityMci(e);
+  const double denom = 1.0 + p_.person_var * e.precision;
+  const double person_post_var = p_.person_var / denom;
+  const double spread = std::sqrt(2.0 * (p_.noise_var[question] + person_post_var));
+  double expected = 0.0;
+  for (int c = 0; c < 2; ++c) {
+    const double weight = c == 1 ? p : 1.0 - p;
+    if (weight <= 0.0) continue;
+    const double center = p_.class_mean[c][question] + p_.person_var * e.weighted_sum[c] / denom;
+    double h = 0.0;
+    for (std::size_t k = 0; k < std::size(kHermiteNodes); ++k) {
+      const double s = center + spread * kHermiteNodes[k];
+      h += kHermiteWeights[k] * Entropy(ProbabilityMci(Add(e, question, s)));
+    }
+    expected += weight * h / std::sqrt(std::numbers::pi);
+  }
+  return Entropy(p) - expected;
+}
+
+std::string AnswerModel::Serialize() const {
+  binary_io::Writer w(kMagic);
+  w.U64(p_.dim);
+  w.U64(p_.num_questions);
+  for (const auto* v : {&p_.question_mean, &p_.question_sd, &p_.direction, &p_.class_mean[0],
+                        &p_.class_mean[1], &p_.noise_var})
+    w.Array(*v);
+  for (double x : {p_.person_var, p_.prior_log_odds, p_.calibration_a, p_.calibration_b}) w.F64(x);
+  return w.Take();
+}
+
+Result<AnswerModel> AnswerModel::Deserialize(std::string_view bytes) {
+  binary_io::Reader r(bytes, kMagic);
+  Parameters p;
+  std::uint64_t dim = 0, nq = 0;
+  if (!r.ok() || !r.U64(&dim) || !r.U64(&nq))
+    return Status::Corruption("answer model: not an answer model file");
+  p.dim = dim;
+  p.num_questions = nq;
+  for (auto* v : {&p.question_mean, &p.question_sd, &p.direction, &p.class_mean[0],
+                  &p.class_mean[1], &p.noise_var})
+    if (!r.Array(v)) return Status::Corruption("answer model: truncated");
+  for (double* x : {&p.person_var, &p.prior_log_odds, &p.calibration_a, &p.calibration_b})
+    if (!r.F64(x)) return Status::Corruption("answer model: truncated");
+  if (!r.at_end()) return Status::Corruption("answer model: trailing bytes");
+  auto m = Create(std::move(p));
+  if (!m.ok()) return Status::Corruption(m.status().message());
+  return m;
+}
+
+}  // namespace screener

@@ -1,0 +1,306 @@
+#include "models/trainer/answer_model_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/random.h"
+#include "models/learn/classifier.h"
+#include "models/learn/platt.h"
+
+namespace screener {
+namespace {
+
+constexpr double kMinVar = 1e-6;
+
+// One answered turn of a training participant.
+struct Answer {
+  std::size_t participant = 0;  // index into the corpus
+  std::size_t question = 0;
+  std::size_t row = 0;  // into corpus.vectors
+};
+
+std::vector<Answer> AnswersOf(const EncodedCorpus& corpus, std::size_t p) {
+  std::vector<Answer> out;
+  for (const EncodedConversation& c : corpus.participants[p].conversations)
+    for (const EncodedTurn& t : c.turns)
+      if (t.answered) out.push_back({p, t.question, t.row});
+  return out;
+}
+
+std::vector<Answer> AnswersOf(const EncodedCorpus& corpus, const std::vector<std::size_t>& ps) {
+  std::vector<Answer> out;
+  for (std::size_t p : ps) {
+    std::vector<Answer> a = AnswersOf(corpus, p);
+    out.insert(out.end(), a.begin(), a.end());
+  }
+  return out;
+}
+
+// Stage 1: per-question mean and sd, shrunk towards all answers.
+void FitQuestionStats(const EncodedCorpus& corpus, const std::vector<Answer>& answers, double prior,
+                      AnswerModel::Parameters* p) {
+  const std::size_t d = corpus.dim, nq = p->num_questions;
+  std::vector<double> gsum(d, 0.0), gsq(d, 0.0), sum(nq * d, 0.0), sq(nq * d, 0.0);
+  std::vector<double> n(nq, 0.0);
+  for (const Answer& a : answers) {
+    const float* v = corpus.vector(a.row);
+    n[a.question] += 1.0;
+    for (std::size_t j = 0; j < d; ++j) {
+      gsum[j] += v[j];
+      gsq[j] += v[j] * v[j];
+      sum[a.question * d + j] += v[j];
+      sq[a.question * d + j] += v[j] * v[j];
+    }
+  }
+  const double total = static_cast<double>(answers.size());
+  p->question_mean.assign(nq * d, 0.0);
+  p->question_sd.assign(nq * d, 1.0);
+  for (std::size_t j = 0; j < d; ++j) {
+    const double gm = gsum[j] / total;
+    const double gv = std::max(kMinVar, gsq[j] / total - gm * gm);
+    for (std::size_t q = 0; q < nq; ++q) {
+      const std::size_t i = q * d + j;
+      const double mean = (sum[i] + prior * gm) / (n[q] + prior);
+      // Second moment about the shrunk mean, with the prior's spread.
+      const double m2 = (sq[i] - 2 * mean * sum[i] + n[q] * mean * mean + prior * gv +
+                         prior * (gm - mean) * (gm - mean)) /
+                        (n[q] + prior);
+      p->question_mean[i] = mean;
+      p->question_sd[i] = std::sqrt(std::max(kMinVar, m2));
+    }
+  }
+}
+
+// Question-normalised answer z of one turn.
+std::vector<double> Normalised(const EncodedCorpus& corpus, const Answer& a,
+                               const AnswerModel::Parameters& p) {
+  const std::size_t d = corpus.dim;
+  const float* v = corpus.vector(a.row);
+  std::vector<double> z(d);
+  for (std::size_t j = 0; j < d; ++j)
+    z[j] = (v[j] - p.question_mean[a.question * d + j]) / p.question_sd[a.question * d + j];
+  return z;
+}
+
+// Stage 2: the discriminant direction on question-normalised answers.
+Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
+                    const std::string& kind, std::uint64_t seed, AnswerModel::Parameters* p) {
+  const std::size_t d = corpus.dim;
+  // Answer-level: every training answer is an example labelled with its
+  // participant's label. Many more examples than participants (the
+  // direction generalises better to new people than one fitted on 41 means).
+  const std::vector<Answer> answers = AnswersOf(corpus, train);
+  Matrix x(answers.size(), d);
+  std::vector<int> y;
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const std::vector<double> z = Normalised(corpus, answers[i], *p);
+    for (std::size_t j = 0; j < d; ++j) x.at(i, j) = z[j];
+    y.push_back(corpus.participants[answers[i].participant].label);
+  }
+  Standardizer st;
+  st.Fit(x);
+  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Classifier> clf, MakeClassifier(kind));
+  SCREENER_RETURN_IF_ERROR(clf->Fit(st.Transform(x), y, seed));
+  SCREENER_ASSIGN_OR_RETURN(LinearExport lin, clf->ExportLinear());
+  p->direction.assign(d, 0.0);
+  for (std::size_t j = 0; j < d; ++j)
+    if (st.sd()[j] > 0) p->direction[j] = lin.weights[j] / st.sd()[j];
+  return Status::Ok();
+}
+
+// The scores of `answers`, and the direction rescaled so they have sd 1.
+std::vector<double> ScoresWithUnitSd(const EncodedCorpus& corpus,
+                                     const std::vector<Answer>& answers,
+                                     AnswerModel::Parameters* p) {
+  std::vector<double> s(answers.size());
+  double sum = 0, sq = 0;
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const std::vector<double> z = Normalised(corpus, answers[i], *p);
+    for (std::size_t j = 0; j < corpus.dim; ++j) s[i] += p->direction[j] * z[j];
+    sum += s[i];
+    sq += s[i] * s[i];
+  }
+  const double n = static_cast<double>(s.size());
+  const double sd = std::sqrt(std::max(0.0, sq / n - (sum / n) * (sum / n)));
+  if (sd > 0) {
+    for (double& w : p->direction) w /= sd;
+    for (double& v : s) v /= sd;
+  }
+  return s;
+}
+
+// Stage 3a: class means per question, each shrunk towards its class's mean
+// by `prior` pseudo-answers. (An empirical-Bayes shrinkage of each question's
+// class difference was tried too: on fresh participants of the synthetic
+// generator it shrank real differences away and made the greedy policy worse,
+// AUC@5 0.593 against 0.655; docs/method.md.)
+void FitClassMeans(const EncodedCorpus& corpus, const std::vector<Answer>& answers,
+                   const std::vector<double>& s, double prior, AnswerModel::Parameters* p) {
+  const std::size_t nq = p->num_questions;
+  for (int c = 0; c < 2; ++c) {
+    std::vector<double> sum(nq, 0.0), n(nq, 0.0);
+    double all = 0, count = 0;
+    for (std::size_t i = 0; i < answers.size(); ++i) {
+      if (corpus.participants[answers[i].participant].label != c) continue;
+      sum[answers[i].question] += s[i];
+      n[answers[i].question] += 1;
+      all += s[i];
+      count += 1;
+    }
+    const double mean = count > 0 ? all / count : 0.0;
+    p->class_mean[c].assign(nq, mean);
+    for (std::size_t q = 0; q < nq; ++q)
+      p->class_mean[c][q] = (sum[q] + prior * mean) / (n[q] + prior);
+  }
+}
+
+// Stage 3b: per-question noise around each person's effect, and the
+// variance of person effects (method of moments).
+void FitVariances(const EncodedCorpus& corpus, const std::vector<Answer>& answers,
+                  const std::vector<double>& s, double prior, AnswerModel::Parameters* p) {
+  const std::size_t nq = p->num_questions;
+  std::vector<double> r(answers.size());
+  std::vector<double> person_sum(corpus.participants.size(), 0.0),
+      person_n(corpus.participants.size(), 0.0);
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const Answer& a = answers[i];
+    r[i] = s[i] - p->class_mean[corpus.participants[a.participant].label][a.question];
+    person_sum[a.participant] += r[i];
+    person_n[a.participant] += 1;
+  }
+  std::vector<double> esq(nq, 0.0), n(nq, 0.0);
+  double all = 0;
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const double e = r[i] - person_sum[answers[i].participant] / person_n[answers[i].participant];
+    esq[answers[i].question] += e * e;
+    n[answers[i].question] += 1;
+    all += e * e;
+  }
+  const double global = std::max(kMinVar, all / static_cast<double>(answers.size()));
+  p->noise_var.assign(nq, global);
+  for (std::size_t q = 0; q < nq; ++q)
+    p->noise_var[q] = std::max(kMinVar, (esq[q] + prior * global) / (n[q] + prior));
+  double bsum = 0, bsq = 0, noise = 0, people = 0;
+  for (std::size_t i = 0; i < person_n.size(); ++i) {
+    if (person_n[i] == 0) continue;
+    const double b = person_sum[i] / person_n[i];
+    bsum += b;
+    bsq += b * b;
+    noise += global / person_n[i];
+    people += 1;
+  }
+  const double mean_b = bsum / people;
+  p->person_var = std::max(1e-4, bsq / people - mean_b * mean_b - noise / people);
+}
+
+// Stages 1-3 on `train`; calibration left at the identity.
+Result<AnswerModel::Parameters> FitUncalibrated(const EncodedCorpus& corpus,
+                                                const std::vector<std::size_t>& train,
+                                                std::size_t num_questions,
+                                                const AnswerModelOptions& o, std::uint64_t seed) {
+  AnswerModel::Parameters p;
+  p.dim = corpus.dim;
+  p.num_questions = num_questions;
+  const std::vector<Answer> answers = AnswersOf(corpus, train);
+  FitQuestionStats(corpus, answers, o.question_prior, &p);
+  SCREENER_RETURN_IF_ERROR(FitDirection(corpus, train, o.direction_classifier, seed, &p));
+  const std::vector<double> s = ScoresWithUnitSd(corpus, answers, &p);
+  FitClassMeans(corpus, answers, s, o.class_prior, &p);
+  FitVariances(corpus, answers, s, o.class_prior, &p);
+  int mci = 0;
+  for (std::size_t i : train) mci += corpus.participants[i].label;
+  const int nl = static_cast<int>(train.size()) - mci;
+  p.prior_log_odds = std::log(static_cast<double>(mci) / nl);
+  return p;
+}
+
+// Log-odds of random k-answer interviews of participant `p` under `model`.
+void DrawInterviews(const EncodedCorpus& corpus, const AnswerModel& model, std::size_t p,
+                    const AnswerModelOptions& o, Rng* rng, std::vector<PartialInterview>* out) {
+  std::vector<Answer> answers = AnswersOf(corpus, p);
+  for (int k : o.calibration_k) {
+    if (k > static_cast<int>(answers.size())) continue;
+    for (int d = 0; d < o.calibration_draws; ++d) {
+      rng->Shuffle(&answers);
+      AnswerModel::Evidence e;
+      for (int i = 0; i < k; ++i)
+        e = model.Add(e, answers[i].question,
+                      model.Score(answers[i].question, corpus.vector(answers[i].row)));
+      out->push_back({p, k, model.LogOdds(e), 0.5, corpus.participants[p].label});
+    }
+  }
+}
+
+// Stage 4: held-out partial interviews of each fold.
+Result<std::vector<PartialInterview>> HeldOutInterviews(const EncodedCorpus& corpus,
+                                                        const std::vector<std::size_t>& train,
+                                                        std::size_t num_questions,
+                                                        const AnswerModelOptions& o,
+                                                        std::uint64_t seed) {
+  std::vector<std::size_t> order = train;
+  Rng rng(DeriveSeed(seed, 1));
+  rng.Shuffle(&order);
+  std::vector<PartialInterview> out;
+  const std::size_t folds = static_cast<std::size_t>(o.calibration_folds);
+  for (std::size_t f = 0; f < folds; ++f) {
+    std::vector<std::size_t> fit, held;
+    for (std::size_t i = 0; i < order.size(); ++i)
+      (i % folds == f ? held : fit).push_back(order[i]);
+    SCREENER_ASSIGN_OR_RETURN(
+        AnswerModel::Parameters p,
+        FitUncalibrated(corpus, fit, num_questions, o, DeriveSeed(seed, 10 + f)));
+    SCREENER_ASSIGN_OR_RETURN(AnswerModel model, AnswerModel::Create(std::move(p)));
+    std::sort(held.begin(), held.end());
+    for (std::size_t h : held) DrawInterviews(corpus, model, h, o, &rng, &out);
+  }
+  return out;
+}
+
+Status ValidateOptions(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
+                       const AnswerModelOptions& o) {
+  int per_label[2] = {0, 0};
+  for (std::size_t i : train) {
+    if (i >= corpus.participants.size())
+      return Status::InvalidArgument("answer model: participant index out of range");
+    ++per_label[corpus.participants[i].label];
+  }
+  if (per_label[0] < 2 || per_label[1] < 2)
+    return Status::InvalidArgument("answer model: needs at least 2 participants of each label");
+  if (o.calibration_folds < 2 || o.calibration_draws < 1 || o.calibration_k.empty() ||
+      !(o.question_prior >= 0) || !(o.class_prior > 0))
+    return Status::InvalidArgument("answer model: options out of range");
+  if (o.calibration_folds > per_label[0] + per_label[1])
+    return Status::InvalidArgument("answer model: more calibration folds than participants");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
+                                   const std::vector<std::size_t>& train, std::size_t num_questions,
+                                   const AnswerModelOptions& options, std::uint64_t seed,
+                                   AnswerModelFitReport* report) {
+  SCREENER_RETURN_IF_ERROR(ValidateOptions(corpus, train, options));
+  SCREENER_ASSIGN_OR_RETURN(std::vector<PartialInterview> held,
+                            HeldOutInterviews(corpus, train, num_questions, options, seed));
+  std::vector<double> f;
+  std::vector<int> y;
+  for (const PartialInterview& h : held) {
+    f.push_back(h.log_odds);
+    y.push_back(h.label);
+  }
+  SCREENER_ASSIGN_OR_RETURN(PlattSigmoid sig, FitPlattSigmoid(f, y));
+  SCREENER_ASSIGN_OR_RETURN(AnswerModel::Parameters p,
+                            FitUncalibrated(corpus, train, num_questions, options, seed));
+  // Platt models P(MCI) = 1 / (1 + exp(A f + B)).
+  p.calibration_a = -sig.a;
+  p.calibration_b = -sig.b;
+  SCREENER_ASSIGN_OR_RETURN(AnswerModel model, AnswerModel::Create(std::move(p)));
+  if (report) {
+    for (PartialInterview& h : held) h.p_mci = sig.Probability(h.log_odds);
+    report->held_out = std::move(held);
+  }
+  return model;
+}
+
+}  // namespace screener

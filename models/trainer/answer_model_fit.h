@@ -1,0 +1,63 @@
+// Fitting the partial-interview answer model (models/agent/answer_model.h) on
+// the training participants of an encoded corpus, with its calibration fitted
+// on partial interviews of training participants held out of the fit
+// (grouped K-fold inside the training side: no test participant is read).
+//
+// Stages (FitAnswerModel):
+//   1. question statistics: each question's mean and sd of the answers,
+//      shrunk towards all answers by `question_prior` pseudo-answers;
+//   2. direction: a linear classifier (lr_l1) on the question-normalised
+//      answers, each labelled with its participant's label; its weights,
+//      scaled so that the scores of all training answers have sd 1;
+//   3. score model: class means per question (shrunk towards the class mean
+//      by `class_prior` pseudo-answers), per-question noise (shrunk the same
+//      way), person variance by the method of moments;
+//   4. calibration: the same fit on K-1 folds, log-odds of random partial
+//      interviews (k answers, k in calibration_k) of the held-out fold, and
+//      Platt scaling of those log-odds.
+//
+// Thread-safety: a pure function of its arguments.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "common/status.h"
+#include "models/agent/answer_model.h"
+#include "models/learn/response_space.h"
+
+namespace screener {
+
+struct AnswerModelOptions {
+  double question_prior = 10.0;  // pseudo-answers shrinking each question's mean and sd
+  double class_prior = 10.0;     // pseudo-answers shrinking each question's class means and noise
+  int calibration_folds = 5;     // grouped folds of the training participants
+  // Interview lengths and draws per held-out participant for the calibration.
+  std::vector<int> calibration_k = {1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 35};
+  int calibration_draws = 6;
+  std::string direction_classifier = "lr_l1";  // a linear kind (docs/classifiers.md)
+};
+
+// One held-out partial interview of the calibration stage.
+struct PartialInterview {
+  std::size_t participant = 0;  // index into the corpus
+  int answers = 0;              // k
+  double log_odds = 0.0;        // the fold model's uncalibrated log-odds
+  double p_mci = 0.5;           // after the final calibration
+  int label = 0;
+};
+
+struct AnswerModelFitReport {
+  std::vector<PartialInterview> held_out;  // the calibration's interviews
+};
+
+// Fits on `train` (indices into corpus.participants; both labels present).
+// Errors (kInvalidArgument): fewer than 2 participants per label, options out
+// of range, a classifier that is not linear; a classifier failure otherwise.
+Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
+                                   const std::vector<std::size_t>& train, std::size_t num_questions,
+                                   const AnswerModelOptions& options, std::uint64_t seed,
+                                   AnswerModelFitReport* report = nullptr);
+
+}  // namespace screener
