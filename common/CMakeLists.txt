@@ -7,3 +7,5 @@ screener_library(screener_common
 # same across checkouts, which keeps compiler caches warm).
 set_source_files_properties(catalogue.cpp PROPERTIES
   COMPILE_DEFINITIONS SCREENER_SCHEMA_DIR_DEFAULT="${SCREENER_SCHEMA_DIR}")
+
+add_subdirectory(api)

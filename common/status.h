@@ -27,6 +27,7 @@ enum class StatusCode {
   kUnavailable,         // transient: retry may succeed (disk full, busy)
   kInternal,            // a bug: an invariant did not hold
   kCancelled,           // the user stopped the operation (Ctrl-C)
+  kUnauthenticated,     // the caller's credentials are missing, unknown or revoked
 };
 
 // Returns a stable lower-case name for `code`, e.g. "invalid_argument".
@@ -54,10 +55,19 @@ class [[nodiscard]] Status {
   static Status Unavailable(std::string msg) { return {StatusCode::kUnavailable, std::move(msg)}; }
   static Status Internal(std::string msg) { return {StatusCode::kInternal, std::move(msg)}; }
   static Status Cancelled(std::string msg) { return {StatusCode::kCancelled, std::move(msg)}; }
+  static Status Unauthenticated(std::string msg) {
+    return {StatusCode::kUnauthenticated, std::move(msg)};
+  }
 
   bool ok() const { return code_ == StatusCode::kOk; }
   StatusCode code() const { return code_; }
   const std::string& message() const { return message_; }
+  // A short, stable, machine-readable refinement of the code for callers that
+  // must tell cases apart (e.g. "turn-out-of-order" among kFailedPrecondition
+  // errors); "" when the code says all there is. Not shown by ToString().
+  const std::string& reason() const { return reason_; }
+  // A copy with reason() set to `reason`. OK statuses are returned unchanged.
+  Status WithReason(std::string reason) const;
 
   // "invalid_argument: <message>" or "ok".
   std::string ToString() const;
@@ -69,6 +79,7 @@ class [[nodiscard]] Status {
  private:
   StatusCode code_ = StatusCode::kOk;
   std::string message_;
+  std::string reason_;
 };
 
 // Either a value or a non-OK Status. Construct from a T or from a Status

@@ -213,7 +213,44 @@ components:
       required: [type, title, status, detail]
       additionalProperties: false
       properties:
-        type: {type: string}
+        type:
+          description: >
+            "about:blank" when the status code says all there is; otherwise
+            one of the URIs below, which tell apart cases that share a status
+            code (a client should branch on `type`, never on `detail`).
+            401 https://screener.invalid/problems/token-missing: no
+            `Authorization: Bearer` header.
+            401 https://screener.invalid/problems/token-invalid: the token is
+            unknown or revoked.
+            409 https://screener.invalid/problems/turn-conflict: this turn
+            number is already recorded with other content (a retry must send
+            the same question_id and response_text).
+            409 https://screener.invalid/problems/turn-out-of-order: the turn
+            is not the next one (stored turns + 1; the detail names it).
+            409 https://screener.invalid/problems/turn-already-stored: the
+            store already holds this turn although this server had not seen
+            it (another writer); fetch the session and continue from there.
+            409 https://screener.invalid/problems/not-pending-question:
+            question_id is not the question the session is waiting for.
+            409 https://screener.invalid/problems/session-ended: the session
+            has ended (a turn or a second end).
+            409 https://screener.invalid/problems/screening-finished: the
+            screening has asked its last question; end the session.
+            409 https://screener.invalid/problems/session-stale: the stored
+            turns do not replay through the loaded bundle (it was created with
+            another); the session stays readable but takes no turns.
+          anyOf:
+            - {const: "about:blank"}
+            - enum:
+                - https://screener.invalid/problems/token-missing
+                - https://screener.invalid/problems/token-invalid
+                - https://screener.invalid/problems/turn-conflict
+                - https://screener.invalid/problems/turn-out-of-order
+                - https://screener.invalid/problems/turn-already-stored
+                - https://screener.invalid/problems/not-pending-question
+                - https://screener.invalid/problems/session-ended
+                - https://screener.invalid/problems/screening-finished
+                - https://screener.invalid/problems/session-stale
         title: {type: string}
         status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}

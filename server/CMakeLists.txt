@@ -1,9 +1,11 @@
-# The screening server: server/store (the SQLite store) and the server proper
-# (transport, API, command line); screener-server is its thin main.
+# The screening server: server/store (the SQLite store), server/service (the
+# screening core: sessions, auth, rate limits, typed calls) and the edge here
+# (transport, route table and JSON, metrics, command line); screener-server is its thin main.
 add_subdirectory(store)
+add_subdirectory(service)
 
 screener_library(screener_server
-  DEPS screener_store screener_runtime screener_torchscript screener_common
+  DEPS screener_service screener_api screener_store screener_runtime screener_torchscript screener_common
   PRIVATE_DEPS Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 spdlog::spdlog
                nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -1,19 +1,16 @@
-// REST API v1 of screener-server (schema/openapi.yaml): routing, bearer-token
-// auth with per-token isolation and rate limits, strict JSON validation,
-// problem+json errors, the in-memory screening sessions (one ScreeningSession
-// each, rebuilt from the store at start-up) and Prometheus metrics.
+// The HTTP edge of REST API v1 (schema/openapi.yaml): one route table that
+// states each route once (method, path pattern, handler) and gives routing,
+// 405s with Allow and the metrics labels; JSON <-> the wire structs of
+// common/api/v1.h; one mapping of Status to problem+json; Prometheus metrics
+// (GET /metrics). The screening itself (sessions, auth, rate limits, the
+// turn protocol) is the ScreeningService's (server/service).
 //
-// Ordering of a turn: the request is validated, the response vector
-// computed and scored, and the turn written to the store (durable) before the
-// answer is acknowledged; when the write fails (503) the in-memory session is
-// rebuilt from the stored turns, so it never runs ahead of the store and a
-// retry can succeed.
+// Every /v1 path needs a bearer token, checked (with the rate limit) before
+// routing, so an unauthenticated caller learns nothing about the routes.
 //
-// Thread-safety: Handle() is safe to call concurrently; requests on one
-// session are serialised by that session's mutex.
+// Thread-safety: Handle() and Observe() are safe to call concurrently.
 #pragma once
 
-#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -21,39 +18,49 @@
 #include "common/status.h"
 #include "models/runtime/bundle.h"
 #include "server/http_server.h"
+#include "server/service/screening_service.h"
 #include "server/store/store.h"
 
 namespace screener::server {
 
-struct ApiOptions {
-  // Token bucket per token: `rate_burst` requests at once, refilled at
-  // `rate_per_second`. Over it: 429 with Retry-After.
-  double rate_per_second = 200.0;
-  double rate_burst = 400.0;
-  int early_stop_turns = 3;  // consecutive confident turns before early stop is advised
-  int page_default = 20;
-  int page_max = 100;
+using ApiOptions = service::ServiceOptions;
+
+// What a request was, for the request log (filled by Api::Handle).
+struct RequestInfo {
+  std::string route;       // the metrics label: "POST /v1/sessions/{id}/turns", or "other"
+  std::string session_id;  // the {id} of the path, "" when none
 };
+
+// Prefix of the problem `type` URIs; the suffix is the Status reason()
+// (e.g. ".../problems/turn-out-of-order"). Problems without a reason are
+// "about:blank" (RFC 9457: the status code says it all).
+inline constexpr char kProblemTypePrefix[] = "https://screener.invalid/problems/";
+
+// The one mapping of an error Status to its problem+json response (status
+// code, title, type, and WWW-Authenticate for 401s).
+HttpResponse ProblemOf(const Status& status);
 
 class Api {
  public:
-  // Loads every open session of the store and replays its turns through the
-  // bundle. Sessions whose stored turns do not replay (another bundle's
-  // choices) are kept but refuse new turns with 409 and say why.
+  // Creates the screening service over the borrowed bundle, catalogue and
+  // store (they must outlive the Api). Errors: ScreeningService::Create's.
   static Result<std::unique_ptr<Api>> Create(const Bundle* bundle,
                                              const QuestionCatalogue* catalogue, Store* store,
                                              const ApiOptions& options);
   ~Api();
 
-  HttpResponse Handle(const HttpRequest& request);
-  // The route template of a target ("/v1/sessions/{id}/turns"), for logs and
-  // metrics; "other" for unknown paths.
+  // Answers one request (never throws: an unexpected exception is a 500),
+  // counts it in the metrics, and describes it in `info` when non-null.
+  HttpResponse Handle(const HttpRequest& request, RequestInfo* info = nullptr);
+  // The metrics label of a request (see RequestInfo::route).
   static std::string RouteOf(const std::string& method, const std::string& target);
-  // Counts a request in the metrics (the server's request wrapper calls it).
+  // Counts a request in the metrics (Handle does it for its own; the
+  // transport's own answers are counted as route "transport").
   void Observe(const std::string& route, int status, double seconds);
   std::string MetricsText() const;
   int resumed_sessions() const;
   int open_sessions() const;
+  service::ScreeningService& service();
 
  private:
   struct Impl;

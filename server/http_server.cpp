@@ -9,11 +9,12 @@
 #include <boost/beast/ssl.hpp>
 #include <boost/beast/version.hpp>
 #include <chrono>
-#include <mutex>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 #include <vector>
+
+#include "common/api/v1.h"
+#include "common/mutex.h"
 
 namespace screener::server {
 namespace {
@@ -32,16 +33,12 @@ class ConnectionBase : public std::enable_shared_from_this<ConnectionBase> {
 
 }  // namespace
 
-HttpResponse Problem(int status, const std::string& title, const std::string& detail) {
+HttpResponse Problem(int status, const std::string& title, const std::string& detail,
+                     const std::string& type) {
   HttpResponse r;
   r.status = status;
   r.content_type = "application/problem+json";
-  nlohmann::ordered_json j;
-  j["type"] = "about:blank";
-  j["title"] = title;
-  j["status"] = status;
-  j["detail"] = detail;
-  r.body = j.dump();
+  r.body = api::ToJson(api::ProblemBody{type, title, status, detail});
   return r;
 }
 
@@ -56,8 +53,9 @@ struct HttpServer::Impl {
   std::chrono::steady_clock::time_point drain_deadline;
   std::atomic<int> connections{0};
   std::atomic<bool> stopping{false};
-  std::mutex mu;
-  std::vector<std::weak_ptr<ConnectionBase>> live;
+  Mutex mu;
+  // Every connection made (expired ones pruned on accept), for the drain.
+  std::vector<std::weak_ptr<ConnectionBase>> live GUARDED_BY(mu);
   std::uint16_t port = 0;
 
   void Transport(int status, const std::string& what) {
@@ -238,7 +236,7 @@ void HttpServer::Impl::Accept() {
       c = conn;
     }
     {
-      std::lock_guard<std::mutex> lock(mu);
+      MutexLock lock(&mu);
       live.erase(std::remove_if(live.begin(), live.end(), [](auto& w) { return w.expired(); }),
                  live.end());
       live.push_back(c);
@@ -253,7 +251,7 @@ void HttpServer::Impl::DrainTick() {
     return;
   }
   {
-    std::lock_guard<std::mutex> lock(mu);
+    MutexLock lock(&mu);
     for (auto& w : live)
       if (auto c = w.lock()) c->CloseIfIdle();
   }

@@ -99,6 +99,7 @@ class HttpServer {
 };
 
 // The RFC 9457 problem+json response: {"type","title","status","detail"}.
-HttpResponse Problem(int status, const std::string& title, const std::string& detail);
+HttpResponse Problem(int status, const std::string& title, const std::string& detail,
+                     const std::string& type = "about:blank");
 
 }  // namespace screener::server

@@ -36,15 +36,6 @@ int Fail(const std::string& what) {
   return 1;
 }
 
-// The session id of a /v1/sessions/{id}... target, or "".
-std::string SessionIdOf(const std::string& target) {
-  const std::string prefix = "/v1/sessions/";
-  if (target.rfind(prefix, 0) != 0) return "";
-  std::string rest = target.substr(prefix.size());
-  const std::size_t end = rest.find_first_of("/?");
-  return rest.substr(0, end);
-}
-
 struct ServeArgs {
   std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
   // Handlers block on the store's fsync; 4 threads keep 2 cores busy
@@ -114,15 +105,13 @@ int Serve(const ServeArgs& a) {
 
   auto handler = [api_ptr, log](const HttpRequest& req) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string route = Api::RouteOf(req.method, req.target);
-    HttpResponse r = api_ptr->Handle(req);
-    if (route == "GET /metrics" && r.status == 200) r.body = api_ptr->MetricsText();
+    RequestInfo info;
+    HttpResponse r = api_ptr->Handle(req, &info);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    api_ptr->Observe(route, r.status, secs);
     // One line per request; never the response text or participant reference.
-    log->info("request route=\"{}\" status={} latency_ms={:.3f} session={}", route, r.status,
-              secs * 1000, SessionIdOf(req.target));
+    log->info("request route=\"{}\" status={} latency_ms={:.3f} session={}", info.route, r.status,
+              secs * 1000, info.session_id);
     return r;
   };
   auto transport = [api_ptr, log](int status, const std::string& why) {

@@ -16,11 +16,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <mutex>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
 #include "common/hash.h"
+#include "common/mutex.h"
 
 namespace screener {
 namespace {
@@ -548,10 +549,13 @@ class SqliteStore final : public Store {
  public:
   SqliteStore(std::string path, StoreOptions options, sqlite3* db)
       : path_(std::move(path)), options_(std::move(options)), db_(db) {}
-  ~SqliteStore() override { CloseLocked(); }
+  ~SqliteStore() override {
+    MutexLock lock(&mu_);
+    CloseLocked();
+  }
 
   Result<int> SchemaVersion() override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("SchemaVersion", /*write=*/false));
     return UserVersion(db_);
   }
@@ -565,8 +569,8 @@ class SqliteStore final : public Store {
       return Status::Internal("CreateToken: OpenSSL RAND_bytes failed");
     }
     std::string plaintext = std::string(kTokenPrefix) + Base64Url(random.data(), random.size());
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Result<std::string> {
+    MutexLock lock(&mu_);
+    return WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Result<std::string> {
       SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO tokens (token_sha256, role, label, "
                                                 "created_at) VALUES (?1, ?2, ?3, ?4)",
                                                 kWhat));
@@ -584,7 +588,7 @@ class SqliteStore final : public Store {
         !plaintext.starts_with(kTokenPrefix)) {
       return std::optional<TokenRecord>();
     }
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("FindToken", /*write=*/false));
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at "
                                               "FROM tokens WHERE token_sha256 = ?1",
@@ -599,8 +603,8 @@ class SqliteStore final : public Store {
 
   Status RevokeToken(std::int64_t id) override {
     constexpr std::string_view kWhat = "RevokeToken";
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Status {
+    MutexLock lock(&mu_);
+    return WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Status {
       Transaction tx(db_, kWhat);
       SCREENER_RETURN_IF_ERROR(tx.Begin());
       {
@@ -623,7 +627,7 @@ class SqliteStore final : public Store {
   }
 
   Result<std::vector<TokenRecord>> ListTokens() override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("ListTokens", /*write=*/false));
     SCREENER_ASSIGN_OR_RETURN(
         Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at FROM tokens ORDER BY id",
@@ -643,7 +647,7 @@ class SqliteStore final : public Store {
                        const std::optional<SessionAudit>& audit) override {
     // Joins the group commit (see AppendTurn); the session and its audit
     // entry share one savepoint.
-    return InGroupCommit<Status>("CreateSession", [&]() -> Status {
+    return InGroupCommit<Status>("CreateSession", [&]() REQUIRES(mu_) -> Status {
       SCREENER_RETURN_IF_ERROR(CreateOneLocked(session));
       if (!audit) return Status::Ok();
       return AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
@@ -651,7 +655,7 @@ class SqliteStore final : public Store {
   }
 
   // One session insert inside the caller's transaction (see CreateSession).
-  Status CreateOneLocked(const SessionRecord& session) {
+  Status CreateOneLocked(const SessionRecord& session) REQUIRES(mu_) {
     constexpr std::string_view kWhat = "CreateSession";
     SCREENER_ASSIGN_OR_RETURN(
         Stmt s, Prepare("INSERT INTO sessions (id, token_id, participant_ref, mode, simulator, "
@@ -677,7 +681,7 @@ class SqliteStore final : public Store {
   }
 
   Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("GetSession", /*write=*/false));
     return LoadSessionLocked(id, "GetSession");
   }
@@ -686,7 +690,7 @@ class SqliteStore final : public Store {
                                    std::string_view after_id) override {
     constexpr std::string_view kWhat = "ListSessions";
     SCREENER_RETURN_IF_ERROR(CheckLimit(limit, kWhat));
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked(kWhat, /*write=*/false));
     // A read transaction, so the cursor lookup and the page see one snapshot.
     SCREENER_RETURN_IF_ERROR(Exec(db_, "BEGIN", kWhat));
@@ -736,7 +740,7 @@ class SqliteStore final : public Store {
   }
 
   Result<std::vector<SessionRecord>> OpenSessions() override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("OpenSessions", /*write=*/false));
     static const std::string kSql = std::string("SELECT ") + kSessionColumns +
                                     " FROM sessions WHERE status = 'open' ORDER BY created_at, id";
@@ -755,7 +759,7 @@ class SqliteStore final : public Store {
     // Joins the group commit (see AppendTurn); the status change, the episode
     // and the audit entry share one savepoint, so they are written together
     // or not at all.
-    return InGroupCommit<Status>("EndSession", [&]() -> Status {
+    return InGroupCommit<Status>("EndSession", [&]() REQUIRES(mu_) -> Status {
       SCREENER_RETURN_IF_ERROR(EndOneLocked(id, reason, episode_json, bundle_id));
       if (!audit) return Status::Ok();
       return AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
@@ -764,7 +768,7 @@ class SqliteStore final : public Store {
 
   // One session end inside the caller's transaction (see EndSession).
   Status EndOneLocked(std::string_view id, std::string_view reason, std::string_view episode_json,
-                      std::string_view bundle_id) {
+                      std::string_view bundle_id) REQUIRES(mu_) {
     constexpr std::string_view kWhat = "EndSession";
     SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session, LoadSessionLocked(id, kWhat));
     if (!session) return Status::NotFound("EndSession: no session " + std::string(id));
@@ -794,7 +798,7 @@ class SqliteStore final : public Store {
   }
 
   Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view session_id) override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("GetEpisode", /*write=*/false));
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT session_id, bundle_id, episode_json, "
                                               "created_at FROM episodes WHERE session_id = ?1",
@@ -828,7 +832,7 @@ class SqliteStore final : public Store {
     // then hands each caller its own outcome. A write is acknowledged only
     // after that commit.
     return InGroupCommit<Result<AppendOutcome>>(
-        kWhat, [&] { return AppendOneLocked(turn, kWhat); },
+        kWhat, [&]() REQUIRES(mu_) { return AppendOneLocked(turn, kWhat); },
         [](const Result<AppendOutcome>& r) {
           return r.ok() && r->kind == AppendOutcome::kInserted;
         });
@@ -858,17 +862,17 @@ class SqliteStore final : public Store {
   // write's own outcome is what its `write` recorded.
   Status RunGroupCommit(PendingWrite* me, std::string_view kWhat) {
     {
-      std::lock_guard q(queue_mu_);
+      MutexLock q(&queue_mu_);
       queue_.push_back(me);
     }
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     std::vector<PendingWrite*> batch;
     {
-      std::lock_guard q(queue_mu_);
+      MutexLock q(&queue_mu_);
       if (me->done) return me->batch_status;
       batch.swap(queue_);
     }
-    Status batch_status = WriteLocked(kWhat, [&]() -> Status {
+    Status batch_status = WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Status {
       Transaction tx(db_, kWhat);
       SCREENER_RETURN_IF_ERROR(tx.Begin());
       bool any_written = false;
@@ -883,7 +887,7 @@ class SqliteStore final : public Store {
       return tx.Commit();
     });
     {
-      std::lock_guard q(queue_mu_);
+      MutexLock q(&queue_mu_);
       for (PendingWrite* p : batch) {
         // A failed transaction undoes the whole batch, and outcomes read
         // inside it (a duplicate of a turn inserted earlier in the batch) are
@@ -896,7 +900,8 @@ class SqliteStore final : public Store {
   }
 
   // One append inside the caller's transaction (see AppendTurn).
-  Result<AppendOutcome> AppendOneLocked(const TurnRecord& turn, std::string_view kWhat) {
+  Result<AppendOutcome> AppendOneLocked(const TurnRecord& turn, std::string_view kWhat)
+      REQUIRES(mu_) {
     SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> session,
                               LoadSessionLocked(turn.session_id, kWhat));
     if (!session) return Status::NotFound("AppendTurn: no session " + turn.session_id);
@@ -924,18 +929,15 @@ class SqliteStore final : public Store {
                                   std::to_string(turn.turn));
       }
       SCREENER_ASSIGN_OR_RETURN(out.stored, ReadTurn(s));
-      const bool same = out.stored.question_id == turn.question_id &&
-                        out.stored.response_text == turn.response_text;
-      out.kind = same ? AppendOutcome::kDuplicate : AppendOutcome::kConflict;
+    }
+    out.kind = ClassifyAppend(stored_turns, &out.stored, turn);
+    if (out.kind != AppendOutcome::kInserted && out.kind != AppendOutcome::kOutOfOrder) {
       return out;  // nothing written; the transaction rolls back
     }
     if (session->status == "ended") {
       return Status::FailedPrecondition("AppendTurn: session " + turn.session_id + " has ended");
     }
-    if (turn.turn != stored_turns + 1) {
-      out.kind = AppendOutcome::kOutOfOrder;
-      return out;
-    }
+    if (out.kind == AppendOutcome::kOutOfOrder) return out;
     if (turn.turn > session->max_turns + 1) {  // the greeting, then max_turns questions
       return Status::FailedPrecondition(
           "AppendTurn: session " + turn.session_id + " allows at most " +
@@ -977,7 +979,7 @@ class SqliteStore final : public Store {
   }
 
   Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) override {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("GetTurns", /*write=*/false));
     static const std::string kSql =
         std::string("SELECT ") + kTurnColumns + " FROM turns WHERE session_id = ?1 ORDER BY turn";
@@ -999,13 +1001,14 @@ class SqliteStore final : public Store {
                std::string_view session_id, std::string_view detail) override {
     // Joins the group commit of turns (see AppendTurn): the entry is durable
     // when this returns OK, usually in the same fsync as concurrent turns.
-    return InGroupCommit<Status>(
-        "Audit", [&] { return AuditOneLocked(token_id, action, session_id, detail); });
+    return InGroupCommit<Status>("Audit", [&]() REQUIRES(mu_) {
+      return AuditOneLocked(token_id, action, session_id, detail);
+    });
   }
 
   // One audit entry inside the caller's transaction.
   Status AuditOneLocked(std::optional<std::int64_t> token_id, std::string_view action,
-                        std::string_view session_id, std::string_view detail) {
+                        std::string_view session_id, std::string_view detail) REQUIRES(mu_) {
     constexpr std::string_view kWhat = "Audit";
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO audit_log (at, token_id, action, "
                                               "session_id, detail) VALUES (?1, ?2, ?3, ?4, ?5)",
@@ -1020,7 +1023,7 @@ class SqliteStore final : public Store {
 
   Result<std::vector<AuditRecord>> AuditLog(int limit) override {
     SCREENER_RETURN_IF_ERROR(CheckLimit(limit, "AuditLog"));
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("AuditLog", /*write=*/false));
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT id, at, token_id, action, session_id, "
                                               "detail FROM audit_log ORDER BY id DESC LIMIT ?1",
@@ -1046,7 +1049,7 @@ class SqliteStore final : public Store {
 
   Status IntegrityCheck() override {
     constexpr std::string_view kWhat = "IntegrityCheck";
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked(kWhat, /*write=*/false));
     std::string report;
     {
@@ -1076,8 +1079,8 @@ class SqliteStore final : public Store {
 
   Status ProbeWritable() override {
     constexpr std::string_view kWhat = "ProbeWritable";
-    std::lock_guard lock(mu_);
-    return WriteLocked(kWhat, [&]() -> Status {
+    MutexLock lock(&mu_);
+    return WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Status {
       SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO write_probe (id, at) VALUES (1, ?1) "
                                                 "ON CONFLICT (id) DO UPDATE SET at = excluded.at",
                                                 kWhat));
@@ -1091,7 +1094,7 @@ class SqliteStore final : public Store {
 
   // A cached prepared statement for `sql` (a string that lives as long as the
   // program: a literal or a function-static).
-  Result<Stmt> Prepare(const char* sql, std::string_view what) {
+  Result<Stmt> Prepare(const char* sql, std::string_view what) REQUIRES(mu_) {
     auto it = cache_.find(sql);
     if (it == cache_.end()) {
       sqlite3_stmt* stmt = nullptr;
@@ -1102,8 +1105,8 @@ class SqliteStore final : public Store {
     return Stmt(db_, it->second, /*owned=*/false, what);
   }
 
-  Result<std::optional<SessionRecord>> LoadSessionLocked(std::string_view id,
-                                                         std::string_view what) {
+  Result<std::optional<SessionRecord>> LoadSessionLocked(std::string_view id, std::string_view what)
+      REQUIRES(mu_) {
     static const std::string kSql =
         std::string("SELECT ") + kSessionColumns + " FROM sessions WHERE id = ?1";
     SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare(kSql.c_str(), what));
@@ -1119,7 +1122,7 @@ class SqliteStore final : public Store {
   // -shm it created while the database was read-only, a file on a file system
   // remounted read-only) stay so for the life of a connection.
   template <typename Body>
-  auto WriteLocked(std::string_view what, Body&& body) -> decltype(body()) {
+  std::invoke_result_t<Body&> WriteLocked(std::string_view what, Body&& body) REQUIRES(mu_) {
     SCREENER_RETURN_IF_ERROR(ConnectLocked(what, /*write=*/true));
     auto result = body();
     if (CodeOf(result) == StatusCode::kUnavailable) reopen_before_write_ = true;
@@ -1133,7 +1136,7 @@ class SqliteStore final : public Store {
   // WAL index (-shm) among a process's connections to a file, and a read-only
   // one would keep the new connection read-only too. When reopening fails the
   // store has no connection, and every call retries until one succeeds.
-  Status ConnectLocked(std::string_view what, bool write) {
+  Status ConnectLocked(std::string_view what, bool write) REQUIRES(mu_) {
     if (db_ != nullptr &&
         (!write || (!reopen_before_write_ && sqlite3_db_readonly(db_, "main") != 1))) {
       return Status::Ok();
@@ -1151,7 +1154,7 @@ class SqliteStore final : public Store {
     return Status::Ok();
   }
 
-  void CloseLocked() {
+  void CloseLocked() REQUIRES(mu_) {
     for (auto& [sql, stmt] : cache_) sqlite3_finalize(stmt);
     cache_.clear();
     if (db_ != nullptr) sqlite3_close(db_);
@@ -1160,7 +1163,7 @@ class SqliteStore final : public Store {
 
   const std::string path_;
   const StoreOptions options_;
-  std::mutex mu_;
+  Mutex mu_;
   // Writes waiting for the next group commit (see AppendTurn): a turn, or
   // an audit entry when `turn` is null.
   // One queued write of the group commit. `write` runs inside the batch's
@@ -1169,17 +1172,30 @@ class SqliteStore final : public Store {
   // whether it changed anything (false: its savepoint is rolled back).
   struct PendingWrite {
     std::function<bool()> write;
-    Status batch_status = Status::Ok();  // guarded by queue_mu_
-    bool done = false;                   // guarded by queue_mu_
+    // Written under the queue's mutex; read by their owner after `done`.
+    // (Not GUARDED_BY: the analysis cannot name another object's mutex.)
+    Status batch_status = Status::Ok();
+    bool done = false;
   };
-  std::mutex queue_mu_;
-  std::vector<PendingWrite*> queue_;  // guarded by queue_mu_
-  sqlite3* db_;  // guarded by mu_; null after a failed reopen (see ConnectLocked)
-  bool reopen_before_write_ = false;                      // guarded by mu_ (see WriteLocked)
-  std::unordered_map<const char*, sqlite3_stmt*> cache_;  // guarded by mu_; keyed by SQL address
+  Mutex queue_mu_;
+  std::vector<PendingWrite*> queue_ GUARDED_BY(queue_mu_);
+  sqlite3* db_ GUARDED_BY(mu_);  // null after a failed reopen (see ConnectLocked)
+  bool reopen_before_write_ GUARDED_BY(mu_) = false;  // see WriteLocked
+  // Keyed by SQL address.
+  std::unordered_map<const char*, sqlite3_stmt*> cache_ GUARDED_BY(mu_);
 };
 
 }  // namespace
+
+AppendOutcome::Kind ClassifyAppend(int stored_turns, const TurnRecord* stored,
+                                   const TurnRecord& turn) {
+  if (turn.turn <= stored_turns) {
+    const bool same =
+        stored->question_id == turn.question_id && stored->response_text == turn.response_text;
+    return same ? AppendOutcome::kDuplicate : AppendOutcome::kConflict;
+  }
+  return turn.turn == stored_turns + 1 ? AppendOutcome::kInserted : AppendOutcome::kOutOfOrder;
+}
 
 Result<std::unique_ptr<Store>> Store::Open(const std::string& path, const StoreOptions& options) {
   const std::int64_t now = options.clock_ms ? options.clock_ms() : SystemClockMs();

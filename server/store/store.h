@@ -158,6 +158,16 @@ struct AppendOutcome {
   int next_turn = 1;
 };
 
+// The numbering rule of AppendTurn, stated once: how `turn` relates to a
+// session holding `stored_turns` turns, where `stored` is the stored turn
+// numbered turn.turn (required when 1 <= turn.turn <= stored_turns, else
+// ignored). kInserted means "the next turn": it may be written. The store
+// applies it inside its transaction; the screening service applies it to its
+// in-memory copy first, so a retry or a conflict is answered without scoring.
+// Precondition: turn.turn >= 1.
+AppendOutcome::Kind ClassifyAppend(int stored_turns, const TurnRecord* stored,
+                                   const TurnRecord& turn);
+
 // One schema migration compiled into the library from
 // schema/migrations/NNNN_name.sql.
 struct Migration {

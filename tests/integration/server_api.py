@@ -106,10 +106,16 @@ def call(server, method, path, token=None, body=None, raw=None, headers=None, co
     return r.status, parsed, r
 
 
-def problem(name, status, body, want):
+PROBLEMS = "https://screener.invalid/problems/"
+
+
+def problem(name, status, body, want, kind=None):
     check(f"{name}: status {want}", status == want, f"(got {status}: {body})")
     if want >= 400 and isinstance(body, dict):
         schema_ok(name, body, "Problem")
+    if kind is not None:
+        got = body.get("type") if isinstance(body, dict) else None
+        check(f"{name}: type {kind}", got == PROBLEMS + kind, f"(got {got})")
 
 
 # ---------------------------------------------------------------- setup
@@ -150,10 +156,10 @@ problem("unknown path", s, b, 404)
 
 # ---------------------------------------------------------------- auth
 s, b, r = call(srv, "GET", "/v1/questions")
-problem("no token", s, b, 401)
+problem("no token", s, b, 401, "token-missing")
 check("401 says Bearer", (r.getheader("WWW-Authenticate") or "").startswith("Bearer"))
 s, b, _ = call(srv, "GET", "/v1/questions", token="scr_not_a_token")
-problem("bad token", s, b, 401)
+problem("bad token", s, b, 401, "token-invalid")
 s, b, _ = call(srv, "GET", "/v1/questions", token=A)
 check("questions 200", s == 200 and len(b["questions"]) == 107)
 s, b, _ = call(srv, "GET", "/v1/model", token=A)
@@ -187,14 +193,14 @@ check("retried turn is idempotent", s == 200 and r.getheader("Idempotent-Replay"
       and b2["prediction"] == b["prediction"])
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                body={**turn1, "response_text": "something else"})
-problem("conflicting retry", s, b, 409)
+problem("conflicting retry", s, b, 409, "turn-conflict")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                body={"turn": 3, "question_id": nq["question"]["id"], "response_text": "x"})
-problem("out-of-order turn", s, b, 409)
+problem("out-of-order turn", s, b, 409, "turn-out-of-order")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                body={"turn": 2, "question_id": "goodbye" if nq["question"]["id"] != "goodbye"
                      else "hobbies.any_hobbies", "response_text": "x"})
-problem("not the pending question", s, b, 409)
+problem("not the pending question", s, b, 409, "not-pending-question")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, raw="{not json")
 problem("malformed JSON", s, b, 400)
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
@@ -246,12 +252,12 @@ check("prediction 200", s == 200)
 schema_ok("prediction", p, "Prediction")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                body={"turn": turn, "question_id": "goodbye", "response_text": "x"})
-problem("turn after done", s, b, 409)
+problem("turn after done", s, b, 409, "screening-finished")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/end", token=A, body={"reason": "finished"})
 check("end 200", s == 200 and b["status"] == "ended", str(b))
 schema_ok("end", b, "SessionEnded")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/end", token=A)
-problem("end twice", s, b, 409)
+problem("end twice", s, b, 409, "session-ended")
 with sqlite3.connect(DB) as db:
     row = db.execute("SELECT episode_json FROM episodes WHERE session_id=?", (sid,)).fetchone()
 check("episode stored", row is not None and json.loads(row[0])["session_id"] == sid)

@@ -1,0 +1,236 @@
+#include "common/api/v1.h"
+
+#include <algorithm>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+
+namespace screener::api {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json Question(const QuestionBody& q) {
+  return {{"id", q.id}, {"text", q.text}, {"category", q.category}};
+}
+
+json Next(const NextQuestionBody& n) {
+  json j;
+  j["done"] = n.done;
+  if (n.done) return j;
+  j["turn"] = n.turn;
+  j["question"] = Question(n.question);
+  json cands = json::array();
+  for (const CandidateBody& c : n.candidates)
+    cands.push_back({{"id", c.id}, {"q_value", c.q_value}});
+  j["candidates"] = cands;
+  j["masked_categories"] = n.masked_categories;
+  return j;
+}
+
+json Prediction(const PredictionBody& p) {
+  json j;
+  j["turns"] = p.turns;
+  if (p.label.empty()) {
+    j["label"] = nullptr;
+    j["p_mci"] = nullptr;
+    j["p_nl"] = nullptr;
+  } else {
+    j["label"] = p.label;
+    j["p_mci"] = p.p_mci;
+    j["p_nl"] = p.p_nl;
+  }
+  j["tau"] = p.tau;
+  j["confident_streak"] = p.confident_streak;
+  j["early_stop"] = p.early_stop;
+  return j;
+}
+
+json Summary(const SessionSummaryBody& s) {
+  json j;
+  j["session_id"] = s.session_id;
+  j["participant_ref"] = s.participant_ref;
+  j["mode"] = s.mode;
+  if (!s.simulator.empty()) j["simulator"] = s.simulator;
+  j["max_turns"] = s.max_turns;
+  j["status"] = s.status;
+  j["bundle_id"] = s.bundle_id;
+  j["created_ms"] = s.created_ms;
+  j["turns"] = s.turns;
+  return j;
+}
+
+// A JSON object body with only `allowed` keys (see the header's errors).
+Result<json> ParseObject(std::string_view body, std::string_view content_type,
+                         std::initializer_list<std::string_view> allowed, bool allow_empty) {
+  if (body.empty()) {
+    if (allow_empty) return json::object();
+    return Status::InvalidArgument("request body is empty; expected a JSON object");
+  }
+  if (!content_type.empty() && content_type.find("application/json") == std::string_view::npos)
+    return Status::InvalidArgument("Content-Type must be application/json, got '" +
+                                   std::string(content_type) + "'");
+  json j;
+  try {
+    j = json::parse(body);
+  } catch (const json::parse_error& e) {
+    return Status::InvalidArgument(std::string("malformed JSON at byte ") + std::to_string(e.byte) +
+                                   ": " + e.what());
+  }
+  if (!j.is_object()) return Status::InvalidArgument("the body must be a JSON object");
+  for (const auto& [k, v] : j.items())
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      return Status::InvalidArgument("unknown field '" + k + "'");
+  return j;
+}
+
+// OK when `key` is absent or holds a string / an integer.
+Status ExpectString(const json& j, const char* key) {
+  if (!j.contains(key) || j.at(key).is_string()) return Status::Ok();
+  return Status::InvalidArgument("field '" + std::string(key) + "' must be a string");
+}
+Status ExpectInteger(const json& j, const char* key) {
+  if (!j.contains(key) || j.at(key).is_number_integer()) return Status::Ok();
+  return Status::InvalidArgument("field '" + std::string(key) + "' must be an integer");
+}
+
+std::optional<std::string> OptionalString(const json& j, const char* key) {
+  if (!j.contains(key)) return std::nullopt;
+  return j.at(key).get<std::string>();
+}
+
+}  // namespace
+
+std::string ToJson(const NextQuestionBody& body) { return Next(body).dump(); }
+std::string ToJson(const PredictionBody& body) { return Prediction(body).dump(); }
+
+std::string ToJson(const SessionCreatedBody& body) {
+  json j = Summary(body.summary);
+  j["next_question"] = Next(body.next_question);
+  return j.dump();
+}
+
+std::string ToJson(const SessionDetailBody& body) {
+  json j = Summary(body.summary);
+  json transcript = json::array();
+  for (const TranscriptEntryBody& t : body.transcript)
+    transcript.push_back({{"turn", t.turn},
+                          {"question_id", t.question_id},
+                          {"question_text", t.question_text},
+                          {"response_text", t.response_text},
+                          {"p_mci", t.p_mci},
+                          {"tau", t.tau}});
+  j["transcript"] = transcript;
+  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
+  if (body.next_question) j["next_question"] = Next(*body.next_question);
+  if (!body.stale.empty()) j["stale"] = body.stale;
+  return j.dump();
+}
+
+std::string ToJson(const TurnResultBody& body) {
+  json j;
+  j["turn"] = body.turn;
+  j["prediction"] = Prediction(body.prediction);
+  j["next_question"] = Next(body.next_question);
+  return j.dump();
+}
+
+std::string ToJson(const SessionEndedBody& body) {
+  json j = Summary(body.summary);
+  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
+  return j.dump();
+}
+
+std::string ToJson(const SessionListBody& body) {
+  json items = json::array();
+  for (const SessionListItemBody& r : body.sessions)
+    items.push_back({{"session_id", r.session_id},
+                     {"participant_ref", r.participant_ref},
+                     {"mode", r.mode},
+                     {"status", r.status},
+                     {"max_turns", r.max_turns},
+                     {"bundle_id", r.bundle_id},
+                     {"created_ms", r.created_ms}});
+  json j{{"sessions", items}};
+  j["next"] = body.next.empty() ? json(nullptr) : json(body.next);
+  return j.dump();
+}
+
+std::string ToJson(const QuestionListBody& body) {
+  json arr = json::array();
+  for (const QuestionBody& q : body.questions) arr.push_back(Question(q));
+  return json{{"questions", arr}}.dump();
+}
+
+std::string ToJson(const HealthBody& body) { return json{{"status", body.status}}.dump(); }
+
+std::string ToJson(const ReadyBody& body) {
+  return json{{"status", "ready"}, {"bundle_id", body.bundle_id}}.dump();
+}
+
+std::string ToJson(const EpisodeBody& body) {
+  json j;
+  j["session_id"] = body.session_id;
+  j["bundle_id"] = body.bundle_id;
+  j["mode"] = body.mode;
+  json turns = json::array();
+  for (const EpisodeTurnBody& t : body.turns)
+    turns.push_back(
+        {{"turn", t.turn}, {"question_id", t.question_id}, {"p_mci", t.p_mci}, {"tau", t.tau}});
+  j["turns"] = turns;
+  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
+  j["reason"] = body.reason;
+  return j.dump();
+}
+
+std::string ToJson(const ProblemBody& body) {
+  json j;
+  j["type"] = body.type;
+  j["title"] = body.title;
+  j["status"] = body.status;
+  j["detail"] = body.detail;
+  return j.dump();
+}
+
+Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
+                                                       std::string_view content_type) {
+  SCREENER_ASSIGN_OR_RETURN(
+      json j, ParseObject(body, content_type, {"participant_ref", "mode", "simulator", "max_turns"},
+                          false));
+  for (Status st : {ExpectString(j, "participant_ref"), ExpectString(j, "mode"),
+                    ExpectString(j, "simulator"), ExpectInteger(j, "max_turns")})
+    SCREENER_RETURN_IF_ERROR(st);
+  if (!j.contains("participant_ref"))
+    return Status::InvalidArgument("field 'participant_ref' is required");
+  CreateSessionRequest r;
+  r.participant_ref = j["participant_ref"].get<std::string>();
+  r.mode = OptionalString(j, "mode");
+  r.simulator = OptionalString(j, "simulator");
+  if (j.contains("max_turns")) r.max_turns = j["max_turns"].get<std::int64_t>();
+  return r;
+}
+
+Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type) {
+  SCREENER_ASSIGN_OR_RETURN(
+      json j, ParseObject(body, content_type, {"turn", "question_id", "response_text"}, false));
+  for (Status st :
+       {ExpectInteger(j, "turn"), ExpectString(j, "question_id"), ExpectString(j, "response_text")})
+    SCREENER_RETURN_IF_ERROR(st);
+  if (!j.contains("turn") || !j.contains("question_id"))
+    return Status::InvalidArgument("fields 'turn' and 'question_id' are required");
+  TurnRequest r;
+  r.turn = j["turn"].get<std::int64_t>();
+  r.question_id = j["question_id"].get<std::string>();
+  r.response_text = j.value("response_text", std::string());
+  return r;
+}
+
+Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
+                                                 std::string_view content_type) {
+  SCREENER_ASSIGN_OR_RETURN(json j, ParseObject(body, content_type, {"reason"}, true));
+  SCREENER_RETURN_IF_ERROR(ExpectString(j, "reason"));
+  EndSessionRequest r;
+  r.reason = OptionalString(j, "reason");
+  return r;
+}
+
+}  // namespace screener::api

@@ -1,0 +1,196 @@
+// The v1 wire types of screener-server's REST API (schema/openapi.yaml):
+// one definition of every request and response body, with its JSON form.
+// The server's edge turns requests into these and these into responses; the
+// screening service speaks them as plain structs (no JSON in this header, so
+// the service depends on no JSON library); the client can read the same.
+//
+// ToJson(x): the body text, keys in the documented order, numbers as the
+// server has always written them. Parse*(body): a request body, with the
+// errors the API answers 400 with (kInvalidArgument naming the field: not a
+// JSON object, unknown field, wrong type, missing required field). Range and
+// content checks (lengths, modes, turn numbers) are the service's.
+//
+// Thread-safety: plain values and pure functions.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/status.h"
+
+namespace screener::api {
+
+// --- Bodies the server writes -----------------------------------------------
+
+struct QuestionBody {
+  std::string id, text, category;
+};
+
+struct CandidateBody {
+  std::string id;
+  float q_value = 0;  // the agent's Q-value (reward units)
+};
+
+// GET /v1/sessions/{id}/next-question. When `done`, only {"done": true}.
+struct NextQuestionBody {
+  bool done = false;
+  int turn = 0;
+  QuestionBody question;
+  std::vector<CandidateBody> candidates;
+  std::vector<std::string> masked_categories;
+};
+
+// GET /v1/sessions/{id}/prediction. p_mci/p_nl are null before any answer
+// (when `label` is empty).
+struct PredictionBody {
+  int turns = 0;
+  std::string label;  // "MCI" | "NL" | "" (no answer yet: written as null)
+  double p_mci = 0.5, p_nl = 0.5;
+  int tau = 0;
+  int confident_streak = 0;
+  bool early_stop = false;
+};
+
+// The fields every session body starts with.
+struct SessionSummaryBody {
+  std::string session_id, participant_ref, mode;
+  std::string simulator;  // written only when non-empty
+  int max_turns = 0;
+  std::string status;  // "open" | "ended"
+  std::string bundle_id;
+  std::int64_t created_ms = 0;
+  std::size_t turns = 0;  // answered turns
+};
+
+struct TranscriptEntryBody {
+  int turn = 0;
+  std::string question_id, question_text, response_text;
+  double p_mci = 0;
+  int tau = 0;
+};
+
+// POST /v1/sessions (201).
+struct SessionCreatedBody {
+  SessionSummaryBody summary;
+  NextQuestionBody next_question;
+};
+
+// GET /v1/sessions/{id}. prediction and next_question are absent for a stale
+// session (one whose stored turns no longer replay); `stale` says why.
+struct SessionDetailBody {
+  SessionSummaryBody summary;
+  std::vector<TranscriptEntryBody> transcript;
+  std::optional<PredictionBody> prediction;
+  std::optional<NextQuestionBody> next_question;
+  std::string stale;  // written only when non-empty
+};
+
+// POST /v1/sessions/{id}/turns (200).
+struct TurnResultBody {
+  std::int64_t turn = 0;
+  PredictionBody prediction;
+  NextQuestionBody next_question;
+};
+
+// POST /v1/sessions/{id}/end (200).
+struct SessionEndedBody {
+  SessionSummaryBody summary;
+  std::optional<PredictionBody> prediction;
+};
+
+struct SessionListItemBody {
+  std::string session_id, participant_ref, mode, status;
+  int max_turns = 0;
+  std::string bundle_id;
+  std::int64_t created_ms = 0;
+};
+
+// GET /v1/sessions. `next`: the cursor of the next page, "" (null) at the end.
+struct SessionListBody {
+  std::vector<SessionListItemBody> sessions;
+  std::string next;
+};
+
+// GET /v1/questions.
+struct QuestionListBody {
+  std::vector<QuestionBody> questions;
+};
+
+// GET /healthz: {"status": "ok"}; GET /readyz: {"status": "ready", "bundle_id"}.
+struct HealthBody {
+  std::string status = "ok";
+};
+struct ReadyBody {
+  std::string bundle_id;
+};
+
+// The episode stored when a session ends (not an API body, but the same
+// kind of record: the store keeps its JSON text).
+struct EpisodeTurnBody {
+  int turn = 0;
+  std::string question_id;
+  double p_mci = 0;
+  int tau = 0;
+};
+struct EpisodeBody {
+  std::string session_id, bundle_id, mode;
+  std::vector<EpisodeTurnBody> turns;
+  std::optional<PredictionBody> prediction;
+  std::string reason;
+};
+
+// RFC 9457 problem details (application/problem+json).
+struct ProblemBody {
+  std::string type = "about:blank";
+  std::string title;
+  int status = 500;
+  std::string detail;
+};
+
+std::string ToJson(const NextQuestionBody& body);
+std::string ToJson(const PredictionBody& body);
+std::string ToJson(const SessionCreatedBody& body);
+std::string ToJson(const SessionDetailBody& body);
+std::string ToJson(const TurnResultBody& body);
+std::string ToJson(const SessionEndedBody& body);
+std::string ToJson(const SessionListBody& body);
+std::string ToJson(const QuestionListBody& body);
+std::string ToJson(const HealthBody& body);
+std::string ToJson(const ReadyBody& body);
+std::string ToJson(const EpisodeBody& body);
+std::string ToJson(const ProblemBody& body);
+
+// --- Bodies the server reads ------------------------------------------------
+
+// POST /v1/sessions. participant_ref is required; the rest default in the
+// service (mode "live", max_turns the bundle's).
+struct CreateSessionRequest {
+  std::string participant_ref;
+  std::optional<std::string> mode, simulator;
+  std::optional<std::int64_t> max_turns;
+};
+
+// POST /v1/sessions/{id}/turns. turn and question_id are required.
+struct TurnRequest {
+  std::int64_t turn = 0;
+  std::string question_id;
+  std::string response_text;  // "" when absent
+};
+
+// POST /v1/sessions/{id}/end; the body may be empty.
+struct EndSessionRequest {
+  std::optional<std::string> reason;
+};
+
+// `content_type`: the request's Content-Type ("" when absent; anything but
+// application/json is refused).
+Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
+                                                       std::string_view content_type);
+Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type);
+Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
+                                                 std::string_view content_type);
+
+}  // namespace screener::api

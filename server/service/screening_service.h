@@ -1,0 +1,158 @@
+// The screening service: screener-server's core, apart from HTTP and JSON.
+//
+// It holds one in-memory ScreeningSession per open session (resumed from the
+// store at start-up), authenticates bearer tokens (with a short cache),
+// applies per-token rate limits, and answers typed calls with the v1 wire
+// structs of common/api/v1.h. The HTTP edge (server/api.h) parses requests
+// into those structs, calls this, and maps the results and Status errors to
+// responses; nothing here knows of HTTP.
+//
+// Errors are Status values; the edge maps their codes to HTTP statuses:
+//   kInvalidArgument 400, kUnauthenticated 401, kNotFound 404 (also for a
+//   session of another caller: sessions are invisible across tokens, admins
+//   see all), kFailedPrecondition / kAlreadyExists 409, kUnavailable /
+//   kIOError 503 (the store; retry), anything else 500.
+// Where one code covers several cases that a client must tell apart, the
+// Status carries a reason() from `reason::` below (the edge turns it into
+// the problem `type`).
+//
+// A turn is one decision (PostTurn): ClassifyAppend (the store's numbering
+// rule) on the in-memory turns answers retries and conflicts; the runtime
+// previews the state after the answer; the turn is written to the store; only
+// once that write is durable does the in-memory session commit the preview.
+// A failed write leaves the session exactly as it was, so a retry can succeed.
+//
+// Ownership: the bundle, catalogue and store are borrowed and must outlive
+// the service.
+// Thread-safety: every method may be called concurrently; calls on one
+// session are serialised by that session's mutex.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "common/api/v1.h"
+#include "common/catalogue.h"
+#include "common/status.h"
+#include "models/runtime/bundle.h"
+#include "server/store/store.h"
+
+namespace screener::service {
+
+struct ServiceOptions {
+  // Token bucket per token: `rate_burst` requests at once, refilled at
+  // `rate_per_second`. Over it, Admit() refuses with a retry time.
+  double rate_per_second = 200.0;
+  double rate_burst = 400.0;
+  int early_stop_turns = 3;  // consecutive confident turns before early stop is advised
+  int page_default = 20;     // ListSessions without a limit
+  int page_max = 100;        // largest ListSessions limit
+  // How long a valid token is trusted without asking the store (a revocation
+  // takes effect within this time). 0: ask the store every time.
+  int token_cache_ms = 5000;
+};
+
+// Status::reason() values of the service's errors.
+namespace reason {
+inline constexpr char kTokenMissing[] = "token-missing";  // kUnauthenticated: no bearer token
+inline constexpr char kTokenInvalid[] = "token-invalid";  // kUnauthenticated: unknown or revoked
+// kFailedPrecondition (409) on a turn or an end:
+inline constexpr char kTurnConflict[] = "turn-conflict";  // this turn number holds other content
+inline constexpr char kTurnOutOfOrder[] = "turn-out-of-order";       // not stored turns + 1
+inline constexpr char kTurnAlreadyStored[] = "turn-already-stored";  // the store had it already
+inline constexpr char kNotPendingQuestion[] = "not-pending-question";
+inline constexpr char kSessionEnded[] = "session-ended";
+inline constexpr char kScreeningFinished[] = "screening-finished";  // done; end the session
+inline constexpr char kSessionStale[] = "session-stale";            // stored turns do not replay
+}  // namespace reason
+
+// Who is calling (from Authenticate).
+struct Caller {
+  std::int64_t token_id = 0;
+  bool admin = false;  // admins see every session
+};
+
+// Admit(): whether a request may go ahead.
+struct Admission {
+  bool admitted = true;
+  int retry_after_s = 0;  // when refused: whole seconds until a request is allowed
+};
+
+// PostTurn's answer. `replay`: the turn was already recorded with the same
+// content (an idempotent retry) and nothing was written.
+struct TurnResult {
+  api::TurnResultBody body;
+  bool replay = false;
+};
+
+class ScreeningService {
+ public:
+  // Loads every open session of the store and replays its turns through the
+  // bundle. Sessions whose stored turns do not replay (another bundle's
+  // choices) are kept, readable, but refuse new turns (reason kSessionStale).
+  // Errors: the store's (reading the open sessions and their turns).
+  static Result<std::unique_ptr<ScreeningService>> Create(const Bundle* bundle,
+                                                          const QuestionCatalogue* catalogue,
+                                                          Store* store,
+                                                          const ServiceOptions& options);
+  ~ScreeningService();
+  ScreeningService(const ScreeningService&) = delete;
+  ScreeningService& operator=(const ScreeningService&) = delete;
+
+  // The caller of an Authorization header value ("Bearer <token>").
+  // kUnauthenticated (reason kTokenMissing or kTokenInvalid); the store's
+  // errors (kUnavailable).
+  Result<Caller> Authenticate(std::string_view authorization);
+  // Takes one request from the caller's token bucket.
+  Admission Admit(const Caller& caller);
+  // OK when the store accepts writes now; kUnavailable otherwise. One tiny
+  // write: for readiness probes.
+  Status Ready();
+
+  const Bundle& bundle() const;
+  api::QuestionListBody Questions() const;
+
+  // A new open session. kInvalidArgument: participant_ref empty, over 200
+  // bytes or not UTF-8; bad mode; simulator missing, unknown or given for a
+  // live session; max_turns outside 1..the bundle's. The store's errors.
+  Result<api::SessionCreatedBody> CreateSession(const Caller& caller,
+                                                const api::CreateSessionRequest& request);
+  // Records one answer (see the header comment). Errors: kNotFound;
+  // kInvalidArgument: turn < 1, response_text over 16 KiB, not UTF-8, or
+  // empty in a live session; kFailedPrecondition with reason kTurnConflict,
+  // kTurnOutOfOrder, kTurnAlreadyStored, kNotPendingQuestion, kSessionEnded,
+  // kScreeningFinished or kSessionStale; the store's (kUnavailable: nothing
+  // changed, retry).
+  Result<TurnResult> PostTurn(const Caller& caller, std::string_view session_id,
+                              const api::TurnRequest& request);
+  // Ends the session and stores its episode. kNotFound; kInvalidArgument:
+  // reason over 200 bytes or not UTF-8; kFailedPrecondition (kSessionEnded);
+  // the store's.
+  Result<api::SessionEndedBody> EndSession(const Caller& caller, std::string_view session_id,
+                                           const api::EndSessionRequest& request);
+  // The session with its transcript. kNotFound.
+  Result<api::SessionDetailBody> GetSession(const Caller& caller, std::string_view session_id);
+  // The pending question ({done} once ended). kNotFound; kFailedPrecondition
+  // (kSessionStale).
+  Result<api::NextQuestionBody> NextQuestion(const Caller& caller, std::string_view session_id);
+  // The current prediction. kNotFound; kFailedPrecondition (kSessionStale).
+  Result<api::PredictionBody> Prediction(const Caller& caller, std::string_view session_id);
+  // One page of the caller's sessions (every session for admins), `limit`
+  // (default page_default) after the cursor `after` ("" = from the start).
+  // kInvalidArgument: limit outside 1..page_max, unknown cursor.
+  Result<api::SessionListBody> ListSessions(const Caller& caller, std::optional<int> limit,
+                                            std::string_view after);
+
+  int resumed_sessions() const;  // sessions loaded by Create
+  int open_sessions() const;     // sessions not yet ended
+
+ private:
+  struct Impl;
+  explicit ScreeningService(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace screener::service

@@ -1,0 +1,296 @@
+#include "server/service/screening_service.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "models/trainer/bundle_writer.h"
+#include "tests/unit/tiny_bundle.h"
+
+namespace screener::service {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The real store with appends that fail on command (a full disk) or that
+// report a chosen outcome without writing (another writer got there first).
+class FaultyStore final : public Store {
+ public:
+  explicit FaultyStore(std::unique_ptr<Store> inner) : inner_(std::move(inner)) {}
+  std::atomic<bool> fail_appends{false};
+  std::optional<AppendOutcome::Kind> fake_outcome;
+
+  Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
+  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
+    return inner_->CreateToken(r, l);
+  }
+  Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
+    return inner_->FindToken(p);
+  }
+  Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
+  Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
+  Status CreateSession(const SessionRecord& s, const std::optional<SessionAudit>& a) override {
+    return inner_->CreateSession(s, a);
+  }
+  Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
+    return inner_->GetSession(id);
+  }
+  Result<SessionPage> ListSessions(std::optional<std::int64_t> t, int l,
+                                   std::string_view a) override {
+    return inner_->ListSessions(t, l, a);
+  }
+  Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
+  Status EndSession(std::string_view id, std::string_view r, std::string_view e, std::string_view b,
+                    const std::optional<SessionAudit>& a) override {
+    return inner_->EndSession(id, r, e, b, a);
+  }
+  Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
+    return inner_->GetEpisode(id);
+  }
+  Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
+    if (fail_appends) return Status::Unavailable("disk full (test)");
+    if (fake_outcome) {
+      AppendOutcome o;
+      o.kind = *fake_outcome;
+      o.next_turn = t.turn + 1;
+      return o;
+    }
+    return inner_->AppendTurn(t);
+  }
+  Result<std::vector<TurnRecord>> GetTurns(std::string_view id) override {
+    return inner_->GetTurns(id);
+  }
+  Status Audit(std::optional<std::int64_t> t, std::string_view a, std::string_view s,
+               std::string_view d) override {
+    return inner_->Audit(t, a, s, d);
+  }
+  Result<std::vector<AuditRecord>> AuditLog(int l) override { return inner_->AuditLog(l); }
+  Status IntegrityCheck() override { return inner_->IntegrityCheck(); }
+  Status ProbeWritable() override { return inner_->ProbeWritable(); }
+
+ private:
+  std::unique_ptr<Store> inner_;
+};
+
+class ScreeningServiceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto cat = testing::ShippedCatalogue();
+    ASSERT_TRUE(cat.ok());
+    catalogue_ = new QuestionCatalogue(std::move(cat).value());
+    dir_ = new testing::TempDir();
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->File("cohort"), 8, 0.5);
+    ASSERT_TRUE(corpus.ok());
+    const std::string out = dir_->File("bundle");
+    ASSERT_TRUE(
+        TrainBundle(*corpus, *catalogue_, "cohort", out, testing::TinyBundleOptions()).ok());
+    auto b = LoadBundle(out, *catalogue_);
+    ASSERT_TRUE(b.ok());
+    bundle_ = b->release();
+  }
+  static void TearDownTestSuite() {
+    delete bundle_;
+    delete catalogue_;
+    delete dir_;
+  }
+
+  void SetUp() override {
+    auto s = Store::Open(scratch_.File("db.sqlite"));
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    store_ = std::make_unique<FaultyStore>(std::move(s).value());
+    auto svc = ScreeningService::Create(bundle_, catalogue_, store_.get(), {});
+    ASSERT_TRUE(svc.ok()) << svc.status().ToString();
+    service_ = std::move(svc).value();
+    token_ = *store_->CreateToken("clinician", "t");
+    auto caller = service_->Authenticate("Bearer " + token_);
+    ASSERT_TRUE(caller.ok()) << caller.status().ToString();
+    caller_ = *caller;
+  }
+
+  api::SessionCreatedBody NewSession(const std::string& mode = "live") {
+    api::CreateSessionRequest r;
+    r.participant_ref = "p";
+    r.mode = mode;
+    if (mode == "simulated") r.simulator = bundle_->participants[0].id;
+    auto created = service_->CreateSession(caller_, r);
+    EXPECT_TRUE(created.ok()) << created.status().ToString();
+    return *created;
+  }
+
+  static api::TurnRequest Answer(std::int64_t turn, const api::NextQuestionBody& next) {
+    return {turn, next.question.id, "fine thanks, a little tired"};
+  }
+
+  static QuestionCatalogue* catalogue_;
+  static Bundle* bundle_;
+  static testing::TempDir* dir_;
+  testing::TempDir scratch_;
+  std::unique_ptr<FaultyStore> store_;
+  std::unique_ptr<ScreeningService> service_;
+  std::string token_;
+  Caller caller_;
+};
+QuestionCatalogue* ScreeningServiceTest::catalogue_ = nullptr;
+Bundle* ScreeningServiceTest::bundle_ = nullptr;
+testing::TempDir* ScreeningServiceTest::dir_ = nullptr;
+
+TEST_F(ScreeningServiceTest, AuthenticatesBearerTokensOnly) {
+  auto missing = service_->Authenticate("Basic abc");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kUnauthenticated);
+  EXPECT_EQ(missing.status().reason(), reason::kTokenMissing);
+  auto unknown = service_->Authenticate("Bearer scr_nope");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().reason(), reason::kTokenInvalid);
+  EXPECT_FALSE(caller_.admin);
+}
+
+TEST_F(ScreeningServiceTest, RateLimitRefusesOverTheBurstWithARetryTime) {
+  ServiceOptions o;
+  o.rate_burst = 2;
+  o.rate_per_second = 0.5;
+  auto svc = ScreeningService::Create(bundle_, catalogue_, store_.get(), o);
+  ASSERT_TRUE(svc.ok());
+  EXPECT_TRUE((*svc)->Admit(caller_).admitted);
+  EXPECT_TRUE((*svc)->Admit(caller_).admitted);
+  const Admission third = (*svc)->Admit(caller_);
+  EXPECT_FALSE(third.admitted);
+  EXPECT_GE(third.retry_after_s, 1);
+  EXPECT_TRUE((*svc)->Admit(Caller{caller_.token_id + 1, false}).admitted);  // per token
+}
+
+TEST_F(ScreeningServiceTest, ARetriedTurnIsAReplayAndADifferentOneAConflict) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  auto first = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(first.ok()) << first.status().ToString();
+  EXPECT_FALSE(first->replay);
+  auto again = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->replay);
+  EXPECT_EQ(again->body.prediction.p_mci, first->body.prediction.p_mci);
+  api::TurnRequest other = Answer(1, s.next_question);
+  other.response_text = "something else";
+  auto conflict = service_->PostTurn(caller_, id, other);
+  ASSERT_FALSE(conflict.ok());
+  EXPECT_EQ(conflict.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(conflict.status().reason(), reason::kTurnConflict);
+  auto skipped = service_->PostTurn(caller_, id, Answer(3, first->body.next_question));
+  EXPECT_EQ(skipped.status().reason(), reason::kTurnOutOfOrder);
+  api::TurnRequest wrong = Answer(2, first->body.next_question);
+  wrong.question_id = s.next_question.question.id;  // the greeting again
+  EXPECT_EQ(service_->PostTurn(caller_, id, wrong).status().reason(), reason::kNotPendingQuestion);
+  EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
+}
+
+TEST_F(ScreeningServiceTest, AFailedWriteLeavesTheSessionAsItWas) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->fail_appends = true;
+  auto failed = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_FALSE(failed.ok());
+  EXPECT_EQ(failed.status().code(), StatusCode::kUnavailable);
+  EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
+  EXPECT_EQ(service_->NextQuestion(caller_, id)->turn, 1);
+  store_->fail_appends = false;
+  auto retried = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(retried.ok()) << retried.status().ToString();
+  EXPECT_EQ(retried->body.prediction.turns, 1);
+}
+
+TEST_F(ScreeningServiceTest, EachStoreRefusalHasItsOwnReasonAndChangesNothing) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  const std::pair<AppendOutcome::Kind, const char*> cases[] = {
+      {AppendOutcome::kDuplicate, reason::kTurnAlreadyStored},
+      {AppendOutcome::kConflict, reason::kTurnConflict},
+      {AppendOutcome::kOutOfOrder, reason::kTurnOutOfOrder},
+  };
+  for (const auto& [kind, why] : cases) {
+    store_->fake_outcome = kind;
+    auto r = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().code(), StatusCode::kFailedPrecondition);
+    EXPECT_EQ(r.status().reason(), why);
+    EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
+  }
+}
+
+TEST_F(ScreeningServiceTest, AnEndedSessionRefusesTurnsAndASecondEnd) {
+  const api::SessionCreatedBody s = NewSession("simulated");
+  const std::string& id = s.summary.session_id;
+  auto ended = service_->EndSession(caller_, id, {});
+  ASSERT_TRUE(ended.ok()) << ended.status().ToString();
+  EXPECT_EQ(ended->summary.status, "ended");
+  EXPECT_TRUE(service_->NextQuestion(caller_, id)->done);
+  EXPECT_EQ(service_->PostTurn(caller_, id, Answer(1, s.next_question)).status().reason(),
+            reason::kSessionEnded);
+  EXPECT_EQ(service_->EndSession(caller_, id, {}).status().reason(), reason::kSessionEnded);
+  auto episode = store_->GetEpisode(id);
+  ASSERT_TRUE(episode.ok() && episode->has_value());
+  EXPECT_THAT((*episode)->episode_json, HasSubstr("\"reason\":\"ended\""));
+}
+
+TEST_F(ScreeningServiceTest, AFinishedScreeningAsksToEndTheSession) {
+  api::CreateSessionRequest r;
+  r.participant_ref = "p";
+  r.mode = "simulated";
+  r.simulator = bundle_->participants[0].id;
+  r.max_turns = 1;
+  auto s = service_->CreateSession(caller_, r);
+  ASSERT_TRUE(s.ok());
+  api::NextQuestionBody next = s->next_question;
+  std::int64_t turn = 1;
+  for (; !next.done; ++turn) {
+    auto t = service_->PostTurn(caller_, s->summary.session_id, Answer(turn, next));
+    ASSERT_TRUE(t.ok()) << t.status().ToString();
+    next = t->body.next_question;
+  }
+  api::TurnRequest more{turn, "goodbye", ""};
+  EXPECT_EQ(service_->PostTurn(caller_, s->summary.session_id, more).status().reason(),
+            reason::kScreeningFinished);
+}
+
+TEST_F(ScreeningServiceTest, SessionsAreInvisibleToOtherCallersButNotToAdmins) {
+  const api::SessionCreatedBody s = NewSession();
+  const Caller other{caller_.token_id + 100, false};
+  EXPECT_EQ(service_->GetSession(other, s.summary.session_id).status().code(),
+            StatusCode::kNotFound);
+  EXPECT_TRUE(service_->GetSession(Caller{other.token_id, true}, s.summary.session_id).ok());
+  auto page = service_->ListSessions(other, std::nullopt, "");
+  ASSERT_TRUE(page.ok());
+  EXPECT_TRUE(page->sessions.empty());
+  EXPECT_EQ(service_->ListSessions(caller_, 0, "").status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(ScreeningServiceTest, CreateSessionChecksItsFields) {
+  api::CreateSessionRequest r;
+  EXPECT_EQ(service_->CreateSession(caller_, r).status().code(), StatusCode::kInvalidArgument);
+  r.participant_ref = "p";
+  r.mode = "simulated";
+  EXPECT_THAT(service_->CreateSession(caller_, r).status().message(), HasSubstr("simulator"));
+  r.simulator = "nobody";
+  EXPECT_EQ(service_->CreateSession(caller_, r).status().code(), StatusCode::kInvalidArgument);
+  r.mode = "live";
+  r.simulator.reset();
+  r.max_turns = 999;
+  EXPECT_THAT(service_->CreateSession(caller_, r).status().message(), HasSubstr("max_turns"));
+  EXPECT_EQ(service_->open_sessions(), 0);
+}
+
+TEST_F(ScreeningServiceTest, ARestartResumesOpenSessions) {
+  const api::SessionCreatedBody s = NewSession("simulated");
+  auto t = service_->PostTurn(caller_, s.summary.session_id, Answer(1, s.next_question));
+  ASSERT_TRUE(t.ok());
+  auto restarted = ScreeningService::Create(bundle_, catalogue_, store_.get(), {});
+  ASSERT_TRUE(restarted.ok());
+  EXPECT_EQ((*restarted)->resumed_sessions(), 1);
+  EXPECT_EQ((*restarted)->open_sessions(), 1);
+  auto next = (*restarted)->NextQuestion(caller_, s.summary.session_id);
+  ASSERT_TRUE(next.ok());
+  EXPECT_EQ(next->question.id, t->body.next_question.question.id);
+}
+
+}  // namespace
+}  // namespace screener::service
