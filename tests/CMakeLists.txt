@@ -50,7 +50,7 @@ screener_unit_tests(models/trainer screener_trainer SHARDS 2 LINK ${_fixture_lib
 screener_unit_tests(models/runtime screener_runtime LINK ${_fixture_libs})
 screener_unit_tests(models/eval screener_eval SHARDS 2 LINK ${_fixture_libs})
 screener_unit_tests(server/store screener_store)
-screener_unit_tests(server/service screener_service LINK screener_trainer)
+screener_unit_tests(server/service screener_service LINK ${_fixture_libs})
 screener_unit_tests(server screener_server LINK ${_fixture_libs})
 screener_unit_tests(client screener_client LINK ${_fixture_libs})
 

@@ -257,5 +257,37 @@ TEST_F(ApiTest, ProblemsAreRfc9457) {
       json({{"type", "about:blank"}, {"title", "Conflict"}, {"status", 409}, {"detail", "why"}}));
 }
 
+TEST_F(ApiTest, EachConflictHasItsOwnProblemType) {
+  const HttpResponse p =
+      ProblemOf(Status::FailedPrecondition("why").WithReason(service::reason::kTurnOutOfOrder));
+  EXPECT_EQ(p.status, 409);
+  EXPECT_EQ(json::parse(p.body)["type"], "https://screener.invalid/problems/turn-out-of-order");
+  EXPECT_EQ(json::parse(ProblemOf(Status::FailedPrecondition("x")).body)["type"], "about:blank");
+  const HttpResponse u =
+      ProblemOf(Status::Unauthenticated("no").WithReason(service::reason::kTokenInvalid));
+  EXPECT_EQ(u.status, 401);
+  ASSERT_EQ(u.headers.size(), 1u);
+  EXPECT_EQ(u.headers[0].second, "Bearer error=\"invalid_token\"");
+}
+
+TEST_F(ApiTest, TheRouteTableGivesMethodNotAllowedWithAllow) {
+  auto api = MakeApi(bundle_);
+  const HttpResponse r = Call(*api, "DELETE", "/v1/sessions");
+  EXPECT_EQ(r.status, 405);
+  ASSERT_EQ(r.headers.size(), 1u);
+  EXPECT_EQ(r.headers[0], std::make_pair(std::string("Allow"), std::string("GET, POST")));
+  EXPECT_EQ(Call(*api, "GET", "/v1/nowhere").status, 404);
+  RequestInfo info;
+  HttpRequest h;
+  h.method = "GET";
+  h.target = "/metrics";
+  const HttpResponse m = api->Handle(h, &info);
+  EXPECT_EQ(m.status, 200);
+  EXPECT_EQ(m.content_type, "text/plain; version=0.0.4");
+  EXPECT_THAT(m.body, HasSubstr("screener_open_sessions 0"));
+  EXPECT_THAT(m.body, HasSubstr("route=\"DELETE /v1/sessions\",code=\"405\""));
+  EXPECT_EQ(info.route, "GET /metrics");
+}
+
 }  // namespace
 }  // namespace screener::server
