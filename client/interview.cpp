@@ -10,7 +10,7 @@ namespace screener::client {
 namespace {
 
 // The API's limit on response_text (schema/openapi.yaml, PostTurn).
-constexpr std::size_t kMaxAnswerBytes = 16 * 1024;
+constexpr std::size_t kMaxAnswerBytes = std::size_t{16} * 1024;
 constexpr int kMaxTurnsGuard = 1000;
 
 std::string Trim(const std::string& s) {

@@ -111,6 +111,10 @@ class [[nodiscard]] Result {
 
 }  // namespace screener
 
+// The macros take declarations and tokens to paste, which cannot be
+// parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
+
 // Propagates a non-OK Status from an expression returning Status.
 #define SCREENER_RETURN_IF_ERROR(expr) \
   do {                                 \
@@ -125,3 +129,5 @@ class [[nodiscard]] Result {
   auto SCREENER_CONCAT_(_res_, __LINE__) = (expr);                                                \
   if (!SCREENER_CONCAT_(_res_, __LINE__).ok()) return SCREENER_CONCAT_(_res_, __LINE__).status(); \
   lhs = std::move(SCREENER_CONCAT_(_res_, __LINE__)).value()
+
+// NOLINTEND(bugprone-macro-parentheses)
