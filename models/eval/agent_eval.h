@@ -39,6 +39,7 @@
 
 #include "common/catalogue.h"
 #include "common/corpus.h"
+#include "models/eval/evaluation_result.h"
 #include "models/learn/splits.h"
 #include "models/trainer/agent_pipeline.h"
 
@@ -56,8 +57,8 @@ struct EvaluationOptions {
 };
 
 // Runs the evaluation; returns the results document
-// (schema/evaluation.schema.json).
-Result<std::string> RunEvaluation(const Corpus& corpus, const QuestionCatalogue& catalogue,
-                                  const EvaluationOptions& options);
+// (schema/evaluation.schema.json; write it with ToJson).
+Result<EvaluationResult> RunEvaluation(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                       const EvaluationOptions& options);
 
 }  // namespace screener

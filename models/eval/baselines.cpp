@@ -3,7 +3,6 @@
 #include <atomic>
 #include <filesystem>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "common/hash.h"
@@ -108,14 +107,26 @@ std::vector<std::string> TrainingTexts(const ParticipantTexts& data,
   return out;
 }
 
-}  // namespace
+// A private temporary directory, removed with everything in it.
+struct TempDir {
+  std::string path;
+  TempDir() = default;
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    if (!path.empty()) std::filesystem::remove_all(path, ec);
+  }
+};
 
-Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& catalogue,
-                                 const BaselinesOptions& options) {
-  int unlabelled = 0;
-  SCREENER_ASSIGN_OR_RETURN(ParticipantTexts data, CollectParticipantTexts(corpus, &unlabelled));
-  SCREENER_ASSIGN_OR_RETURN(std::vector<Split> splits,
-                            StratifiedShuffleSplits(data.labels, options.splits));
+Status MakeTempDir(const char* prefix, TempDir* dir) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / prefix).string() + "-XXXXXX";
+  if (!mkdtemp(tmpl.data())) return Status::IOError("cannot create a temporary directory");
+  dir->path = tmpl;
+  return Status::Ok();
+}
+
+std::vector<EncoderSpec> ResolveEncoders(const BaselinesOptions& options) {
   std::vector<EncoderSpec> encoders = options.encoders;
   if (encoders.empty())
     for (const char* k : {"counts", "lexical", "fasttext"}) {
@@ -123,181 +134,217 @@ Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& 
       spec.kind = k;
       encoders.push_back(spec);
     }
+  return encoders;
+}
+
+// Everything one run of the harness shares across its (split, encoder) tasks.
+// Each task writes only its own [e][c][s] and [e][s] slots.
+struct BaselinesRun {
+  const BaselinesOptions* options = nullptr;
+  ParticipantTexts data;
+  int unlabelled = 0;
+  std::vector<Split> splits;
+  std::vector<EncoderSpec> encoders;
+  TempDir work_dir;  // fitted encoders write here
+  // Encoders that do not fit: built once, every participant encoded once.
+  std::vector<std::unique_ptr<Encoder>> shared;
+  std::vector<Matrix> shared_means;
+  std::vector<std::vector<std::vector<CellResult>>> results;  // [e][c][s]
+  std::vector<std::vector<std::string>> encoder_ids;          // [e][s]
+  std::vector<std::vector<std::size_t>> encoder_dims;         // [e][s]
+
+  std::size_t n_enc() const { return encoders.size(); }
+  std::size_t n_clf() const { return options->classifiers.size(); }
+  std::size_t n_split() const { return splits.size(); }
+};
+
+// Stage 1: the data, the splits, the encoders and classifiers checked, the
+// result slots sized.
+Status PrepareRun(const Corpus& corpus, const BaselinesOptions& options, BaselinesRun* run) {
+  run->options = &options;
+  SCREENER_ASSIGN_OR_RETURN(run->data, CollectParticipantTexts(corpus, &run->unlabelled));
+  SCREENER_ASSIGN_OR_RETURN(run->splits, StratifiedShuffleSplits(run->data.labels, options.splits));
+  run->encoders = ResolveEncoders(options);
   for (const std::string& c : options.classifiers)
     SCREENER_RETURN_IF_ERROR(MakeClassifier(c).status());
-
-  // Fitted encoders write into a private work directory.
-  std::string tmpl =
-      (std::filesystem::temp_directory_path() / "screener-baselines-XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) return Status::IOError("cannot create a temporary directory");
-  const std::string work_dir = tmpl;
-  struct Cleanup {
-    std::string dir;
-    ~Cleanup() {
-      std::error_code ec;
-      std::filesystem::remove_all(dir, ec);
-    }
-  } cleanup{work_dir};
-
-  const std::size_t n_enc = encoders.size(), n_clf = options.classifiers.size();
-  const std::size_t n_split = splits.size();
-  // results[e][c][s]
-  std::vector<std::vector<std::vector<CellResult>>> results(
+  SCREENER_RETURN_IF_ERROR(MakeTempDir("screener-baselines", &run->work_dir));
+  const std::size_t n_enc = run->n_enc(), n_clf = run->n_clf(), n_split = run->n_split();
+  run->results.assign(
       n_enc, std::vector<std::vector<CellResult>>(n_clf, std::vector<CellResult>(n_split)));
-  std::vector<std::vector<std::string>> encoder_ids(n_enc, std::vector<std::string>(n_split));
-  std::vector<std::vector<std::size_t>> encoder_dims(n_enc, std::vector<std::size_t>(n_split, 0));
+  run->encoder_ids.assign(n_enc, std::vector<std::string>(n_split));
+  run->encoder_dims.assign(n_enc, std::vector<std::size_t>(n_split, 0));
+  run->shared.resize(n_enc);
+  run->shared_means.resize(n_enc);
+  return Status::Ok();
+}
 
-  // Encoders that do not fit are built once and every participant encoded
-  // once; splits take rows of that matrix.
-  std::vector<std::unique_ptr<Encoder>> shared(n_enc);
-  std::vector<Matrix> shared_means(n_enc);
-  for (std::size_t e = 0; e < n_enc; ++e) {
-    if (EncoderNeedsFitting(encoders[e])) continue;
-    SCREENER_ASSIGN_OR_RETURN(shared[e], MakeAnyEncoder(encoders[e], {}, options.splits.seed));
+// Stage 2: encoders that do not fit encode every participant once.
+Status EncodeSharedMeans(BaselinesRun* run) {
+  const BaselinesOptions& o = *run->options;
+  for (std::size_t e = 0; e < run->n_enc(); ++e) {
+    if (EncoderNeedsFitting(run->encoders[e])) continue;
+    SCREENER_ASSIGN_OR_RETURN(run->shared[e], MakeAnyEncoder(run->encoders[e], {}, o.splits.seed));
     SCREENER_ASSIGN_OR_RETURN(
-        shared_means[e],
-        AllParticipantMeans(data, *shared[e], options.cache_dir, options.encode_progress));
+        run->shared_means[e],
+        AllParticipantMeans(run->data, *run->shared[e], o.cache_dir, o.encode_progress));
   }
+  return Status::Ok();
+}
 
-  const int total = static_cast<int>(n_split * n_enc);
+// An encoder fitted on split s's training participants.
+Result<std::unique_ptr<Encoder>> FitSplitEncoder(const BaselinesRun& run, std::size_t s,
+                                                 std::size_t e) {
+  EncoderSpec spec = run.encoders[e];
+  spec.work_dir = run.work_dir.path + "/split" + std::to_string(s) + "-enc" + std::to_string(e);
+  std::error_code ec;
+  std::filesystem::create_directories(spec.work_dir, ec);
+  if (ec) return Status::IOError(spec.work_dir + ": cannot create: " + ec.message());
+  const std::uint64_t split_seed = DeriveSeed(run.options->splits.seed, s);
+  return MakeAnyEncoder(spec, TrainingTexts(run.data, run.splits[s].train),
+                        DeriveSeed(split_seed, Fnv1a64(run.encoders[e].kind)));
+}
+
+struct SplitFeatures {
+  Matrix train_x, test_x;  // standardised with training statistics
+  std::vector<int> train_y, test_y;
+};
+
+Result<SplitFeatures> MakeSplitFeatures(const BaselinesRun& run, std::size_t s, std::size_t e,
+                                        const Encoder* fitted) {
+  const Split& split = run.splits[s];
+  SplitFeatures f;
+  if (fitted) {
+    SCREENER_ASSIGN_OR_RETURN(f.train_x, ParticipantMeans(run.data, *fitted, split.train));
+    SCREENER_ASSIGN_OR_RETURN(f.test_x, ParticipantMeans(run.data, *fitted, split.test));
+  } else {
+    f.train_x = run.shared_means[e].Rows(split.train);
+    f.test_x = run.shared_means[e].Rows(split.test);
+  }
+  Standardizer standardizer;
+  standardizer.Fit(f.train_x);
+  f.train_x = standardizer.Transform(f.train_x);
+  f.test_x = standardizer.Transform(f.test_x);
+  for (std::size_t p : split.train) f.train_y.push_back(run.data.labels[p]);
+  for (std::size_t p : split.test) f.test_y.push_back(run.data.labels[p]);
+  return f;
+}
+
+// One task: split s, encoder e, every classifier.
+Status RunBaselineTask(BaselinesRun* run, std::size_t s, std::size_t e) {
+  std::unique_ptr<Encoder> fitted;
+  const Encoder* encoder = run->shared[e].get();
+  if (!encoder) {
+    SCREENER_ASSIGN_OR_RETURN(fitted, FitSplitEncoder(*run, s, e));
+    encoder = fitted.get();
+  }
+  run->encoder_ids[e][s] = encoder->id();
+  run->encoder_dims[e][s] = encoder->dim();
+  SCREENER_ASSIGN_OR_RETURN(SplitFeatures f, MakeSplitFeatures(*run, s, e, fitted.get()));
+  const std::uint64_t split_seed = DeriveSeed(run->options->splits.seed, s);
+  for (std::size_t c = 0; c < run->n_clf(); ++c) {
+    const std::string& name = run->options->classifiers[c];
+    SCREENER_ASSIGN_OR_RETURN(auto clf, MakeClassifier(name));
+    Status st = clf->Fit(f.train_x, f.train_y, DeriveSeed(split_seed, 200 + c));
+    if (!st.ok())
+      return st.WithContext("split " + std::to_string(s) + ", " + run->encoders[e].kind + ", " +
+                            name);
+    SCREENER_ASSIGN_OR_RETURN(std::vector<double> p, clf->PredictProba(f.test_x));
+    run->results[e][c][s] = {ComputeMetrics(p, f.test_y), clf->HyperparametersJson()};
+  }
+  return Status::Ok();
+}
+
+// Stage 3: every (split, encoder) task on options.threads workers; the first
+// error stops the others from starting new tasks.
+Status RunAllTasks(BaselinesRun* run) {
+  const BaselinesOptions& o = *run->options;
+  const int total = static_cast<int>(run->n_split() * run->n_enc());
   std::atomic<int> next{0}, done{0};
   std::mutex mu;
   Status first_error;
-  auto run_task = [&](int task) -> Status {
-    const std::size_t s = static_cast<std::size_t>(task) / n_enc;
-    const std::size_t e = static_cast<std::size_t>(task) % n_enc;
-    const Split& split = splits[s];
-    const std::uint64_t split_seed = DeriveSeed(options.splits.seed, s);
-    std::unique_ptr<Encoder> fitted;
-    const Encoder* encoder = shared[e].get();
-    if (!encoder) {
-      EncoderSpec spec = encoders[e];
-      spec.work_dir = work_dir + "/split" + std::to_string(s) + "-enc" + std::to_string(e);
-      std::error_code ec;
-      std::filesystem::create_directories(spec.work_dir, ec);
-      if (ec) return Status::IOError(spec.work_dir + ": cannot create: " + ec.message());
-      SCREENER_ASSIGN_OR_RETURN(fitted,
-                                MakeAnyEncoder(spec, TrainingTexts(data, split.train),
-                                               DeriveSeed(split_seed, Fnv1a64(encoders[e].kind))));
-      encoder = fitted.get();
-    }
-    encoder_ids[e][s] = encoder->id();  // this task's own slots
-    encoder_dims[e][s] = encoder->dim();
-    Matrix train_x, test_x;
-    if (fitted) {
-      SCREENER_ASSIGN_OR_RETURN(train_x, ParticipantMeans(data, *encoder, split.train));
-      SCREENER_ASSIGN_OR_RETURN(test_x, ParticipantMeans(data, *encoder, split.test));
-    } else {
-      train_x = shared_means[e].Rows(split.train);
-      test_x = shared_means[e].Rows(split.test);
-    }
-    Standardizer standardizer;
-    standardizer.Fit(train_x);
-    train_x = standardizer.Transform(train_x);
-    test_x = standardizer.Transform(test_x);
-    std::vector<int> train_y, test_y;
-    for (std::size_t p : split.train) train_y.push_back(data.labels[p]);
-    for (std::size_t p : split.test) test_y.push_back(data.labels[p]);
-    for (std::size_t c = 0; c < n_clf; ++c) {
-      SCREENER_ASSIGN_OR_RETURN(auto clf, MakeClassifier(options.classifiers[c]));
-      Status st = clf->Fit(train_x, train_y, DeriveSeed(split_seed, 200 + c));
-      if (!st.ok())
-        return st.WithContext("split " + std::to_string(s) + ", " + encoders[e].kind + ", " +
-                              options.classifiers[c]);
-      SCREENER_ASSIGN_OR_RETURN(std::vector<double> p, clf->PredictProba(test_x));
-      results[e][c][s] = {ComputeMetrics(p, test_y), clf->HyperparametersJson()};
-    }
-    return Status::Ok();
-  };
   auto worker = [&] {
-    for (;;) {
-      const int task = next.fetch_add(1);
-      if (task >= total) return;
+    for (int task = next++; task < total; task = next++) {
       {
         std::lock_guard<std::mutex> lock(mu);
         if (!first_error.ok()) return;
       }
       Status st;
       try {
-        st = run_task(task);
+        st = RunBaselineTask(run, static_cast<std::size_t>(task) / run->n_enc(),
+                             static_cast<std::size_t>(task) % run->n_enc());
       } catch (const std::exception& ex) {  // never let an exception end the process
         st = Status::Internal(std::string("baselines task failed: ") + ex.what());
       }
       std::lock_guard<std::mutex> lock(mu);
       if (!st.ok() && first_error.ok()) first_error = st;
       const int d = ++done;
-      if (options.progress) options.progress(d, total);
+      if (o.progress) o.progress(d, total);
     }
   };
   std::vector<std::thread> pool;
-  const int threads = std::max(1, std::min(options.threads, total));
+  const int threads = std::max(1, std::min(o.threads, total));
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (!first_error.ok()) return first_error;
+  return first_error;
+}
 
-  // The results document.
-  nlohmann::ordered_json doc;
-  doc["format"] = "screener-baselines";
-  doc["version"] = 1;
-  doc["seed"] = options.splits.seed;
-  int mci = 0;
-  for (int l : data.labels) mci += l;
-  doc["corpus"] = {{"transcripts_sha256", corpus.transcripts_sha256},
-                   {"participants", data.ids.size()},
-                   {"mci", mci},
-                   {"nl", static_cast<int>(data.ids.size()) - mci},
-                   {"unlabelled_skipped", unlabelled}};
-  doc["catalogue_sha256"] = catalogue.content_hash();
-  doc["versions"] = VersionsJson();
-  nlohmann::ordered_json split_json = nlohmann::ordered_json::array();
-  for (const Split& s : splits) {
-    nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
-                           te = nlohmann::ordered_json::array();
-    for (std::size_t p : s.train) tr.push_back(data.ids[p]);
-    for (std::size_t p : s.test) te.push_back(data.ids[p]);
-    split_json.push_back({{"train", tr}, {"test", te}});
+BaselineRow MakeRow(const BaselinesRun& run, std::size_t e, std::size_t c) {
+  BaselineRow row;
+  row.encoder = run.encoders[e].kind;
+  row.encoder_ids = run.encoder_ids[e];
+  row.dims = run.encoder_dims[e];
+  // A user-supplied model is fixed for all splits: if it was trained on this
+  // corpus it has seen the test participants (see docs/encoders.md).
+  row.fitted_per_split = EncoderNeedsFitting(run.encoders[e]);
+  row.classifier = run.options->classifiers[c];
+  std::vector<double> values[kBaselineMetricCount];
+  for (const CellResult& cell : run.results[e][c]) {
+    const BinaryMetrics& m = cell.metrics;
+    const BaselineMetrics v{{m.auc, m.sensitivity, m.specificity, m.f1}};
+    for (std::size_t k = 0; k < kBaselineMetricCount; ++k) values[k].push_back(v.value[k]);
+    row.per_split.push_back({v, cell.hyperparameters});
   }
-  doc["splits"] = {
-      {"count", n_split}, {"test_fraction", options.splits.test_fraction}, {"indices", split_json}};
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  static const char* kMetrics[] = {"auc", "sensitivity", "specificity", "f1"};
-  for (std::size_t e = 0; e < n_enc; ++e) {
-    for (std::size_t c = 0; c < n_clf; ++c) {
-      nlohmann::ordered_json row;
-      row["encoder"] = encoders[e].kind;
-      row["encoder_ids"] = encoder_ids[e];
-      row["dims"] = encoder_dims[e];
-      // A user-supplied model is fixed for all splits: if it was trained on this
-      // corpus it has seen the test participants (see docs/encoders.md).
-      row["fitted_per_split"] = EncoderNeedsFitting(encoders[e]);
-      row["classifier"] = options.classifiers[c];
-      nlohmann::ordered_json per = nlohmann::ordered_json::array();
-      std::vector<double> values[4];
-      for (std::size_t s = 0; s < n_split; ++s) {
-        const BinaryMetrics& m = results[e][c][s].metrics;
-        const double v[4] = {m.auc, m.sensitivity, m.specificity, m.f1};
-        nlohmann::ordered_json one;
-        for (int k = 0; k < 4; ++k) {
-          one[kMetrics[k]] = v[k];
-          values[k].push_back(v[k]);
-        }
-        one["hyperparameters"] = nlohmann::ordered_json::parse(results[e][c][s].hyperparameters);
-        per.push_back(one);
-      }
-      nlohmann::ordered_json mean, sd;
-      for (int k = 0; k < 4; ++k) {
-        MeanSd ms = Summarise(values[k]);
-        mean[kMetrics[k]] = ms.mean;
-        sd[kMetrics[k]] = ms.sd;
-      }
-      row["mean"] = mean;
-      row["sd"] = sd;
-      row["per_split"] = per;
-      rows.push_back(row);
-    }
+  for (std::size_t k = 0; k < kBaselineMetricCount; ++k) {
+    const MeanSd ms = Summarise(values[k]);
+    row.mean.value[k] = ms.mean;
+    row.sd.value[k] = ms.sd;
   }
-  doc["results"] = rows;
-  return doc.dump(2) + "\n";
+  return row;
+}
+
+// Stage 4: the results document.
+BaselinesResult AssembleResult(const BaselinesRun& run, const Corpus& corpus,
+                               const QuestionCatalogue& catalogue) {
+  BaselinesResult r;
+  r.seed = run.options->splits.seed;
+  r.transcripts_sha256 = corpus.transcripts_sha256;
+  r.participants = run.data.ids.size();
+  for (int l : run.data.labels) r.mci += l;
+  r.nl = static_cast<int>(run.data.ids.size()) - r.mci;
+  r.unlabelled_skipped = run.unlabelled;
+  r.catalogue_sha256 = catalogue.content_hash();
+  r.versions_json = VersionsJson().dump();
+  r.test_fraction = run.options->splits.test_fraction;
+  for (const Split& s : run.splits) {
+    BaselineSplitIds ids;
+    for (std::size_t p : s.train) ids.train.push_back(run.data.ids[p]);
+    for (std::size_t p : s.test) ids.test.push_back(run.data.ids[p]);
+    r.splits.push_back(std::move(ids));
+  }
+  for (std::size_t e = 0; e < run.n_enc(); ++e)
+    for (std::size_t c = 0; c < run.n_clf(); ++c) r.rows.push_back(MakeRow(run, e, c));
+  return r;
+}
+
+}  // namespace
+
+Result<BaselinesResult> RunBaselines(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                     const BaselinesOptions& options) {
+  BaselinesRun run;
+  SCREENER_RETURN_IF_ERROR(PrepareRun(corpus, options, &run));
+  SCREENER_RETURN_IF_ERROR(EncodeSharedMeans(&run));
+  SCREENER_RETURN_IF_ERROR(RunAllTasks(&run));
+  return AssembleResult(run, corpus, catalogue);
 }
 
 }  // namespace screener

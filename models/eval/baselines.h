@@ -21,6 +21,7 @@
 
 #include "common/catalogue.h"
 #include "common/corpus.h"
+#include "models/eval/baselines_result.h"
 #include "models/learn/classifier.h"
 #include "models/learn/splits.h"
 #include "models/text/encoder_factory.h"
@@ -58,8 +59,9 @@ struct BaselinesOptions {
   std::function<void(std::size_t, std::size_t)> encode_progress;
 };
 
-// Runs the harness and returns the results document (schema/baselines.schema.json).
-Result<std::string> RunBaselines(const Corpus& corpus, const QuestionCatalogue& catalogue,
-                                 const BaselinesOptions& options);
+// Runs the harness and returns the results document
+// (schema/baselines.schema.json; write it with ToJson).
+Result<BaselinesResult> RunBaselines(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                     const BaselinesOptions& options);
 
 }  // namespace screener

@@ -14,62 +14,20 @@ using report_internal::Fmt;
 using report_internal::HtmlEscape;
 using report_internal::kPalette;
 
-struct Row {
-  std::string encoder, classifier;
-  double mean[4], sd[4];
-};
-constexpr const char* kMetricKeys[4] = {"auc", "sensitivity", "specificity", "f1"};
 constexpr const char* kMetricTitles[4] = {"AUC", "Sensitivity", "Specificity", "F1"};
 
-struct Parsed {
-  nlohmann::json doc;
-  std::vector<Row> rows;
-  std::string provenance;
-};
-
-std::string Provenance(const nlohmann::json& doc);
-
-Result<Parsed> Parse(const std::string& text) {
-  Parsed p;
-  try {
-    p.doc = nlohmann::json::parse(text);
-    if (p.doc.value("format", "") != "screener-baselines")
-      return Status::InvalidArgument(
-          "not a baselines result: \"format\" is not \"screener-baselines\"");
-    for (const auto& r : p.doc.at("results")) {
-      Row row;
-      row.encoder = r.at("encoder").get<std::string>();
-      row.classifier = r.at("classifier").get<std::string>();
-      for (int k = 0; k < 4; ++k) {
-        row.mean[k] = r.at("mean").at(kMetricKeys[k]).get<double>();
-        row.sd[k] = r.at("sd").at(kMetricKeys[k]).get<double>();
-      }
-      p.rows.push_back(row);
-    }
-    // at() and get<>() throw on a missing field or a wrong type: caught below.
-    p.provenance = Provenance(p.doc);
-  } catch (const nlohmann::json::exception& e) {
-    return Status::InvalidArgument(std::string("baselines result: ") + e.what());
-  }
-  if (p.rows.empty()) return Status::InvalidArgument("baselines result has no rows");
-  return p;
-}
-
-std::string Provenance(const nlohmann::json& doc) {
-  std::string s = "seed " + std::to_string(doc.value("seed", 0ULL)) + ", " +
-                  std::to_string(doc["splits"].value("count", 0)) + " stratified splits (" +
-                  Fmt("%.0f%% test", 100.0 * doc["splits"].value("test_fraction", 0.0), 0) + "), " +
-                  std::to_string(doc["corpus"].value("participants", 0)) + " participants (" +
-                  std::to_string(doc["corpus"].value("mci", 0)) + " MCI), corpus " +
-                  doc["corpus"].value("transcripts_sha256", "").substr(0, 12);
-  return s;
+std::string Provenance(const BaselinesResult& r) {
+  return "seed " + std::to_string(r.seed) + ", " + std::to_string(r.splits.size()) +
+         " stratified splits (" + Fmt("%.0f%% test", 100.0 * r.test_fraction, 0) + "), " +
+         std::to_string(r.participants) + " participants (" + std::to_string(r.mci) +
+         " MCI), corpus " + r.transcripts_sha256.substr(0, 12);
 }
 
 // Grouped bar chart: groups = encoders, bars = classifiers, with sd whiskers.
-std::string AucChart(const std::vector<Row>& rows) {
+std::string AucChart(const std::vector<BaselineRow>& rows) {
   std::vector<std::string> encoders, classifiers;
-  std::map<std::pair<std::string, std::string>, const Row*> by;
-  for (const Row& r : rows) {
+  std::map<std::pair<std::string, std::string>, const BaselineRow*> by;
+  for (const BaselineRow& r : rows) {
     if (std::find(encoders.begin(), encoders.end(), r.encoder) == encoders.end())
       encoders.push_back(r.encoder);
     if (std::find(classifiers.begin(), classifiers.end(), r.classifier) == classifiers.end())
@@ -99,7 +57,7 @@ std::string AucChart(const std::vector<Row>& rows) {
     for (std::size_t c = 0; c < classifiers.size(); ++c) {
       auto it = by.find({encoders[e], classifiers[c]});
       if (it == by.end()) continue;
-      const double m = it->second->mean[0], sd = it->second->sd[0];
+      const double m = it->second->mean.value[0], sd = it->second->sd.value[0];
       const int x = gx + static_cast<int>(c) * bar;
       svg += "<rect x=\"" + std::to_string(x) + "\" y=\"" + std::to_string(y_of(m)) +
              "\" width=\"" + std::to_string(bar - 3) + "\" height=\"" +
@@ -130,39 +88,54 @@ std::string AucChart(const std::vector<Row>& rows) {
 
 }  // namespace
 
-Result<std::string> RenderBaselinesHtml(const std::string& results_json) {
-  SCREENER_ASSIGN_OR_RETURN(Parsed p, Parse(results_json));
+std::string RenderBaselinesHtml(const BaselinesResult& result) {
   std::string html =
       report_internal::HtmlPageStart("Screener baselines",
                                      "th:nth-child(2),td:nth-child(2){text-align:left}") +
-      "<h1>Supervised baselines</h1>\n<p class=\"note\">" + HtmlEscape(p.provenance) +
+      "<h1>Supervised baselines</h1>\n<p class=\"note\">" + HtmlEscape(Provenance(result)) +
       ". Mean &plusmn; sd over splits; MCI is the positive class.</p>\n<table><caption>Table 1 "
       "analog</caption><thead><tr><th>Encoder</th><th>Classifier</th>";
   for (const char* t : kMetricTitles) html += std::string("<th>") + t + "</th>";
   html += "</tr></thead><tbody>\n";
-  for (const Row& r : p.rows) {
+  for (const BaselineRow& r : result.rows) {
     html += "<tr><td>" + HtmlEscape(r.encoder) + "</td><td>" + HtmlEscape(r.classifier) + "</td>";
     for (int k = 0; k < 4; ++k)
-      html += "<td>" + Fmt("%.3f &plusmn; %.3f", r.mean[k], r.sd[k]) + "</td>";
+      html += "<td>" + Fmt("%.3f &plusmn; %.3f", r.mean.value[k], r.sd.value[k]) + "</td>";
     html += "</tr>\n";
   }
-  html += "</tbody></table>\n<h2>AUC by encoder and classifier</h2>\n" + AucChart(p.rows) +
+  html += "</tbody></table>\n<h2>AUC by encoder and classifier</h2>\n" + AucChart(result.rows) +
           "</body></html>\n";
   return html;
 }
 
-Result<std::string> RenderBaselinesMarkdown(const std::string& results_json) {
-  SCREENER_ASSIGN_OR_RETURN(Parsed p, Parse(results_json));
-  std::string md = "Supervised baselines: " + p.provenance +
+std::string RenderBaselinesMarkdown(const BaselinesResult& result) {
+  std::string md = "Supervised baselines: " + Provenance(result) +
                    ". Mean ± sd over splits; MCI is the positive class.\n\n"
                    "| Encoder | Classifier | AUC | Sensitivity | Specificity | F1 |\n"
                    "|---|---|---|---|---|---|\n";
-  for (const Row& r : p.rows) {
+  for (const BaselineRow& r : result.rows) {
     md += "| " + r.encoder + " | " + r.classifier + " |";
-    for (int k = 0; k < 4; ++k) md += " " + Fmt("%.3f ± %.3f", r.mean[k], r.sd[k]) + " |";
+    for (int k = 0; k < 4; ++k)
+      md += " " + Fmt("%.3f ± %.3f", r.mean.value[k], r.sd.value[k]) + " |";
     md += "\n";
   }
   return md;
+}
+
+}  // namespace screener
+
+namespace screener {
+
+Result<RenderedReport> RenderResultsText(const std::string& results_json) {
+  const nlohmann::json probe = nlohmann::json::parse(results_json, nullptr, false);
+  const bool evaluation =
+      probe.is_object() && probe.contains("format") && probe["format"] == "screener.evaluation/1";
+  if (evaluation) {
+    SCREENER_ASSIGN_OR_RETURN(EvaluationResult r, EvaluationResult::FromJson(results_json));
+    return RenderedReport{RenderEvaluationHtml(r), RenderEvaluationMarkdown(r)};
+  }
+  SCREENER_ASSIGN_OR_RETURN(BaselinesResult r, BaselinesResult::FromJson(results_json));
+  return RenderedReport{RenderBaselinesHtml(r), RenderBaselinesMarkdown(r)};
 }
 
 }  // namespace screener

@@ -1,6 +1,7 @@
 #include "models/eval/report_util.h"
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace screener::report_internal {
 
@@ -47,6 +48,18 @@ std::string HtmlPageStart(const std::string& title, const std::string& extra_css
          "caption{text-align:left;font-weight:600;margin-bottom:6px}.note{color:#555;font-size:90%"
          "}" +
          extra_css + "</style></head><body>\n";
+}
+
+std::string VersionsText(const std::string& versions_json) {
+  // By name (the order the report has always shown).
+  const nlohmann::json versions =
+      nlohmann::json::parse(versions_json, nullptr, /*allow_exceptions=*/false);
+  if (!versions.is_object()) return "";
+  std::string s;
+  for (const auto& [name, value] : versions.items())
+    s += (s.empty() ? "" : ", ") + name + " " +
+         (value.is_string() ? value.get<std::string>() : value.dump());
+  return s;
 }
 
 const char* PolicyTitle(const std::string& p) {

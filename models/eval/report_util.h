@@ -20,6 +20,10 @@ std::string HtmlPageStart(const std::string& title, const std::string& extra_css
 inline constexpr const char* kPalette[8] = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
                                             "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
 
+// The build's versions object (VersionsJson, as JSON text) as
+// "compiler 12.2.0, liblinear 246, ..." (by name; strings unquoted).
+std::string VersionsText(const std::string& versions_json);
+
 // The heading of an evaluation row's policy ("corpus", "rl_T", ...), or
 // nullptr for a name the product does not write.
 const char* PolicyTitle(const std::string& policy);

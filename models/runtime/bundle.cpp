@@ -31,125 +31,166 @@ int Bundle::FindParticipant(const std::string& id) const {
   return -1;
 }
 
+namespace {
+
+// manifest.json of `dir`, as stored and typed.
+Status ReadManifest(const std::string& mpath, Bundle* b) {
+  if (!fs::exists(mpath)) return Status::NotFound(mpath + ": no bundle manifest");
+  SCREENER_ASSIGN_OR_RETURN(std::string mtext, ReadFile(mpath));
+  b->manifest = json::parse(mtext, nullptr, /*allow_exceptions=*/false);
+  if (b->manifest.is_discarded()) return Status::Corruption(mpath + ": not JSON");
+  auto parsed = BundleManifest::FromJson(mtext);
+  if (!parsed.ok()) return Status::Corruption(mpath + ": " + parsed.status().message());
+  b->parsed_manifest = std::move(parsed).value();
+  b->bundle_id = b->parsed_manifest.bundle_id;
+  return Status::Ok();
+}
+
+Status CheckCompatible(const BundleManifest& m, const QuestionCatalogue& catalogue,
+                       const std::string& mpath) {
+  if (m.format_version != kBundleFormatVersion)
+    return Status::FailedPrecondition(mpath + ": bundle format " +
+                                      std::to_string(m.format_version) + ", this build reads " +
+                                      std::to_string(kBundleFormatVersion));
+  if (m.catalogue_sha256 != catalogue.content_hash())
+    return Status::FailedPrecondition(
+        mpath + ": bundle was trained with catalogue " + m.catalogue_sha256.substr(0, 12) +
+        "…, the loaded catalogue is " + catalogue.content_hash().substr(0, 12) +
+        "… (retrain the bundle or load its catalogue)");
+  return Status::Ok();
+}
+
+// Every listed file, present and with its hash.
+using FileBytes = std::map<std::string, std::string>;
+Result<FileBytes> ReadListedFiles(const std::string& dir, const BundleManifest& m,
+                                  const std::string& mpath) {
+  FileBytes bytes;
+  for (const auto& [name, hash] : m.files) {
+    const std::string path = dir + "/" + name;
+    if (name.find("..") != std::string::npos)
+      return Status::Corruption(mpath + ": file name '" + name + "' leaves the bundle");
+    if (!fs::exists(path)) return Status::NotFound(path + ": listed in the manifest but missing");
+    SCREENER_ASSIGN_OR_RETURN(std::string data, ReadFile(path));
+    if (Sha256Hex(data) != hash)
+      return Status::Corruption(path +
+                                ": SHA-256 differs from the manifest's (file changed or "
+                                "damaged)");
+    bytes[name] = std::move(data);
+  }
+  return bytes;
+}
+
+// Reads the listed files and checks the components' dimensions against the
+// manifest's and each other's.
+class ComponentLoader {
+ public:
+  ComponentLoader(const std::string& dir, const FileBytes* bytes)
+      : dir_(dir), mpath_(dir + "/manifest.json"), bytes_(bytes) {}
+
+  Result<const std::string*> Need(const std::string& name) const {
+    auto it = bytes_->find(name);
+    if (it == bytes_->end()) return Status::Corruption(mpath_ + ": no '" + name + "' in files");
+    return &it->second;
+  }
+  Status CheckDim(const std::string& what, std::size_t got, std::size_t want) const {
+    if (got == want) return Status::Ok();
+    return Status::Corruption(dir_ + ": " + what + " is " + std::to_string(got) +
+                              ", the manifest says " + std::to_string(want));
+  }
+  const std::string& dir() const { return dir_; }
+  const std::string& mpath() const { return mpath_; }
+
+ private:
+  std::string dir_, mpath_;
+  const FileBytes* bytes_;
+};
+
+Status RebuildEncoder(const ComponentLoader& l, const BundleManifest& m,
+                      const EncoderMaker& make_encoder, Bundle* b) {
+  auto encoder = make_encoder(EncoderSpecInBundle(m.encoder_kind, l.dir() + "/encoder"), {}, 0);
+  if (!encoder.ok())
+    return Status::FailedPrecondition(l.dir() + "/encoder: cannot rebuild the '" + m.encoder_kind +
+                                      "' encoder: " + encoder.status().message());
+  b->encoder = std::move(encoder).value();
+  if (b->encoder->id() != m.encoder_id)
+    return Status::FailedPrecondition(l.dir() + "/encoder: encoder id is " + b->encoder->id() +
+                                      ", the manifest says " + m.encoder_id);
+  return Status::Ok();
+}
+
+// scaler.bin, scorer.bin and qnet.bin.
+Status LoadModels(const ComponentLoader& l, const BundleManifest& m,
+                  const QuestionCatalogue& catalogue, Bundle* b) {
+  const std::size_t c = b->encoder->dim();
+  SCREENER_RETURN_IF_ERROR(l.CheckDim("encoder dimension", c, m.response_dim));
+  SCREENER_RETURN_IF_ERROR(l.CheckDim("catalogue size", catalogue.size(), m.questions));
+  SCREENER_ASSIGN_OR_RETURN(const std::string* sc, l.Need("scaler.bin"));
+  SCREENER_ASSIGN_OR_RETURN(b->scaler, ResponseScaler::Deserialize(*sc));
+  SCREENER_RETURN_IF_ERROR(l.CheckDim("scaler.bin dimension", b->scaler.dim(), c));
+  SCREENER_ASSIGN_OR_RETURN(const std::string* so, l.Need("scorer.bin"));
+  SCREENER_ASSIGN_OR_RETURN(b->scorer, MciScorer::Deserialize(*so));
+  SCREENER_RETURN_IF_ERROR(l.CheckDim("scorer.bin dimension", b->scorer.dim(), c));
+  SCREENER_ASSIGN_OR_RETURN(const std::string* qn, l.Need("qnet.bin"));
+  SCREENER_ASSIGN_OR_RETURN(b->policy, QPolicy::Deserialize(*qn));
+  const std::size_t h = static_cast<std::size_t>(m.simulator_hidden);
+  SCREENER_RETURN_IF_ERROR(
+      l.CheckDim("qnet.bin state width", b->policy.state_dim(), 2 * c + h + 3));
+  SCREENER_RETURN_IF_ERROR(
+      l.CheckDim("qnet.bin actions", b->policy.num_actions(), catalogue.size()));
+  b->environment = m.environment;
+  const std::optional<std::size_t> greeting = catalogue.IndexOf(m.greeting);
+  if (!greeting)
+    return Status::FailedPrecondition(l.mpath() + ": greeting question '" + m.greeting +
+                                      "' is not in the catalogue");
+  b->greeting = *greeting;
+  return Status::Ok();
+}
+
+// One simulator per participant, and the mean of their state summaries.
+Status LoadParticipants(const ComponentLoader& l, const BundleManifest& m,
+                        const QuestionCatalogue& catalogue, Bundle* b) {
+  const std::size_t c = b->encoder->dim(), h = static_cast<std::size_t>(m.simulator_hidden);
+  // The state's summary column: the greeting's (default) or column 0.
+  const bool first_column = m.summary_column == "first";
+  b->mean_summary.assign(h, 0.0f);
+  for (const BundleManifestParticipant& p : m.participants) {
+    BundleParticipant bp;
+    bp.id = p.id;
+    bp.label = p.mci ? 1 : 0;
+    SCREENER_ASSIGN_OR_RETURN(const std::string* sb, l.Need(p.file));
+    auto sim = UserSimulator::Deserialize(*sb);
+    if (!sim.ok())
+      return Status::Corruption(l.dir() + "/" + p.file + ": " + sim.status().message());
+    bp.simulator = std::move(sim).value();
+    SCREENER_RETURN_IF_ERROR(
+        l.CheckDim(p.file + " questions", bp.simulator.num_questions(), catalogue.size()));
+    SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " dimension", bp.simulator.dim(), c));
+    SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " hidden", bp.simulator.hidden(), h));
+    bp.summary = bp.simulator.FirstLayerSummary(first_column ? 0 : b->greeting);
+    for (std::size_t i = 0; i < h; ++i) b->mean_summary[i] += bp.summary[i];
+    b->participants.push_back(std::move(bp));
+  }
+  if (b->participants.empty()) return Status::Corruption(l.mpath() + ": no participants");
+  for (float& v : b->mean_summary) v /= static_cast<float>(b->participants.size());
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Bundle>> LoadBundle(const std::string& dir,
                                            const QuestionCatalogue& catalogue,
                                            const EncoderMaker& make_encoder) {
   auto b = std::make_unique<Bundle>();
   b->dir = dir;
   const std::string mpath = dir + "/manifest.json";
-  if (!fs::exists(mpath)) return Status::NotFound(mpath + ": no bundle manifest");
-  SCREENER_ASSIGN_OR_RETURN(std::string mtext, ReadFile(mpath));
-  try {
-    b->manifest = json::parse(mtext);
-  } catch (const std::exception& e) {
-    return Status::Corruption(mpath + ": not JSON: " + e.what());
-  }
-  const json& m = b->manifest;
-  try {
-    if (m.at("format_version").get<int>() != kBundleFormatVersion)
-      return Status::FailedPrecondition(
-          mpath + ": bundle format " + std::to_string(m.at("format_version").get<int>()) +
-          ", this build reads " + std::to_string(kBundleFormatVersion));
-    const std::string cat_hash = m.at("catalogue_sha256").get<std::string>();
-    if (cat_hash != catalogue.content_hash())
-      return Status::FailedPrecondition(mpath + ": bundle was trained with catalogue " +
-                                        cat_hash.substr(0, 12) + "…, the loaded catalogue is " +
-                                        catalogue.content_hash().substr(0, 12) +
-                                        "… (retrain the bundle or load its catalogue)");
-    b->bundle_id = m.at("bundle_id").get<std::string>();
-    // Every file present with its hash.
-    std::map<std::string, std::string> bytes;
-    for (const auto& [name, hash] : m.at("files").items()) {
-      const std::string path = dir + "/" + name;
-      if (name.find("..") != std::string::npos)
-        return Status::Corruption(mpath + ": file name '" + name + "' leaves the bundle");
-      if (!fs::exists(path)) return Status::NotFound(path + ": listed in the manifest but missing");
-      SCREENER_ASSIGN_OR_RETURN(std::string data, ReadFile(path));
-      if (Sha256Hex(data) != hash.get<std::string>())
-        return Status::Corruption(path +
-                                  ": SHA-256 differs from the manifest's (file changed or "
-                                  "damaged)");
-      bytes[name] = std::move(data);
-    }
-    auto need = [&](const std::string& name) -> Result<std::string*> {
-      auto it = bytes.find(name);
-      if (it == bytes.end()) return Status::Corruption(mpath + ": no '" + name + "' in files");
-      return &it->second;
-    };
-    const json& enc = m.at("encoder");
-    const std::string kind = enc.at("kind").get<std::string>();
-    auto encoder = make_encoder(EncoderSpecInBundle(kind, dir + "/encoder"), {}, 0);
-    if (!encoder.ok())
-      return Status::FailedPrecondition(dir + "/encoder: cannot rebuild the '" + kind +
-                                        "' encoder: " + encoder.status().message());
-    b->encoder = std::move(encoder).value();
-    if (b->encoder->id() != enc.at("id").get<std::string>())
-      return Status::FailedPrecondition(dir + "/encoder: encoder id is " + b->encoder->id() +
-                                        ", the manifest says " + enc.at("id").get<std::string>());
-    const std::size_t c = b->encoder->dim();
-    const json& dims = m.at("dimensions");
-    auto check_dim = [&](const char* what, std::size_t got, std::size_t want) -> Status {
-      if (got == want) return Status::Ok();
-      return Status::Corruption(dir + ": " + what + " is " + std::to_string(got) +
-                                ", the manifest says " + std::to_string(want));
-    };
-    SCREENER_RETURN_IF_ERROR(
-        check_dim("encoder dimension", c, dims.at("response").get<std::size_t>()));
-    SCREENER_RETURN_IF_ERROR(
-        check_dim("catalogue size", catalogue.size(), dims.at("questions").get<std::size_t>()));
-    SCREENER_ASSIGN_OR_RETURN(std::string * sc, need("scaler.bin"));
-    SCREENER_ASSIGN_OR_RETURN(b->scaler, ResponseScaler::Deserialize(*sc));
-    SCREENER_RETURN_IF_ERROR(check_dim("scaler.bin dimension", b->scaler.dim(), c));
-    SCREENER_ASSIGN_OR_RETURN(std::string * so, need("scorer.bin"));
-    SCREENER_ASSIGN_OR_RETURN(b->scorer, MciScorer::Deserialize(*so));
-    SCREENER_RETURN_IF_ERROR(check_dim("scorer.bin dimension", b->scorer.dim(), c));
-    SCREENER_ASSIGN_OR_RETURN(std::string * qn, need("qnet.bin"));
-    SCREENER_ASSIGN_OR_RETURN(b->policy, QPolicy::Deserialize(*qn));
-    const std::size_t h = dims.at("simulator_hidden").get<std::size_t>();
-    SCREENER_RETURN_IF_ERROR(
-        check_dim("qnet.bin state width", b->policy.state_dim(), 2 * c + h + 3));
-    SCREENER_RETURN_IF_ERROR(
-        check_dim("qnet.bin actions", b->policy.num_actions(), catalogue.size()));
-    const json& e = m.at("environment");
-    b->environment.max_turns = e.at("max_turns").get<int>();
-    b->environment.confidence_threshold = e.at("confidence_threshold").get<double>();
-    b->environment.step_penalty = e.at("step_penalty").get<double>();
-    b->environment.tau_penalty = e.at("tau_penalty").get<double>();
-    b->environment.correct_reward = e.at("correct_reward").get<double>();
-    b->environment.wrong_reward = e.at("wrong_reward").get<double>();
-    b->environment.policy_mask = e.at("policy_mask").get<bool>();
-    b->environment.no_repeat = e.at("no_repeat").get<bool>();
-    const std::string greeting_id = m.at("greeting").get<std::string>();
-    const std::optional<std::size_t> greeting = catalogue.IndexOf(greeting_id);
-    if (!greeting)
-      return Status::FailedPrecondition(mpath + ": greeting question '" + greeting_id +
-                                        "' is not in the catalogue");
-    b->greeting = *greeting;
-    // The state's summary column: the greeting's (default) or column 0.
-    const bool first_column = m.at("options").at("summary_column").get<std::string>() == "first";
-    b->mean_summary.assign(h, 0.0f);
-    for (const json& p : m.at("participants")) {
-      BundleParticipant bp;
-      bp.id = p.at("id").get<std::string>();
-      bp.label = p.at("label").get<std::string>() == "MCI" ? 1 : 0;
-      const std::string file = p.at("file").get<std::string>();
-      SCREENER_ASSIGN_OR_RETURN(std::string * sb, need(file));
-      auto sim = UserSimulator::Deserialize(*sb);
-      if (!sim.ok()) return Status::Corruption(dir + "/" + file + ": " + sim.status().message());
-      bp.simulator = std::move(sim).value();
-      SCREENER_RETURN_IF_ERROR(
-          check_dim((file + " questions").c_str(), bp.simulator.num_questions(), catalogue.size()));
-      SCREENER_RETURN_IF_ERROR(check_dim((file + " dimension").c_str(), bp.simulator.dim(), c));
-      SCREENER_RETURN_IF_ERROR(check_dim((file + " hidden").c_str(), bp.simulator.hidden(), h));
-      bp.summary = bp.simulator.FirstLayerSummary(first_column ? 0 : b->greeting);
-      for (std::size_t i = 0; i < h; ++i) b->mean_summary[i] += bp.summary[i];
-      b->participants.push_back(std::move(bp));
-    }
-    if (b->participants.empty()) return Status::Corruption(mpath + ": no participants");
-    for (float& v : b->mean_summary) v /= static_cast<float>(b->participants.size());
-  } catch (const nlohmann::json::exception& e) {
-    return Status::Corruption(mpath + ": missing or mistyped field: " + e.what());
-  }
+  SCREENER_RETURN_IF_ERROR(ReadManifest(mpath, b.get()));
+  const BundleManifest& m = b->parsed_manifest;
+  SCREENER_RETURN_IF_ERROR(CheckCompatible(m, catalogue, mpath));
+  SCREENER_ASSIGN_OR_RETURN(FileBytes bytes, ReadListedFiles(dir, m, mpath));
+  const ComponentLoader loader(dir, &bytes);
+  SCREENER_RETURN_IF_ERROR(RebuildEncoder(loader, m, make_encoder, b.get()));
+  SCREENER_RETURN_IF_ERROR(LoadModels(loader, m, catalogue, b.get()));
+  SCREENER_RETURN_IF_ERROR(LoadParticipants(loader, m, catalogue, b.get()));
   return b;
 }
 

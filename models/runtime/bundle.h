@@ -30,6 +30,7 @@
 #include "models/agent/mci_scorer.h"
 #include "models/agent/q_policy.h"
 #include "models/agent/user_simulator.h"
+#include "models/runtime/bundle_manifest.h"
 #include "models/text/encoder.h"
 #include "models/text/encoder_factory.h"
 #include "models/text/response_scaler.h"
@@ -47,7 +48,10 @@ struct BundleParticipant {
 
 struct Bundle {
   std::string dir;
+  // manifest.json as stored (GET /v1/model serves it verbatim).
   nlohmann::ordered_json manifest;
+  // manifest.json read by BundleManifest::FromJson.
+  BundleManifest parsed_manifest;
   std::string bundle_id;  // manifest "bundle_id" (SHA-256 over the file hashes)
   std::unique_ptr<Encoder> encoder;
   ResponseScaler scaler;

@@ -347,11 +347,10 @@ int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
   const auto t0 = std::chrono::steady_clock::now();
   auto doc = RunBaselines(*corpus, *cat, o);
   if (!doc.ok()) return Fail(doc.status());
-  Status st = WriteFileAtomically(a.out, *doc);
+  Status st = WriteFileAtomically(a.out, doc->ToJson());
   if (!st.ok()) return Fail(st);
   std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  auto md = RenderBaselinesMarkdown(*doc);
-  if (md.ok() && !a.quiet) std::cout << *md;
+  if (!a.quiet) std::cout << RenderBaselinesMarkdown(*doc);
   return kExitOk;
 }
 
@@ -447,18 +446,13 @@ int RunReport(const std::string& results, const std::string& out, const std::str
   auto text = ReadFile(results);
   if (!text.ok()) return Fail(text.status());
   // An evaluation document (screener-lab evaluate) or a baselines result.
-  const nlohmann::json probe = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
-  const bool evaluation =
-      probe.is_object() && probe.contains("format") && probe["format"] == "screener.evaluation/1";
-  auto html = evaluation ? RenderEvaluationHtml(*text) : RenderBaselinesHtml(*text);
-  if (!html.ok()) return Fail(html.status().WithContext(results));
-  Status st = WriteFileAtomically(out, *html);
+  auto report = RenderResultsText(*text);
+  if (!report.ok()) return Fail(report.status().WithContext(results));
+  Status st = WriteFileAtomically(out, report->html);
   if (!st.ok()) return Fail(st);
   std::printf("wrote %s\n", out.c_str());
   if (!markdown.empty()) {
-    auto md = evaluation ? RenderEvaluationMarkdown(*text) : RenderBaselinesMarkdown(*text);
-    if (!md.ok()) return Fail(md.status());
-    st = WriteFileAtomically(markdown, *md);
+    st = WriteFileAtomically(markdown, report->markdown);
     if (!st.ok()) return Fail(st);
     std::printf("wrote %s\n", markdown.c_str());
   }
@@ -637,12 +631,10 @@ int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
   auto doc = RunEvaluation(*corpus, *cat, o);
   bars.clear();
   if (!doc.ok()) return Fail(doc.status());
-  Status st = WriteFileAtomically(a.out, *doc);
+  Status st = WriteFileAtomically(a.out, doc->ToJson());
   if (!st.ok()) return Fail(st);
   std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  auto md = RenderEvaluationMarkdown(*doc);
-  if (!md.ok()) return Fail(md.status());
-  if (!a.agent.quiet) std::cout << *md;
+  if (!a.agent.quiet) std::cout << RenderEvaluationMarkdown(*doc);
   return kExitOk;
 }
 
@@ -685,7 +677,7 @@ int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   bars.clear();
   if (!manifest.ok()) return Fail(manifest.status());
   std::fprintf(stderr, "wrote bundle %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  if (!a.agent.quiet) std::cout << *manifest;
+  if (!a.agent.quiet) std::cout << manifest->ToJson();
   return kExitOk;
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <system_error>
 
 #include "common/hash.h"
@@ -16,7 +16,6 @@
 
 namespace screener {
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
 
 namespace {
 
@@ -44,143 +43,179 @@ Result<std::vector<std::pair<std::string, std::string>>> EncoderFiles(const Enco
   return Status::InvalidArgument("encoder '" + spec.kind + "' cannot be stored in a bundle");
 }
 
-Status WriteBytes(const fs::path& path, std::string_view bytes, json* files,
-                  const std::string& name) {
-  SCREENER_RETURN_IF_ERROR(WriteFileAtomically(path.string(), bytes));
-  (*files)[name] = Sha256Hex(bytes);
-  return Status::Ok();
-}
+// The bundle's files written into the staging directory, with their hashes
+// in the order written.
+struct StagedFiles {
+  fs::path dir;
+  std::vector<std::pair<std::string, std::string>> hashes;  // name, SHA-256
 
-json EnvironmentJson(const EnvironmentOptions& e) {
-  return {{"max_turns", e.max_turns},           {"confidence_threshold", e.confidence_threshold},
-          {"step_penalty", e.step_penalty},     {"tau_penalty", e.tau_penalty},
-          {"correct_reward", e.correct_reward}, {"wrong_reward", e.wrong_reward},
-          {"policy_mask", e.policy_mask},       {"no_repeat", e.no_repeat}};
-}
+  Status Write(const std::string& name, std::string_view bytes) {
+    SCREENER_RETURN_IF_ERROR(WriteFileAtomically((dir / name).string(), bytes));
+    hashes.emplace_back(name, Sha256Hex(bytes));
+    return Status::Ok();
+  }
+};
 
-}  // namespace
+// Everything trained for a bundle.
+struct TrainedModels {
+  std::unique_ptr<Encoder> encoder;
+  EncodedCorpus corpus;
+  std::vector<std::optional<UserSimulator>> sims;
+  std::optional<MciScorer> scorer;
+  std::optional<QPolicy> policy;
+  std::size_t state_dim = 0;
+  AgentTrainReport report;
+};
 
-Result<std::string> TrainBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
-                                const std::string& corpus_dir, const std::string& out_dir,
-                                const BundleTrainOptions& options) {
-  const AgentPipelineOptions& po = options.pipeline;
-  auto progress = [&](const std::string& stage, int d, int t) {
-    if (options.progress) options.progress(stage, d, t);
-  };
+using StageProgress = std::function<void(const std::string&, int, int)>;
+
+Status CheckTrainOptions(const std::string& out_dir, const BundleTrainOptions& options) {
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !options.overwrite)
     return Status::AlreadyExists(out_dir + ": exists (use --force to replace it)");
-  if (po.classifier != "lr_l1" && po.classifier != "svm_l1" && po.classifier != "svm_l2")
+  const std::string& c = options.pipeline.classifier;
+  if (c != "lr_l1" && c != "svm_l1" && c != "svm_l2")
     return Status::InvalidArgument(
         "the bundle's classifier must be linear (lr_l1, svm_l1, svm_l2)");
-  SCREENER_ASSIGN_OR_RETURN(auto enc_files, EncoderFiles(po.encoder));
-  SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
-  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Encoder> encoder, MakePipelineEncoder(po));
-  SCREENER_ASSIGN_OR_RETURN(EncodedCorpus corpus,
-                            EncodeCorpus(corpus_in, *encoder, [&](std::size_t d, std::size_t t) {
-                              progress("encode", static_cast<int>(d), static_cast<int>(t));
+  return Status::Ok();
+}
+
+std::vector<std::size_t> AllParticipants(const EncodedCorpus& corpus) {
+  std::vector<std::size_t> all(corpus.participants.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
+
+// Stage 1: encode, then simulators and the scorer on every participant.
+Status TrainSimulatorsAndScorer(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+                                const AgentPipelineOptions& po, const StageProgress& progress,
+                                TrainedModels* t) {
+  SCREENER_ASSIGN_OR_RETURN(t->encoder, MakePipelineEncoder(po));
+  SCREENER_ASSIGN_OR_RETURN(t->corpus,
+                            EncodeCorpus(corpus_in, *t->encoder, [&](std::size_t d, std::size_t n) {
+                              progress("encode", static_cast<int>(d), static_cast<int>(n));
                             }));
-  SCREENER_ASSIGN_OR_RETURN(auto sims,
-                            TrainSimulators(corpus, catalogue.size(), po, nullptr,
-                                            [&](int d, int t) { progress("simulators", d, t); }));
-  const std::size_t n = corpus.participants.size();
-  std::vector<std::size_t> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = i;
-  SCREENER_ASSIGN_OR_RETURN(MciScorer scorer,
-                            FitScorer(corpus, all, po.classifier, DeriveSeed(po.seed, 200)));
+  SCREENER_ASSIGN_OR_RETURN(t->sims,
+                            TrainSimulators(t->corpus, catalogue.size(), po, nullptr,
+                                            [&](int d, int n) { progress("simulators", d, n); }));
+  SCREENER_ASSIGN_OR_RETURN(MciScorer scorer, FitScorer(t->corpus, AllParticipants(t->corpus),
+                                                        po.classifier, DeriveSeed(po.seed, 200)));
+  t->scorer = std::move(scorer);
+  return Status::Ok();
+}
+
+// Stage 2: the agent on every participant.
+Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
+                        std::size_t greeting, TrainedModels* t) {
+  const AgentPipelineOptions& po = options.pipeline;
   SCREENER_ASSIGN_OR_RETURN(
       DialogueEnvironment env,
-      DialogueEnvironment::Create(catalogue, scorer, corpus.dim,
+      DialogueEnvironment::Create(catalogue, *t->scorer, t->corpus.dim,
                                   static_cast<std::size_t>(po.simulator.hidden), greeting,
                                   po.environment));
   std::vector<AgentParticipant> train;
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = 0; p < t->corpus.participants.size(); ++p) {
     AgentParticipant ap;
-    ap.env.simulator = &*sims[p];
-    ap.env.summary = SimulatorSummary(*sims[p], po, greeting);
-    ap.env.label = corpus.participants[p].label;
-    ap.corpus_questions = CorpusQuestionSequences(corpus.participants[p], catalogue);
+    ap.env.simulator = &*t->sims[p];
+    ap.env.summary = SimulatorSummary(*t->sims[p], po, greeting);
+    ap.env.label = t->corpus.participants[p].label;
+    ap.corpus_questions = CorpusQuestionSequences(t->corpus.participants[p], catalogue);
     train.push_back(std::move(ap));
   }
-  AgentTrainReport rep;
-  SCREENER_ASSIGN_OR_RETURN(
-      QPolicy policy,
-      TrainAgent(&env, train, po.dqn, DeriveSeed(po.seed, 300), options.agent_progress, &rep));
+  SCREENER_ASSIGN_OR_RETURN(QPolicy policy,
+                            TrainAgent(&env, train, po.dqn, DeriveSeed(po.seed, 300),
+                                       options.agent_progress, &t->report));
+  t->policy = std::move(policy);
+  t->state_dim = env.state_dim();
+  return Status::Ok();
+}
 
-  // Stage, then rename into place.
-  const fs::path out(out_dir);
-  const fs::path stage = out.parent_path() / (out.filename().string() + ".staging");
-  fs::remove_all(stage, ec);
-  fs::create_directories(stage / "encoder", ec);
-  if (ec) return Status::IOError(stage.string() + ": " + ec.message());
-  fs::create_directories(stage / "simulators", ec);
-  json files = json::object();
+// Stage 3: every file into the staging directory; the manifest's participants.
+Status StageFiles(const TrainedModels& t,
+                  const std::vector<std::pair<std::string, std::string>>& enc_files,
+                  StagedFiles* staged, BundleManifest* m) {
+  std::error_code ec;
+  fs::remove_all(staged->dir, ec);
+  fs::create_directories(staged->dir / "encoder", ec);
+  if (ec) return Status::IOError(staged->dir.string() + ": " + ec.message());
+  fs::create_directories(staged->dir / "simulators", ec);
   for (const auto& [src, name] : enc_files) {
     SCREENER_ASSIGN_OR_RETURN(std::string bytes, ReadFile(src));
-    SCREENER_RETURN_IF_ERROR(
-        WriteBytes(stage / "encoder" / name, bytes, &files, "encoder/" + name));
+    SCREENER_RETURN_IF_ERROR(staged->Write("encoder/" + name, bytes));
   }
-  SCREENER_RETURN_IF_ERROR(
-      WriteBytes(stage / "scaler.bin", corpus.scaler.Serialize(), &files, "scaler.bin"));
-  SCREENER_RETURN_IF_ERROR(
-      WriteBytes(stage / "scorer.bin", scorer.Serialize(), &files, "scorer.bin"));
-  SCREENER_RETURN_IF_ERROR(WriteBytes(stage / "qnet.bin", policy.Serialize(), &files, "qnet.bin"));
-  json participants = json::array();
-  double sim_mse = 0;
-  for (std::size_t p = 0; p < n; ++p) {
+  SCREENER_RETURN_IF_ERROR(staged->Write("scaler.bin", t.corpus.scaler.Serialize()));
+  SCREENER_RETURN_IF_ERROR(staged->Write("scorer.bin", t.scorer->Serialize()));
+  SCREENER_RETURN_IF_ERROR(staged->Write("qnet.bin", t.policy->Serialize()));
+  for (std::size_t p = 0; p < t.corpus.participants.size(); ++p) {
     char name[32];
     std::snprintf(name, sizeof name, "simulators/%04zu.bin", p);
-    SCREENER_RETURN_IF_ERROR(WriteBytes(stage / name, sims[p]->Serialize(), &files, name));
-    participants.push_back({{"id", corpus.participants[p].id},
-                            {"label", corpus.participants[p].label ? "MCI" : "NL"},
-                            {"file", name},
-                            {"turns", sims[p]->report().turns}});
-    sim_mse += sims[p]->report().train_mse / n;
+    SCREENER_RETURN_IF_ERROR(staged->Write(name, t.sims[p]->Serialize()));
+    m->participants.push_back({t.corpus.participants[p].id, t.corpus.participants[p].label != 0,
+                               name, t.sims[p]->report().turns});
   }
+  return Status::Ok();
+}
+
+BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
+  const std::size_t n = t.corpus.participants.size();
+  BundleTrainingSummary s;
+  for (std::size_t p = 0; p < n; ++p)
+    s.simulator_train_mse_mean += t.sims[p]->report().train_mse / n;
   // Training-data fit of the scorer (not a test figure; `evaluate` gives those).
   std::vector<double> p_train;
   for (std::size_t p = 0; p < n; ++p)
-    p_train.push_back(scorer.ProbabilityMci(corpus.ParticipantMean(p).data()));
+    p_train.push_back(t.scorer->ProbabilityMci(t.corpus.ParticipantMean(p).data()));
+  s.scorer_training_auc = RocAuc(p_train, t.corpus.Labels(AllParticipants(t.corpus)));
+  const AgentTrainReport& rep = t.report;
+  s.agent_episodes = rep.episodes;
+  s.agent_steps = rep.steps;
+  s.agent_updates = rep.updates;
+  s.agent_seconds = rep.seconds;
+  s.agent_final_mean_return = rep.final_mean_return;
+  s.agent_final_accuracy = rep.final_accuracy;
+  s.pretrain_transitions = rep.pretrain_transitions;
+  return s;
+}
+
+// Stage 4: the manifest's remaining fields.
+void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+                    const std::string& corpus_dir, const AgentPipelineOptions& po,
+                    const TrainedModels& t, const StagedFiles& staged, BundleManifest* m) {
   std::string files_concat;
-  for (const auto& [name, hash] : files.items())
-    files_concat += name + ":" + hash.get<std::string>() + "\n";
+  for (const auto& [name, hash] : staged.hashes) files_concat += name + ":" + hash + "\n";
+  m->format_version = kBundleFormatVersion;
+  m->bundle_id = Sha256Hex(files_concat).substr(0, 16);
+  m->created = UtcNow();
+  m->seed = po.seed;
+  m->corpus_dir = corpus_dir;
+  m->transcripts_sha256 = corpus_in.transcripts_sha256;
+  m->participant_count = t.corpus.participants.size();
+  m->mci = std::count_if(t.corpus.participants.begin(), t.corpus.participants.end(),
+                         [](const auto& p) { return p.label == 1; });
+  m->catalogue_sha256 = catalogue.content_hash();
+  m->encoder_kind = po.encoder.kind;
+  m->encoder_id = t.corpus.encoder_id;
+  m->encoder_dim = t.corpus.dim;
+  m->classifier = t.scorer->kind();
+  m->greeting = po.greeting_id;
+  m->questions = catalogue.size();
+  m->response_dim = t.corpus.dim;
+  m->simulator_hidden = po.simulator.hidden;
+  m->state_dim = t.state_dim;
+  m->dqn_hidden = po.dqn.hidden;
+  m->environment = po.environment;
+  m->options_json = PipelineOptionsJson(po);
+  m->summary_column = po.summary == SummaryColumn::kFirst ? "first" : "greeting";
+  m->training = TrainingSummary(t);
+  m->versions_json = VersionsJson().dump();
+  m->files = staged.hashes;
+}
 
-  json m;
-  m["format_version"] = kBundleFormatVersion;
-  m["bundle_id"] = Sha256Hex(files_concat).substr(0, 16);
-  m["created"] = UtcNow();
-  m["seed"] = po.seed;
-  m["corpus"] = {{"dir", corpus_dir},
-                 {"transcripts_sha256", corpus_in.transcripts_sha256},
-                 {"participants", n},
-                 {"mci", std::count_if(corpus.participants.begin(), corpus.participants.end(),
-                                       [](const auto& p) { return p.label == 1; })}};
-  m["catalogue_sha256"] = catalogue.content_hash();
-  m["encoder"] = {{"kind", po.encoder.kind}, {"id", corpus.encoder_id}, {"dim", corpus.dim}};
-  m["classifier"] = scorer.kind();
-  m["greeting"] = po.greeting_id;
-  m["dimensions"] = {{"questions", catalogue.size()},
-                     {"response", corpus.dim},
-                     {"simulator_hidden", po.simulator.hidden},
-                     {"state", env.state_dim()},
-                     {"dqn_hidden", po.dqn.hidden}};
-  m["environment"] = EnvironmentJson(po.environment);
-  m["options"] = json::parse(PipelineOptionsJson(po));
-  m["training"] = {{"simulator_train_mse_mean", sim_mse},
-                   {"scorer_training_auc", RocAuc(p_train, corpus.Labels(all))},
-                   {"agent_episodes", rep.episodes},
-                   {"agent_steps", rep.steps},
-                   {"agent_updates", rep.updates},
-                   {"agent_seconds", rep.seconds},
-                   {"agent_final_mean_return", rep.final_mean_return},
-                   {"agent_final_accuracy", rep.final_accuracy},
-                   {"pretrain_transitions", rep.pretrain_transitions}};
-  m["versions"] = VersionsJson();
-  m["participants"] = participants;
-  m["files"] = files;
-  const std::string manifest = m.dump(2) + "\n";
-  SCREENER_RETURN_IF_ERROR(WriteFileAtomically((stage / "manifest.json").string(), manifest));
-
+// Stage 5: the staged directory renamed into place (an old bundle moved aside
+// first and removed after).
+Status MoveIntoPlace(const fs::path& stage, const std::string& out_dir) {
+  std::error_code ec;
+  const fs::path out(out_dir);
   const fs::path old = out.parent_path() / (out.filename().string() + ".old");
   fs::remove_all(old, ec);
   if (fs::exists(out)) {
@@ -191,6 +226,33 @@ Result<std::string> TrainBundle(const Corpus& corpus_in, const QuestionCatalogue
   if (ec)
     return Status::IOError(out_dir + ": cannot rename the new bundle into place: " + ec.message());
   fs::remove_all(old, ec);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<BundleManifest> TrainBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+                                   const std::string& corpus_dir, const std::string& out_dir,
+                                   const BundleTrainOptions& options) {
+  const AgentPipelineOptions& po = options.pipeline;
+  const StageProgress progress = [&](const std::string& stage, int d, int t) {
+    if (options.progress) options.progress(stage, d, t);
+  };
+  SCREENER_RETURN_IF_ERROR(CheckTrainOptions(out_dir, options));
+  SCREENER_ASSIGN_OR_RETURN(auto enc_files, EncoderFiles(po.encoder));
+  SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
+  TrainedModels trained;
+  SCREENER_RETURN_IF_ERROR(TrainSimulatorsAndScorer(corpus_in, catalogue, po, progress, &trained));
+  SCREENER_RETURN_IF_ERROR(TrainBundleAgent(catalogue, options, greeting, &trained));
+
+  const fs::path out(out_dir);
+  StagedFiles staged{out.parent_path() / (out.filename().string() + ".staging"), {}};
+  BundleManifest manifest;
+  SCREENER_RETURN_IF_ERROR(StageFiles(trained, enc_files, &staged, &manifest));
+  DescribeBundle(corpus_in, catalogue, corpus_dir, po, trained, staged, &manifest);
+  SCREENER_RETURN_IF_ERROR(
+      WriteFileAtomically((staged.dir / "manifest.json").string(), manifest.ToJson()));
+  SCREENER_RETURN_IF_ERROR(MoveIntoPlace(staged.dir, out_dir));
   return manifest;
 }
 

@@ -11,6 +11,7 @@
 #include "common/catalogue.h"
 #include "common/corpus.h"
 #include "common/status.h"
+#include "models/runtime/bundle_manifest.h"
 #include "models/trainer/agent_pipeline.h"
 #include "models/trainer/dqn.h"
 
@@ -26,9 +27,10 @@ struct BundleTrainOptions {
 // Trains on every labelled participant of `corpus` and writes the bundle to
 // `out_dir` (staged next to it and renamed into place only when complete; an
 // existing directory is refused unless options.overwrite). `corpus_dir` is
-// recorded in the manifest. Returns the manifest text.
-Result<std::string> TrainBundle(const Corpus& corpus, const QuestionCatalogue& catalogue,
-                                const std::string& corpus_dir, const std::string& out_dir,
-                                const BundleTrainOptions& options);
+// recorded in the manifest. Returns the manifest written (its ToJson is
+// manifest.json's text).
+Result<BundleManifest> TrainBundle(const Corpus& corpus, const QuestionCatalogue& catalogue,
+                                   const std::string& corpus_dir, const std::string& out_dir,
+                                   const BundleTrainOptions& options);
 
 }  // namespace screener

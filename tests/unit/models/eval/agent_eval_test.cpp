@@ -62,7 +62,7 @@ testing::TempDir* AgentEvalTest::dir_ = nullptr;
 TEST_F(AgentEvalTest, DocumentHasEveryRowOnEverySplit) {
   auto doc = RunEvaluation(*corpus_, *catalogue_, Options(2));
   ASSERT_TRUE(doc.ok()) << doc.status().ToString();
-  const json d = json::parse(*doc);
+  const json d = json::parse(doc->ToJson());
   EXPECT_EQ(d["format"], "screener.evaluation/1");
   EXPECT_EQ(d["participants"], 14);
   std::set<std::pair<std::string, int>> rows;
@@ -97,7 +97,7 @@ TEST_F(AgentEvalTest, SameSeedSameNumbersWhateverTheThreadCount) {
   auto one = RunEvaluation(*corpus_, *catalogue_, Options(1));
   auto two = RunEvaluation(*corpus_, *catalogue_, Options(2));
   ASSERT_TRUE(one.ok() && two.ok());
-  EXPECT_EQ(Stable(*one), Stable(*two));
+  EXPECT_EQ(Stable(one->ToJson()), Stable(two->ToJson()));
 }
 
 TEST_F(AgentEvalTest, CorpusRowMatchesTheBaselinesClassifier) {
@@ -109,7 +109,7 @@ TEST_F(AgentEvalTest, CorpusRowMatchesTheBaselinesClassifier) {
   auto da = RunEvaluation(*corpus_, *catalogue_, a);
   auto db = RunEvaluation(*corpus_, *catalogue_, b);
   ASSERT_TRUE(da.ok() && db.ok());
-  EXPECT_EQ(json::parse(*da)["rows"][0], json::parse(*db)["rows"][0]);
+  EXPECT_EQ(json::parse(da->ToJson())["rows"][0], json::parse(db->ToJson())["rows"][0]);
 }
 
 TEST_F(AgentEvalTest, RefusesEncodersThatFitAndNonLinearClassifiers) {

@@ -64,18 +64,22 @@ TEST_F(BaselinesTest, SameSeedGivesIdenticalResultsWhateverTheThreadCount) {
   auto rb = RunBaselines(*corpus_, *catalogue_, b);
   ASSERT_TRUE(ra.ok()) << ra.status().ToString();
   ASSERT_TRUE(rb.ok()) << rb.status().ToString();
-  EXPECT_EQ(*ra, *rb);
+  EXPECT_EQ(ra->ToJson(), rb->ToJson());
   BaselinesOptions c = Options();
   c.splits.seed += 1;
   auto rc = RunBaselines(*corpus_, *catalogue_, c);
   ASSERT_TRUE(rc.ok());
-  EXPECT_NE(*ra, *rc);
+  EXPECT_NE(ra->ToJson(), rc->ToJson());
 }
 
 TEST_F(BaselinesTest, ResultsRecordProvenanceAndEveryCell) {
   auto r = RunBaselines(*corpus_, *catalogue_, Options());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  auto doc = nlohmann::json::parse(*r);
+  auto doc = nlohmann::json::parse(r->ToJson());
+  // One writer, one reader: FromJson of the document writes the same bytes.
+  auto back = BaselinesResult::FromJson(r->ToJson());
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->ToJson(), r->ToJson());
   EXPECT_EQ(doc["format"], "screener-baselines");
   EXPECT_EQ(doc["corpus"]["participants"], 30);
   EXPECT_EQ(doc["corpus"]["transcripts_sha256"], corpus_->transcripts_sha256);
@@ -114,8 +118,8 @@ TEST_F(BaselinesTest, FittedEncodersRecordTheirPerSplitVocabulary) {
   auto r1 = RunBaselines(*corpus_, *catalogue_, o);
   auto r2 = RunBaselines(*corpus_, *catalogue_, two);
   ASSERT_TRUE(r1.ok() && r2.ok()) << r1.status().ToString();
-  EXPECT_EQ(*r1, *r2);
-  auto row = nlohmann::json::parse(*r1)["results"][0];
+  EXPECT_EQ(r1->ToJson(), r2->ToJson());
+  auto row = nlohmann::json::parse(r1->ToJson())["results"][0];
   EXPECT_TRUE(row["fitted_per_split"].get<bool>());
   std::set<int> dims;
   for (const auto& d : row["dims"]) dims.insert(d.get<int>());
@@ -143,7 +147,7 @@ TEST_F(BaselinesTest, ShuffledLabelsGiveChanceAuc) {
     o.splits.seed = 1000 + round;
     auto r = RunBaselines(shuffled, *catalogue_, o);
     ASSERT_TRUE(r.ok()) << r.status().ToString();
-    sum += nlohmann::json::parse(*r)["results"][0]["mean"]["auc"].get<double>();
+    sum += nlohmann::json::parse(r->ToJson())["results"][0]["mean"]["auc"].get<double>();
     ++n;
   }
   EXPECT_NEAR(sum / n, 0.5, 0.12);

@@ -21,6 +21,17 @@ int Count(const std::string& haystack, const std::string& needle) {
   return n;
 }
 
+// The page and the Markdown of a document's text, through FromJson as
+// `screener-lab report` does.
+Result<std::string> Html(const std::string& text) {
+  SCREENER_ASSIGN_OR_RETURN(EvaluationResult r, EvaluationResult::FromJson(text));
+  return RenderEvaluationHtml(r);
+}
+Result<std::string> Markdown(const std::string& text) {
+  SCREENER_ASSIGN_OR_RETURN(EvaluationResult r, EvaluationResult::FromJson(text));
+  return RenderEvaluationMarkdown(r);
+}
+
 json Metric(double mean, double sd) { return {{"mean", mean}, {"sd", sd}}; }
 
 json Row(const std::string& policy, int k, double auc) {
@@ -112,7 +123,7 @@ json Document() {
 }
 
 TEST(RenderEvaluationHtmlTest, ChartHasOneLinePerPolicyAndAReferenceLine) {
-  auto html = RenderEvaluationHtml(Document().dump());
+  auto html = Html(Document().dump());
   ASSERT_TRUE(html.ok()) << html.status().message();
   EXPECT_THAT(*html, HasSubstr("aria-label=\"AUC vs number of questions k\""));
   EXPECT_EQ(Count(*html, "<polyline"), 6);
@@ -128,7 +139,7 @@ TEST(RenderEvaluationHtmlTest, ChartHasOneLinePerPolicyAndAReferenceLine) {
 }
 
 TEST(RenderEvaluationHtmlTest, HistogramSummaryAndTables) {
-  auto html = RenderEvaluationHtml(Document().dump());
+  auto html = Html(Document().dump());
   ASSERT_TRUE(html.ok()) << html.status().message();
   EXPECT_EQ(Count(*html, "<svg"), 2);
   EXPECT_THAT(*html, HasSubstr("class=\"mse-histogram\""));
@@ -156,7 +167,7 @@ TEST(RenderEvaluationHtmlTest, HistogramSummaryAndTables) {
 }
 
 TEST(RenderEvaluationHtmlTest, EscapesEveryDocumentString) {
-  auto html = RenderEvaluationHtml(Document().dump());
+  auto html = Html(Document().dump());
   ASSERT_TRUE(html.ok()) << html.status().message();
   EXPECT_THAT(*html, Not(HasSubstr("<script")));
   EXPECT_THAT(*html, HasSubstr("&lt;script&gt;alert(1)&lt;/script&gt;"));
@@ -167,32 +178,32 @@ TEST(RenderEvaluationHtmlTest, EscapesEveryDocumentString) {
 TEST(RenderEvaluationHtmlTest, MissingOrMistypedFieldIsNamed) {
   json d = Document();
   d.erase("rows");
-  auto r = RenderEvaluationHtml(d.dump());
+  auto r = Html(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr("rows"));
 
   d = Document();
   d["simulator_evaluation"]["mse"]["mean"] = "low";
-  r = RenderEvaluationHtml(d.dump());
+  r = Html(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr("simulator_evaluation.mse.mean"));
 
   d = Document();
   d["rows"][2].erase("auc");
-  r = RenderEvaluationHtml(d.dump());
+  r = Html(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.status().message(), HasSubstr("rows[2].auc"));
 
   d = Document();
   d["format"] = "screener-baselines";
-  r = RenderEvaluationHtml(d.dump());
+  r = Html(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr("not an evaluation document"));
 
-  r = RenderEvaluationHtml("{not json");
+  r = Html("{not json");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
 }
@@ -200,14 +211,28 @@ TEST(RenderEvaluationHtmlTest, MissingOrMistypedFieldIsNamed) {
 TEST(RenderEvaluationHtmlTest, NoParticipantsEvaluatedStillRenders) {
   json d = Document();
   d["simulator_evaluation"]["per_participant"] = json::array();
-  auto html = RenderEvaluationHtml(d.dump());
+  auto html = Html(d.dump());
   ASSERT_TRUE(html.ok()) << html.status().message();
   EXPECT_EQ(Count(*html, "<svg"), 1);
   EXPECT_THAT(*html, HasSubstr("No participant evaluated"));
 }
 
+TEST(EvaluationResultTest, ToJsonOfFromJsonGivesTheSameDocument) {
+  json d = Document();
+  d["options"] = {{"profile", "quick"},
+                  {"encoder", "lexical"},
+                  {"classifier", "lr_l1"},
+                  {"dqn", {{"hidden", 8}, {"masking", "additive"}}}};
+  const std::string text = d.dump(2) + "\n";
+  auto r = EvaluationResult::FromJson(text);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->ToJson(), text);
+  EXPECT_EQ(r->options.masking, "additive");
+  EXPECT_EQ(r->policy.windows.size(), 4u);
+}
+
 TEST(RenderEvaluationMarkdownTest, TablesPerPolicy) {
-  auto md = RenderEvaluationMarkdown(Document().dump());
+  auto md = Markdown(Document().dump());
   ASSERT_TRUE(md.ok()) << md.status().message();
   EXPECT_THAT(*md, HasSubstr("## Agent evaluation"));
   EXPECT_EQ(Count(*md, "| k | AUC | Sensitivity | Specificity | F1 |"), 7);
@@ -221,14 +246,14 @@ TEST(RenderEvaluationMarkdownTest, TablesPerPolicy) {
 TEST(RenderEvaluationMarkdownTest, MissingRowsIsNamed) {
   json d = Document();
   d.erase("rows");
-  auto r = RenderEvaluationMarkdown(d.dump());
+  auto r = Markdown(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr("rows"));
 
   d = Document();
   d["format"] = "screener-baselines";
-  r = RenderEvaluationMarkdown(d.dump());
+  r = Markdown(d.dump());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
 }

@@ -69,6 +69,9 @@ TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
   EXPECT_EQ(bundle.manifest["format_version"], kBundleFormatVersion);
   EXPECT_EQ(bundle.manifest["corpus"]["transcripts_sha256"], corpus_->transcripts_sha256);
   EXPECT_EQ(bundle.manifest["catalogue_sha256"], catalogue_->content_hash());
+  // The typed manifest reads back what the writer wrote, and writes the same bytes.
+  EXPECT_EQ(bundle.parsed_manifest.ToJson(), *ReadFile(dir_->File("bundle") + "/manifest.json"));
+  EXPECT_EQ(bundle.parsed_manifest.participants.size(), bundle.participants.size());
   EXPECT_GE(bundle.FindParticipant("S001"), 0);
   EXPECT_EQ(bundle.FindParticipant("nobody"), -1);
   EXPECT_EQ(bundle.mean_summary.size(), 16u);
@@ -159,6 +162,16 @@ TEST_F(BundleTest, RefusesInconsistentDimensions) {
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
   EXPECT_THAT(b.status().message(), HasSubstr("qnet.bin state width"));
+}
+
+TEST_F(BundleTest, MistypedManifestFieldIsNamed) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["environment"]["max_turns"] = "many";
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("environment.max_turns"));
 }
 
 TEST_F(BundleTest, RefusesAFileNameOutsideTheBundle) {

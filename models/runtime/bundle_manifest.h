@@ -1,0 +1,75 @@
+// The bundle's manifest.json (schema/bundle-manifest.schema.json) as a typed
+// value: written by the bundle writer (models/trainer/bundle_writer.h) with
+// ToJson and read by LoadBundle with FromJson. ToJson is the one writer and
+// FromJson the one reader; the same value always gives the same bytes.
+//
+// Thread-safety: a plain value; the functions are pure.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/status.h"
+#include "models/agent/dialogue_env.h"
+
+namespace screener {
+
+struct BundleManifestParticipant {
+  std::string id;
+  bool mci = false;  // the training label
+  std::string file;  // "simulators/NNNN.bin"
+  int turns = 0;     // the simulator's training examples
+};
+
+// Training-data figures (not test figures; `evaluate` gives those).
+struct BundleTrainingSummary {
+  double simulator_train_mse_mean = 0, scorer_training_auc = 0;
+  int agent_episodes = 0;
+  std::uint64_t agent_steps = 0, agent_updates = 0;
+  double agent_seconds = 0, agent_final_mean_return = 0, agent_final_accuracy = 0;
+  std::size_t pretrain_transitions = 0;
+};
+
+struct BundleManifest {
+  int format_version = 0;
+  std::string bundle_id;  // SHA-256 (16 hex digits) over the file hashes
+  std::string created;    // UTC, "2024-01-31T12:00:00Z"
+  std::uint64_t seed = 0;
+  // Corpus.
+  std::string corpus_dir, transcripts_sha256;
+  std::size_t participant_count = 0;
+  long long mci = 0;
+  std::string catalogue_sha256;
+  // Encoder.
+  std::string encoder_kind, encoder_id;
+  std::size_t encoder_dim = 0;
+  std::string classifier;
+  std::string greeting;  // question id
+  // Dimensions.
+  std::size_t questions = 0, response_dim = 0;
+  int simulator_hidden = 0;
+  std::size_t state_dim = 0;
+  int dqn_hidden = 0;
+  EnvironmentOptions environment;
+  // The training options as the trainer records them (PipelineOptionsJson): a
+  // JSON object written as is; summary_column is read from it.
+  std::string options_json = "{}";
+  std::string summary_column = "greeting";  // "greeting" or "first"
+  BundleTrainingSummary training;
+  // The build's versions (models/learn/versions.h): a JSON object, written as is.
+  std::string versions_json = "{}";
+  std::vector<BundleManifestParticipant> participants;
+  // (file name inside the bundle, SHA-256 hex), in the order written.
+  std::vector<std::pair<std::string, std::string>> files;
+
+  // The manifest, pretty-printed (2 spaces) with a final newline.
+  std::string ToJson() const;
+  // Parses a manifest. Errors: kCorruption for text that is not JSON or a
+  // missing or mistyped field (the message names it, e.g. "environment.max_turns").
+  static Result<BundleManifest> FromJson(const std::string& text);
+};
+
+}  // namespace screener
