@@ -1,0 +1,125 @@
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "common/hash.h"
+#include "common/random.h"
+#include "models/eval/baselines.h"
+#include "models/tools/lab_flags.h"
+#include "models/torchscript/any_encoder.h"
+
+namespace screener {
+namespace {
+
+int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
+                const EncoderFlags& files, const std::string& out, const std::string& splits_out,
+                const SplitOptions& splits, int fit_split, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(corpus_dir, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  auto data = CollectParticipantTexts(*corpus);
+  if (!data.ok()) return Fail(data.status());
+  EncoderSpec spec = files.Spec(encoder);
+  // Kinds that fit are fitted on every labelled participant (a feature
+  // export), or with --fit-split K on the training side of split K only, which
+  // reproduces what `baselines` feeds its classifiers on that split.
+  std::vector<std::string> all_texts;
+  if (fit_split < 0) {
+    for (const auto& t : data->texts) all_texts.insert(all_texts.end(), t.begin(), t.end());
+  } else {
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    if (fit_split >= static_cast<int>(sp->size()))
+      return Fail(Status::InvalidArgument("--fit-split " + std::to_string(fit_split) +
+                                          " out of range (0.." + std::to_string(sp->size() - 1) +
+                                          ")"));
+    for (std::size_t p : (*sp)[static_cast<std::size_t>(fit_split)].train)
+      all_texts.insert(all_texts.end(), data->texts[p].begin(), data->texts[p].end());
+  }
+  std::string tmpl = (std::filesystem::temp_directory_path() / "screener-features-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) return Fail(Status::IOError("cannot create a temporary directory"));
+  spec.work_dir = tmpl;
+  // The fitting seed `baselines` derives for this encoder kind on split K.
+  const std::uint64_t fit_seed =
+      fit_split < 0 ? splits.seed
+                    : DeriveSeed(DeriveSeed(splits.seed, static_cast<std::uint64_t>(fit_split)),
+                                 Fnv1a64(encoder));
+  auto enc = MakeAnyEncoder(spec, all_texts, fit_seed);
+  std::error_code ec;
+  if (!enc.ok()) {
+    std::filesystem::remove_all(tmpl, ec);
+    return Fail(enc.status());
+  }
+  std::vector<std::size_t> all(data->ids.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto m = ParticipantMeans(*data, **enc, all);
+  std::filesystem::remove_all(tmpl, ec);
+  if (!m.ok()) return Fail(m.status());
+  std::string csv = "participant,label";
+  for (const std::string& n : (*enc)->dimension_names()) csv += "," + n;
+  csv += "\n";
+  char buf[32];
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    csv += data->ids[p] + (data->labels[p] ? ",MCI" : ",NL");
+    for (std::size_t d = 0; d < m->cols; ++d) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", m->at(p, d));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  Status st = WriteFileAtomically(out, csv);
+  if (!st.ok()) return Fail(st);
+  std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), all.size(),
+              m->cols, (*enc)->id().c_str());
+  if (!splits_out.empty()) {
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    nlohmann::ordered_json j;
+    j["format"] = "screener-splits";
+    j["version"] = 1;
+    j["seed"] = splits.seed;
+    j["test_fraction"] = splits.test_fraction;
+    j["participants"] = data->ids;
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const Split& s : *sp) {
+      nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
+                             te = nlohmann::ordered_json::array();
+      for (std::size_t i : s.train) tr.push_back(data->ids[i]);
+      for (std::size_t i : s.test) te.push_back(data->ids[i]);
+      list.push_back({{"train", tr}, {"test", te}});
+    }
+    j["splits"] = list;
+    st = WriteFileAtomically(splits_out, j.dump(2) + "\n");
+    if (!st.ok()) return Fail(st);
+    std::printf("wrote %s: %zu splits\n", splits_out.c_str(), sp->size());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+LabCommand AddFeaturesCommand(CLI::App* app, const std::string* catalogue) {
+  struct Args {
+    std::string corpus, encoder, out, splits_out;
+    EncoderFlags files;
+    SplitOptions splits;
+    int fit_split = -1;
+  };
+  auto a = std::make_shared<Args>();
+  auto* fe = app->add_subcommand("features", "participant-level feature matrix as CSV");
+  fe->add_option("--corpus", a->corpus, "imported corpus directory with labels.csv")->required();
+  fe->add_option("--encoder", a->encoder, "counts, lexical, fasttext or torchscript")->required();
+  fe->add_option("--out", a->out, "features.csv to write")->required();
+  fe->add_option("--splits-out", a->splits_out, "also write the split indices (JSON)");
+  fe->add_option("--fit-split", a->fit_split,
+                 "fit counts/fasttext on the training side of this split only (as baselines does)");
+  a->files.Add(fe);
+  AddSplitFlags(fe, &a->splits);
+  return {fe, [a, catalogue] {
+            return RunFeatures(a->corpus, a->encoder, a->files, a->out, a->splits_out, a->splits,
+                               a->fit_split, *catalogue);
+          }};
+}
+
+}  // namespace screener
