@@ -10,6 +10,7 @@
 #include <cstring>
 #include <deque>
 #include <limits>
+#include <tuple>
 
 #include "models/learn/fused_adam.h"
 #include "models/learn/torch_threads.h"
@@ -248,37 +249,55 @@ Transition MakeTransition(const std::vector<float>& state, std::size_t action, c
   return t;
 }
 
-}  // namespace
+// The state of one TrainAgent run, shared by its stages.
+struct AgentTraining {
+  DialogueEnvironment* env;
+  const DqnOptions& options;
+  std::unique_ptr<DqnTrainer> trainer;
+  Rng rng;
+  ReplayBuffer buffer;
+  AgentTrainReport rep;
+  std::deque<double> recent_loss;              // the last 1000 losses
+  std::deque<std::pair<double, bool>> recent;  // (return, correct) of the last 100 episodes
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
-Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentParticipant>& train,
-                           const DqnOptions& options, std::uint64_t seed,
-                           const std::function<void(const TrainProgress&)>& progress,
-                           AgentTrainReport* report) {
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  Status Update() {
+    SCREENER_ASSIGN_OR_RETURN(const double loss, trainer->Update(buffer, &rng));
+    recent_loss.push_back(loss);
+    if (recent_loss.size() > 1000) recent_loss.pop_front();
+    return Status::Ok();
+  }
+  void SyncTarget() {
+    trainer->SyncTarget();
+    ++rep.target_syncs;
+  }
+  // Mean return and share correct over the recent episodes.
+  std::pair<double, double> RecentMeans() const {
+    double sum = 0;
+    int ok = 0;
+    for (const auto& [r, c] : recent) {
+      sum += r;
+      ok += c ? 1 : 0;
+    }
+    return {sum / recent.size(), static_cast<double>(ok) / recent.size()};
+  }
+};
+
+Status CheckTrainInputs(const std::vector<AgentParticipant>& train, const DqnOptions& options) {
   SCREENER_RETURN_IF_ERROR(ValidateDqnOptions(options));
   if (train.empty()) return Status::InvalidArgument("agent training: no training participants");
   for (const auto& p : train)
     if (!p.env.simulator)
       return Status::InvalidArgument("agent training: participant without simulator");
-  TorchThreadsScope threads(options.num_threads);
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  SCREENER_ASSIGN_OR_RETURN(
-      std::unique_ptr<DqnTrainer> trainer,
-      DqnTrainer::Create(env->state_dim(), env->num_actions(), options, DeriveSeed(seed, 1)));
-  Rng rng(DeriveSeed(seed, 2));
-  ReplayBuffer buffer(static_cast<std::size_t>(options.replay_capacity));
-  AgentTrainReport rep;
-  std::deque<double> recent_loss;
-  auto update = [&]() -> Status {
-    SCREENER_ASSIGN_OR_RETURN(const double loss, trainer->Update(buffer, &rng));
-    recent_loss.push_back(loss);
-    if (recent_loss.size() > 1000) recent_loss.pop_front();
-    return Status::Ok();
-  };
+  return Status::Ok();
+}
 
-  // Pre-training on corpus episodes.
+// Stage 1: every corpus episode (ended with goodbye) into the replay buffer.
+Status FillFromCorpus(const std::vector<AgentParticipant>& train, AgentTraining* t) {
+  DialogueEnvironment* env = t->env;
   for (const AgentParticipant& p : train) {
     for (const std::vector<std::size_t>& seq : p.corpus_questions) {
       env->Reset(&p.env);
@@ -288,110 +307,134 @@ Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentPart
           return Status::InvalidArgument("agent training: corpus question index out of range");
         std::vector<float> s = env->state();
         const StepResult r = env->Step(q);
-        buffer.Add(MakeTransition(s, q, r, *env));
+        t->buffer.Add(MakeTransition(s, q, r, *env));
       }
       if (!env->done()) {
         std::vector<float> s = env->state();
         const StepResult r = env->Step(env->goodbye());
-        buffer.Add(MakeTransition(s, env->goodbye(), r, *env));
+        t->buffer.Add(MakeTransition(s, env->goodbye(), r, *env));
       }
     }
   }
-  rep.pretrain_transitions = buffer.size();
-  if (buffer.size() > 0) {
-    for (int u = 0; u < options.pretrain_updates; ++u) {
-      SCREENER_RETURN_IF_ERROR(update());
-      if ((u + 1) % options.pretrain_sync_updates == 0) {
-        trainer->SyncTarget();
-        ++rep.target_syncs;
-      }
-    }
-    rep.pretrain_updates = options.pretrain_updates;
-    trainer->SyncTarget();
-    ++rep.target_syncs;
-  }
+  t->rep.pretrain_transitions = t->buffer.size();
+  return Status::Ok();
+}
 
-  // Exploration.
-  const std::size_t n = train.size();
-  const int m = options.episodes_per_participant;
+// Stage 2: Q updates on the corpus transitions.
+Status Pretrain(AgentTraining* t) {
+  if (t->buffer.size() == 0) return Status::Ok();
+  for (int u = 0; u < t->options.pretrain_updates; ++u) {
+    SCREENER_RETURN_IF_ERROR(t->Update());
+    if ((u + 1) % t->options.pretrain_sync_updates == 0) t->SyncTarget();
+  }
+  t->rep.pretrain_updates = t->options.pretrain_updates;
+  t->SyncTarget();
+  return Status::Ok();
+}
+
+// The participant of every exploration episode: shuffled rounds (interleave)
+// or M episodes per participant in turn.
+std::vector<std::size_t> EpisodeOrder(std::size_t n, AgentTraining* t) {
+  const int m = t->options.episodes_per_participant;
   std::vector<std::size_t> order;
-  if (options.interleave) {
+  if (t->options.interleave) {
     std::vector<std::size_t> round(n);
     for (int r = 0; r < m; ++r) {
       for (std::size_t i = 0; i < n; ++i) round[i] = i;
-      rng.Shuffle(&round);
+      t->rng.Shuffle(&round);
       order.insert(order.end(), round.begin(), round.end());
     }
   } else {
     for (std::size_t i = 0; i < n; ++i)
       for (int r = 0; r < m; ++r) order.push_back(i);
   }
+  return order;
+}
+
+// One epsilon-greedy episode, learning as it goes.
+Status RunEpisode(const EnvParticipant& participant, double eps, AgentTraining* t) {
+  DialogueEnvironment* env = t->env;
+  const DqnOptions& o = t->options;
+  env->Reset(&participant);
+  double ret = 0.0;
+  bool correct = false;
+  while (!env->done()) {
+    std::vector<float> s = env->state();
+    const std::size_t a = t->trainer->Act(s.data(), env->mask().data(), eps, &t->rng);
+    const StepResult r = env->Step(a);
+    ret += r.reward;
+    correct = r.terminal && r.correct;
+    t->buffer.Add(MakeTransition(s, a, r, *env));
+    ++t->rep.steps;
+    if (t->rep.steps % static_cast<std::uint64_t>(o.train_every) == 0 &&
+        t->buffer.size() >= static_cast<std::size_t>(o.batch_size))
+      SCREENER_RETURN_IF_ERROR(t->Update());
+  }
+  t->recent.emplace_back(ret, correct);
+  if (t->recent.size() > 100) t->recent.pop_front();
+  return Status::Ok();
+}
+
+// Stage 3: exploration, with progress every 10 episodes.
+Status Explore(const std::vector<AgentParticipant>& train,
+               const std::function<void(const TrainProgress&)>& progress, AgentTraining* t) {
+  const DqnOptions& o = t->options;
+  const std::vector<std::size_t> order = EpisodeOrder(train.size(), t);
   const int total = static_cast<int>(order.size());
-  const double decay_episodes = std::max(1.0, options.epsilon_decay_fraction * total);
-  std::deque<std::pair<double, bool>> recent;
+  const double decay_episodes = std::max(1.0, o.epsilon_decay_fraction * total);
   TrainProgress prog;
   prog.episodes_total = total;
-  std::uint64_t steps = 0;
   for (int e = 0; e < total; ++e) {
     const double frac = std::min(1.0, e / decay_episodes);
-    const double eps = options.epsilon_start + (options.epsilon_end - options.epsilon_start) * frac;
-    env->Reset(&train[order[static_cast<std::size_t>(e)]].env);
-    double ret = 0.0;
-    bool correct = false;
-    while (!env->done()) {
-      std::vector<float> s = env->state();
-      const std::size_t a = trainer->Act(s.data(), env->mask().data(), eps, &rng);
-      const StepResult r = env->Step(a);
-      ret += r.reward;
-      correct = r.terminal && r.correct;
-      buffer.Add(MakeTransition(s, a, r, *env));
-      ++steps;
-      if (steps % static_cast<std::uint64_t>(options.train_every) == 0 &&
-          buffer.size() >= static_cast<std::size_t>(options.batch_size))
-        SCREENER_RETURN_IF_ERROR(update());
-    }
-    recent.emplace_back(ret, correct);
-    if (recent.size() > 100) recent.pop_front();
-    if ((e + 1) % options.target_sync_episodes == 0) {
-      trainer->SyncTarget();
-      ++rep.target_syncs;
-    }
+    const double eps = o.epsilon_start + (o.epsilon_end - o.epsilon_start) * frac;
+    SCREENER_RETURN_IF_ERROR(RunEpisode(train[order[static_cast<std::size_t>(e)]].env, eps, t));
+    if ((e + 1) % o.target_sync_episodes == 0) t->SyncTarget();
     if (progress && ((e + 1) % 10 == 0 || e + 1 == total)) {
-      double sum = 0;
-      int ok = 0;
-      for (const auto& [r, c] : recent) {
-        sum += r;
-        ok += c ? 1 : 0;
-      }
       prog.episodes_done = e + 1;
-      prog.episodes_per_second = (e + 1) / std::max(1e-9, elapsed());
-      prog.mean_return = sum / recent.size();
-      prog.accuracy = static_cast<double>(ok) / recent.size();
+      prog.episodes_per_second = (e + 1) / std::max(1e-9, t->Elapsed());
+      std::tie(prog.mean_return, prog.accuracy) = t->RecentMeans();
       prog.epsilon = eps;
       progress(prog);
     }
   }
-  rep.episodes = total;
-  rep.steps = steps;
-  rep.updates = trainer->updates();
-  rep.seconds = elapsed();
-  if (!recent.empty()) {
+  t->rep.episodes = total;
+  return Status::Ok();
+}
+
+// Stage 4: the report's closing figures.
+void FinishReport(AgentTraining* t) {
+  AgentTrainReport& rep = t->rep;
+  rep.updates = t->trainer->updates();
+  rep.seconds = t->Elapsed();
+  if (!t->recent.empty()) std::tie(rep.final_mean_return, rep.final_accuracy) = t->RecentMeans();
+  if (!t->recent_loss.empty()) {
     double sum = 0;
-    int ok = 0;
-    for (const auto& [r, c] : recent) {
-      sum += r;
-      ok += c ? 1 : 0;
-    }
-    rep.final_mean_return = sum / recent.size();
-    rep.final_accuracy = static_cast<double>(ok) / recent.size();
+    for (double l : t->recent_loss) sum += l;
+    rep.mean_loss_last = sum / t->recent_loss.size();
   }
-  if (!recent_loss.empty()) {
-    double sum = 0;
-    for (double l : recent_loss) sum += l;
-    rep.mean_loss_last = sum / recent_loss.size();
-  }
-  if (report) *report = rep;
-  return trainer->Export();
+}
+
+}  // namespace
+
+Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentParticipant>& train,
+                           const DqnOptions& options, std::uint64_t seed,
+                           const std::function<void(const TrainProgress&)>& progress,
+                           AgentTrainReport* report) {
+  SCREENER_RETURN_IF_ERROR(CheckTrainInputs(train, options));
+  TorchThreadsScope threads(options.num_threads);
+  const auto start = std::chrono::steady_clock::now();
+  SCREENER_ASSIGN_OR_RETURN(
+      std::unique_ptr<DqnTrainer> trainer,
+      DqnTrainer::Create(env->state_dim(), env->num_actions(), options, DeriveSeed(seed, 1)));
+  AgentTraining t{env, options, std::move(trainer), Rng(DeriveSeed(seed, 2)),
+                  ReplayBuffer(static_cast<std::size_t>(options.replay_capacity))};
+  t.start = start;
+  SCREENER_RETURN_IF_ERROR(FillFromCorpus(train, &t));
+  SCREENER_RETURN_IF_ERROR(Pretrain(&t));
+  SCREENER_RETURN_IF_ERROR(Explore(train, progress, &t));
+  FinishReport(&t);
+  if (report) *report = t.rep;
+  return t.trainer->Export();
 }
 
 }  // namespace screener
