@@ -45,16 +45,13 @@ int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
     if (!b.ok()) return Fail(b.status());
     o.rl_budgets = *b;
   }
-  std::map<std::string, std::unique_ptr<ProgressBar>> bars;
+  StageBars bars(a.agent.quiet);
   o.progress = [&](const std::string& stage, int done, int total) {
-    auto& bar = bars[stage];
-    if (!bar) bar = std::make_unique<ProgressBar>(stage, a.agent.quiet);
-    bar->Update(done, total);
-    if (done == total) bar.reset();
+    bars.Update(stage, done, total);
   };
   const auto t0 = std::chrono::steady_clock::now();
   auto doc = RunEvaluation(*corpus, *cat, o);
-  bars.clear();
+  bars.Clear();
   if (!doc.ok()) return Fail(doc.status());
   Status st = WriteFileAtomically(a.out, doc->ToJson());
   if (!st.ok()) return Fail(st);

@@ -21,29 +21,17 @@ int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   if (!corpus.ok()) return Fail(corpus.status());
   auto po = a.agent.Build(a.seed);
   if (!po.ok()) return Fail(po.status());
-  std::map<std::string, std::unique_ptr<ProgressBar>> bars;
+  StageBars bars(a.agent.quiet);
   BundleTrainOptions o;
   o.pipeline = *po;
   o.overwrite = a.force;
   o.progress = [&](const std::string& stage, int done, int total) {
-    auto& bar = bars[stage];
-    if (!bar) bar = std::make_unique<ProgressBar>(stage, a.agent.quiet);
-    bar->Update(done, total);
-    if (done == total) bar.reset();
+    bars.Update(stage, done, total);
   };
-  o.agent_progress = [&](const TrainProgress& p) {
-    auto& bar = bars["agent"];
-    if (!bar) bar = std::make_unique<ProgressBar>("agent", a.agent.quiet);
-    char extra[128];
-    std::snprintf(extra, sizeof extra, "%.1f ep/s, return %.0f, accuracy %.2f, eps %.2f",
-                  p.episodes_per_second, p.mean_return, p.accuracy, p.epsilon);
-    bar->SetSuffix(extra);
-    bar->Update(p.episodes_done, p.episodes_total);
-    if (p.episodes_done == p.episodes_total) bar.reset();
-  };
+  o.agent_progress = [&](const TrainProgress& p) { bars.UpdateAgent(p); };
   const auto t0 = std::chrono::steady_clock::now();
   auto manifest = TrainBundle(*corpus, *cat, a.corpus, a.out, o);
-  bars.clear();
+  bars.Clear();
   if (!manifest.ok()) return Fail(manifest.status());
   std::fprintf(stderr, "wrote bundle %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
   if (!a.agent.quiet) std::cout << manifest->ToJson();
