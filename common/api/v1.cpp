@@ -233,4 +233,27 @@ Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
   return r;
 }
 
+std::string ToJson(const CreateSessionRequest& request) {
+  json j;
+  j["participant_ref"] = request.participant_ref;
+  if (request.mode) j["mode"] = *request.mode;
+  if (request.simulator) j["simulator"] = *request.simulator;
+  if (request.max_turns) j["max_turns"] = *request.max_turns;
+  return j.dump();
+}
+
+std::string ToJson(const TurnRequest& request) {
+  json j;
+  j["turn"] = request.turn;
+  j["question_id"] = request.question_id;
+  if (!request.response_text.empty()) j["response_text"] = request.response_text;
+  return j.dump();
+}
+
+std::string ToJson(const EndSessionRequest& request) {
+  json j = json::object();
+  if (request.reason) j["reason"] = *request.reason;
+  return j.dump();
+}
+
 }  // namespace screener::api

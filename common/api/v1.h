@@ -5,10 +5,13 @@
 // the service depends on no JSON library); the client can read the same.
 //
 // ToJson(x): the body text, keys in the documented order, numbers as the
-// server has always written them. Parse*(body): a request body, with the
-// errors the API answers 400 with (kInvalidArgument naming the field: not a
-// JSON object, unknown field, wrong type, missing required field). Range and
+// server has always written them. Parse*Request(body): a request body, with
+// the errors the API answers 400 with (kInvalidArgument naming the field: not
+// a JSON object, unknown field, wrong type, missing required field). Range and
 // content checks (lengths, modes, turn numbers) are the service's.
+// Parse*Body(json): a response body as the client reads it, the inverse of
+// ToJson (ToJson(Parse*Body(ToJson(x))) == ToJson(x)); see "Reading the
+// bodies the server writes" below for its errors.
 //
 // Thread-safety: plain values and pure functions.
 #pragma once
@@ -163,6 +166,38 @@ std::string ToJson(const ReadyBody& body);
 std::string ToJson(const EpisodeBody& body);
 std::string ToJson(const ProblemBody& body);
 
+// The parts of the bundle manifest (GET /v1/model) the client reads. The
+// server sends the manifest file as it is, so there is no ToJson.
+struct ModelParticipantBody {
+  std::string id;
+  std::string label;  // "MCI" | "NL" (the training label); "" when absent
+};
+struct ModelBody {
+  std::string bundle_id;
+  std::vector<ModelParticipantBody> participants;
+};
+
+// --- Reading the bodies the server writes (the client's side) ---------------
+// Unknown fields are ignored (a newer server may add some); a null optional
+// field counts as absent. Errors, all kInvalidArgument with a message naming
+// the object and the field, e.g. "Prediction field 'tau' must be an integer":
+// the text is not JSON, the body (or a nested object) is not a JSON object,
+// a required field is missing, a field has the wrong type. Optional, with
+// their defaults when absent: Question.category, the candidates and
+// masked_categories of NextQuestion, SessionSummary.simulator and .turns,
+// transcript question_text/response_text/tau, Prediction.confident_streak and
+// .early_stop, a SessionDetail's prediction/next_question/stale, a
+// SessionEnded's prediction, a manifest participant's label. Prediction's
+// p_mci and p_nl are required numbers when its label is not null.
+Result<NextQuestionBody> ParseNextQuestionBody(std::string_view json);
+Result<PredictionBody> ParsePredictionBody(std::string_view json);
+Result<SessionCreatedBody> ParseSessionCreatedBody(std::string_view json);
+Result<SessionDetailBody> ParseSessionDetailBody(std::string_view json);
+Result<TurnResultBody> ParseTurnResultBody(std::string_view json);
+Result<SessionEndedBody> ParseSessionEndedBody(std::string_view json);
+Result<SessionListBody> ParseSessionListBody(std::string_view json);
+Result<ModelBody> ParseModelBody(std::string_view json);
+
 // --- Bodies the server reads ------------------------------------------------
 
 // POST /v1/sessions. participant_ref is required; the rest default in the
@@ -192,5 +227,12 @@ Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
 Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type);
 Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
                                                  std::string_view content_type);
+
+// The request bodies as the client sends them: absent optionals are omitted,
+// and so is an empty TurnRequest.response_text (a simulated turn has none),
+// so Parse*Request(ToJson(r), "application/json") gives r back.
+std::string ToJson(const CreateSessionRequest& request);
+std::string ToJson(const TurnRequest& request);
+std::string ToJson(const EndSessionRequest& request);
 
 }  // namespace screener::api
