@@ -37,6 +37,7 @@ function(screener_unit_tests folder library)
 endfunction()
 
 screener_unit_tests(common screener_common)
+screener_unit_tests(common/api screener_api)
 screener_unit_tests(models/text screener_text)
 screener_unit_tests(models/torchscript screener_torchscript)
 screener_unit_tests(models/learn screener_learn LINK screener_torchscript screener_cohort)

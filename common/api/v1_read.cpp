@@ -232,9 +232,8 @@ Result<SessionCreatedBody> ParseSessionCreatedBody(std::string_view text) {
   SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "SessionCreated"));
   SessionCreatedBody c;
   SCREENER_ASSIGN_OR_RETURN(c.summary, ReadSummary(j, "SessionCreated"));
-  SCREENER_ASSIGN_OR_RETURN(auto next,
-                            ReadNested(FieldReader(j, "SessionCreated"), "next_question", true,
-                                       &ReadNext));
+  SCREENER_ASSIGN_OR_RETURN(
+      auto next, ReadNested(FieldReader(j, "SessionCreated"), "next_question", true, &ReadNext));
   c.next_question = std::move(*next);
   return c;
 }
@@ -268,9 +267,8 @@ Result<SessionEndedBody> ParseSessionEndedBody(std::string_view text) {
   SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "SessionEnded"));
   SessionEndedBody e;
   SCREENER_ASSIGN_OR_RETURN(e.summary, ReadSummary(j, "SessionEnded"));
-  SCREENER_ASSIGN_OR_RETURN(
-      e.prediction,
-      ReadNested(FieldReader(j, "SessionEnded"), "prediction", false, &ReadPrediction));
+  SCREENER_ASSIGN_OR_RETURN(e.prediction, ReadNested(FieldReader(j, "SessionEnded"), "prediction",
+                                                     false, &ReadPrediction));
   return e;
 }
 
