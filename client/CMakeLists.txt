@@ -3,7 +3,7 @@
 # sessions commands, offline replay of a session store); `screener` is its
 # thin main (cli/screener_main.cpp). See client/*.h and docs/client.md.
 screener_library(screener_client
-  DEPS screener_store screener_runtime screener_common nlohmann_json::nlohmann_json
+  DEPS screener_api screener_store screener_runtime screener_common nlohmann_json::nlohmann_json
   PRIVATE_DEPS Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 Threads::Threads)
 
 add_executable(screener cli/screener_main.cpp)

@@ -97,11 +97,12 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
 // ---------------------------------------------------------------- sessions
 
 // Every session visible to the token (GET /v1/sessions, all pages): a table,
-// or with `json` {"sessions": [SessionList items]}.
+// or with `json` one SessionList body holding them all ({"sessions": [...],
+// "next": null}, api::ToJson).
 Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out);
 
-// One session with its transcript and state; with `json` the server's
-// SessionDetail as sent.
+// One session with its transcript and state; with `json` the SessionDetail
+// body as the server writes it (api::ToJson, indented).
 Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool json,
                        std::ostream& out);
 
@@ -117,7 +118,7 @@ struct ExportOptions {
 // an interviewer line (turn 2k-1, the question's text, question_id set) and
 // a participant line (turn 2k, response_text). Simulated sessions have no
 // text: the result is empty for them (and for sessions without turns).
-std::vector<TranscriptLine> SessionTranscriptLines(const ApiSessionDetail& session);
+std::vector<TranscriptLine> SessionTranscriptLines(const api::SessionDetailBody& session);
 
 // Writes the live sessions among the selected ones to options.out_path as
 // JSONL that `screener-lab import` accepts; simulated sessions and sessions

@@ -1,6 +1,7 @@
 // screener interview: a live screening at the terminal.
 #include <cstdio>
 #include <istream>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 
@@ -21,11 +22,11 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::string PredictionLine(const ApiPrediction& p) {
+std::string PredictionLine(const api::PredictionBody& p) {
   char buf[256];
-  if (!p.p_mci) return "  no prediction yet";
+  if (p.label.empty()) return "  no prediction yet";
   std::snprintf(buf, sizeof buf, "  P(MCI) %.3f -> %s   tau %d   confident %d turn%s in a row",
-                *p.p_mci, p.label.c_str(), p.tau, p.confident_streak,
+                p.p_mci, p.label.c_str(), p.tau, p.confident_streak,
                 p.confident_streak == 1 ? "" : "s");
   std::string line = buf;
   if (p.early_stop)
@@ -62,18 +63,18 @@ std::optional<std::string> ReadAnswer(std::istream& in, std::ostream& talk, bool
 Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
                     std::ostream& out, std::ostream& err) {
   std::ostream& talk = options.json ? err : out;
-  ApiCreateSession request;
+  api::CreateSessionRequest request;
   request.participant_ref = options.participant_ref;
   request.mode = "live";
   request.max_turns = options.max_turns;
-  SCREENER_ASSIGN_OR_RETURN(ApiSessionCreated created, api.CreateSession(request));
+  SCREENER_ASSIGN_OR_RETURN(api::SessionCreatedBody created, api.CreateSession(request));
   const std::string id = created.summary.session_id;
   talk << "session " << id << " (live, up to " << created.summary.max_turns
        << " questions after the greeting). Answer each question on one line; Ctrl-D or Ctrl-C ends "
           "it.\n";
 
-  ApiNextQuestion next = created.next_question;
-  std::optional<ApiPrediction> prediction;
+  api::NextQuestionBody next = created.next_question;
+  std::optional<api::PredictionBody> prediction;
   std::string last_question;
   bool eof = false;
   auto interrupted = [&] { return options.interrupted != nullptr && *options.interrupted != 0; };
@@ -89,7 +90,7 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
       eof = true;
       break;
     }
-    auto result = api.PostTurn(id, next.turn, next.question.id, *answer);
+    auto result = api.PostTurn(id, {next.turn, next.question.id, *answer});
     if (!result.ok()) {
       (void)api.EndSession(id, interrupted() ? "interrupted" : "client error");
       if (interrupted()) return Status::Cancelled("interrupted: session " + id + " ended");
@@ -102,12 +103,12 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
   }
   const bool stopped = interrupted();
   const std::string reason = stopped ? "interrupted" : eof ? "eof" : DoneReason(last_question);
-  SCREENER_ASSIGN_OR_RETURN(ApiSessionEnded ended, api.EndSession(id, reason));
+  SCREENER_ASSIGN_OR_RETURN(api::SessionEndedBody ended, api.EndSession(id, reason));
   if (ended.prediction) prediction = ended.prediction;
   talk << "\nsession " << id << " ended (" << reason << ")";
-  if (prediction && prediction->p_mci) {
+  if (prediction && !prediction->label.empty()) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, ": P(MCI) %.3f -> %s after %d turn%s", *prediction->p_mci,
+    std::snprintf(buf, sizeof buf, ": P(MCI) %.3f -> %s after %d turn%s", prediction->p_mci,
                   prediction->label.c_str(), prediction->turns, prediction->turns == 1 ? "" : "s");
     talk << buf;
   } else {
@@ -120,7 +121,9 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
     j["participant_ref"] = options.participant_ref;
     j["end_reason"] = reason;
     j["status"] = ended.summary.status;
-    j["prediction"] = prediction ? PredictionJson(*prediction) : nlohmann::ordered_json(nullptr);
+    // The prediction exactly as the server writes it (api::ToJson).
+    j["prediction"] = prediction ? nlohmann::ordered_json::parse(api::ToJson(*prediction))
+                                 : nlohmann::ordered_json(nullptr);
     out << j.dump(2) << "\n";
   }
   if (stopped) return Status::Cancelled("interrupted: session " + id + " ended");

@@ -1,6 +1,7 @@
 // screener sessions list | show | export.
 #include <cstdio>
 #include <ctime>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
 #include <string>
@@ -24,20 +25,10 @@ std::string FormatTime(std::int64_t ms) {
 
 std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
 
-ordered_json ListItemJson(const ApiSessionSummary& s) {
-  return {{"session_id", s.session_id},
-          {"participant_ref", s.participant_ref},
-          {"mode", s.mode},
-          {"status", s.status},
-          {"max_turns", s.max_turns},
-          {"bundle_id", s.bundle_id},
-          {"created_ms", s.created_ms}};
-}
-
-std::string PredictionText(const ApiPrediction& p) {
-  if (!p.p_mci) return "none yet";
+std::string PredictionText(const api::PredictionBody& p) {
+  if (p.label.empty()) return "none yet";
   char buf[160];
-  std::snprintf(buf, sizeof buf, "P(MCI) %.3f -> %s after %d turn%s, tau %d%s", *p.p_mci,
+  std::snprintf(buf, sizeof buf, "P(MCI) %.3f -> %s after %d turn%s, tau %d%s", p.p_mci,
                 p.label.c_str(), p.turns, p.turns == 1 ? "" : "s", p.tau,
                 p.early_stop ? ", early stop suggested" : "");
   return buf;
@@ -46,18 +37,17 @@ std::string PredictionText(const ApiPrediction& p) {
 }  // namespace
 
 Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {
-  SCREENER_ASSIGN_OR_RETURN(std::vector<ApiSessionSummary> sessions, api.ListSessions());
+  SCREENER_ASSIGN_OR_RETURN(std::vector<api::SessionListItemBody> sessions, api.ListSessions());
   if (json) {
-    ordered_json items = ordered_json::array();
-    for (const ApiSessionSummary& s : sessions) items.push_back(ListItemJson(s));
-    out << ordered_json{{"sessions", items}}.dump(2) << "\n";
+    // Every page in one: a SessionList body as the server writes its last page.
+    out << IndentJson(api::ToJson(api::SessionListBody{sessions, ""})) << "\n";
     return Status::Ok();
   }
   char line[512];
   std::snprintf(line, sizeof line, "%-32s %-20s %-9s %-6s %9s %-20s %s\n", "session",
                 "participant_ref", "mode", "status", "max_turns", "created (UTC)", "bundle");
   out << line;
-  for (const ApiSessionSummary& s : sessions) {
+  for (const api::SessionListItemBody& s : sessions) {
     std::snprintf(line, sizeof line, "%-32s %-20s %-9s %-6s %9d %-20s %s\n", s.session_id.c_str(),
                   s.participant_ref.c_str(), s.mode.c_str(), s.status.c_str(), s.max_turns,
                   FormatTime(s.created_ms).c_str(), Short(s.bundle_id).c_str());
@@ -69,12 +59,12 @@ Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {
 
 Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool json,
                        std::ostream& out) {
-  SCREENER_ASSIGN_OR_RETURN(ApiSessionDetail d, api.GetSession(session_id));
+  SCREENER_ASSIGN_OR_RETURN(api::SessionDetailBody d, api.GetSession(session_id));
   if (json) {
-    out << d.raw.dump(2) << "\n";
+    out << IndentJson(api::ToJson(d)) << "\n";
     return Status::Ok();
   }
-  const ApiSessionSummary& s = d.summary;
+  const api::SessionSummaryBody& s = d.summary;
   out << "session " << s.session_id << "\n";
   out << "  participant_ref " << s.participant_ref << ", " << s.mode;
   if (!s.simulator.empty()) out << " (simulator " << s.simulator << ")";
@@ -82,7 +72,7 @@ Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool js
       << ", created " << FormatTime(s.created_ms) << "\n";
   if (d.prediction) out << "  prediction: " << PredictionText(*d.prediction) << "\n";
   if (!d.stale.empty()) out << "  stale: " << d.stale << "\n";
-  for (const ApiTranscriptTurn& t : d.transcript) {
+  for (const api::TranscriptEntryBody& t : d.transcript) {
     char p[64];
     std::snprintf(p, sizeof p, "P(MCI) %.3f, tau %d", t.p_mci, t.tau);
     out << "  [" << t.turn << "] " << t.question_id << ": " << t.question_text << "\n";
@@ -100,10 +90,10 @@ Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool js
   return Status::Ok();
 }
 
-std::vector<TranscriptLine> SessionTranscriptLines(const ApiSessionDetail& session) {
+std::vector<TranscriptLine> SessionTranscriptLines(const api::SessionDetailBody& session) {
   std::vector<TranscriptLine> lines;
   if (session.summary.mode != "live") return lines;
-  for (const ApiTranscriptTurn& t : session.transcript) {
+  for (const api::TranscriptEntryBody& t : session.transcript) {
     TranscriptLine q;
     q.participant = session.summary.participant_ref;
     q.conversation = session.summary.session_id;
@@ -130,8 +120,8 @@ Status RunSessionsExport(ScreeningApi& api, const ExportOptions& options, std::o
   if (options.out_path.empty()) return Status::InvalidArgument("--out FILE is required");
   std::vector<std::string> ids;
   if (options.all) {
-    SCREENER_ASSIGN_OR_RETURN(std::vector<ApiSessionSummary> sessions, api.ListSessions());
-    for (const ApiSessionSummary& s : sessions) ids.push_back(s.session_id);
+    SCREENER_ASSIGN_OR_RETURN(std::vector<api::SessionListItemBody> sessions, api.ListSessions());
+    for (const api::SessionListItemBody& s : sessions) ids.push_back(s.session_id);
   } else {
     std::set<std::string> seen;
     for (const std::string& id : options.session_ids)
@@ -143,7 +133,7 @@ Status RunSessionsExport(ScreeningApi& api, const ExportOptions& options, std::o
   long long lines = 0;
   ordered_json skipped = ordered_json::array();
   for (const std::string& id : ids) {
-    SCREENER_ASSIGN_OR_RETURN(ApiSessionDetail d, api.GetSession(id));
+    SCREENER_ASSIGN_OR_RETURN(api::SessionDetailBody d, api.GetSession(id));
     std::string why;
     if (d.summary.mode != "live") {
       why = "simulated: no text";

@@ -1,6 +1,7 @@
 // screener simulate: simulated screenings through the server.
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 
@@ -17,14 +18,15 @@ using ordered_json = nlohmann::ordered_json;
 // API caps max_turns at 35, so 1 + 35 answered turns is the real maximum.
 constexpr int kMaxTurnsGuard = 1000;
 
-Result<SimulationResult> SimulateOne(ScreeningApi& api, const ApiModelParticipant& participant,
+Result<SimulationResult> SimulateOne(ScreeningApi& api,
+                                     const api::ModelParticipantBody& participant,
                                      const std::optional<int>& max_turns) {
-  ApiCreateSession request;
+  api::CreateSessionRequest request;
   request.participant_ref = participant.id;
   request.mode = "simulated";
   request.simulator = participant.id;
   request.max_turns = max_turns;
-  SCREENER_ASSIGN_OR_RETURN(ApiSessionCreated created, api.CreateSession(request));
+  SCREENER_ASSIGN_OR_RETURN(api::SessionCreatedBody created, api.CreateSession(request));
   SimulationResult result;
   result.participant = participant.id;
   if (participant.label == "MCI") result.label = 1;
@@ -35,24 +37,24 @@ Result<SimulationResult> SimulateOne(ScreeningApi& api, const ApiModelParticipan
     (void)api.EndSession(id, "client error");
     return s;
   };
-  ApiNextQuestion next = created.next_question;
+  api::NextQuestionBody next = created.next_question;
   std::string last_question;
-  std::optional<ApiPrediction> prediction;
+  std::optional<api::PredictionBody> prediction;
   for (int guard = 0; !next.done; ++guard) {
     if (guard >= kMaxTurnsGuard)
       return abandon(Status::Internal("the server never finished session " + id));
-    auto turn = api.PostTurn(id, next.turn, next.question.id, std::nullopt);
+    auto turn = api.PostTurn(id, {next.turn, next.question.id, ""});
     if (!turn.ok()) return abandon(turn.status());
     last_question = next.question.id;
     prediction = turn->prediction;
     next = turn->next_question;
   }
   result.end_reason = DoneReason(last_question);
-  SCREENER_ASSIGN_OR_RETURN(ApiSessionEnded ended, api.EndSession(id, result.end_reason));
+  SCREENER_ASSIGN_OR_RETURN(api::SessionEndedBody ended, api.EndSession(id, result.end_reason));
   if (ended.prediction) prediction = ended.prediction;
   if (prediction) {
     result.turns = prediction->turns;
-    result.p_mci = prediction->p_mci;
+    if (!prediction->label.empty()) result.p_mci = prediction->p_mci;
     result.predicted = prediction->label;
     result.early_stop = prediction->early_stop;
   }
@@ -96,13 +98,13 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
                    std::ostream& err) {
   if (!options.all && options.participants.empty())
     return Status::InvalidArgument("give --participant ID or --all");
-  SCREENER_ASSIGN_OR_RETURN(ApiModel model, api.GetModel());
-  std::vector<ApiModelParticipant> chosen;
+  SCREENER_ASSIGN_OR_RETURN(api::ModelBody model, api.GetModel());
+  std::vector<api::ModelParticipantBody> chosen;
   if (options.all) {
     chosen = model.participants;
   } else {
-    std::map<std::string, const ApiModelParticipant*> by_id;
-    for (const ApiModelParticipant& p : model.participants) by_id[p.id] = &p;
+    std::map<std::string, const api::ModelParticipantBody*> by_id;
+    for (const api::ModelParticipantBody& p : model.participants) by_id[p.id] = &p;
     for (const std::string& id : options.participants) {
       auto it = by_id.find(id);
       if (it == by_id.end())
