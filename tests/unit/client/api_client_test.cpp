@@ -2,88 +2,26 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/unit/client/scripted_server.h"
 
 namespace screener::client {
 namespace {
 
-using json = nlohmann::json;
 using testing::JsonResponse;
 using testing::Reply;
 using testing::Request;
 using testing::ScriptedServer;
 
-TEST(ApiWireTest, ParsesNextQuestionDoneAndPending) {
-  auto done = ParseNextQuestion(json::parse(R"({"done":true})"));
-  ASSERT_TRUE(done.ok());
-  EXPECT_TRUE(done->done);
-  auto n = ParseNextQuestion(json::parse(
-      R"({"done":false,"turn":2,"question":{"id":"hobbies.any","text":"Any hobbies?","category":"hobbies"},
-          "candidates":[{"id":"hobbies.any","q_value":-3.5}],"masked_categories":[]})"));
-  ASSERT_TRUE(n.ok()) << n.status().ToString();
-  EXPECT_EQ(n->turn, 2);
-  EXPECT_EQ(n->question.id, "hobbies.any");
-  EXPECT_EQ(n->question.text, "Any hobbies?");
-  auto bad = ParseNextQuestion(json::parse(R"({"done":false,"turn":"2"})"));
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("'turn'"), std::string::npos);
-}
+// The bodies' readers and writers are common/api's (tests/unit/common/api);
+// here: that the client sends them and reads the answers through them.
 
-TEST(ApiWireTest, ParsesPredictionsWithAndWithoutScores) {
-  auto none = ParsePrediction(json::parse(
-      R"({"turns":0,"label":null,"p_mci":null,"p_nl":null,"tau":0,"confident_streak":0,"early_stop":false})"));
-  ASSERT_TRUE(none.ok());
-  EXPECT_FALSE(none->p_mci.has_value());
-  EXPECT_EQ(none->label, "");
-  auto p = ParsePrediction(json::parse(
-      R"({"turns":3,"label":"MCI","p_mci":0.7,"p_nl":0.3,"tau":2,"confident_streak":2,"early_stop":true})"));
-  ASSERT_TRUE(p.ok());
-  EXPECT_DOUBLE_EQ(*p->p_mci, 0.7);
-  EXPECT_TRUE(p->early_stop);
-  const auto back = PredictionJson(*p);
-  EXPECT_EQ(back["label"], "MCI");
-  EXPECT_EQ(back["tau"], 2);
-  EXPECT_TRUE(PredictionJson(*none)["p_mci"].is_null());
-}
-
-TEST(ApiWireTest, ParsesSessionDetailAndModel) {
-  const json detail = json::parse(R"({
-    "session_id":"abc","participant_ref":"P-1","mode":"live","max_turns":3,"status":"ended",
-    "bundle_id":"b1","created_ms":1000,"turns":1,
-    "transcript":[{"turn":1,"question_id":"greetings.how_are_you","question_text":"How are you?",
-                   "response_text":"fine","p_mci":0.4,"tau":0}]})");
-  auto d = ParseSessionDetail(detail);
-  ASSERT_TRUE(d.ok()) << d.status().ToString();
-  EXPECT_EQ(d->summary.session_id, "abc");
-  EXPECT_EQ(d->summary.turns, 1);
-  ASSERT_EQ(d->transcript.size(), 1u);
-  EXPECT_EQ(d->transcript[0].response_text, "fine");
-  EXPECT_FALSE(d->prediction.has_value());
-  EXPECT_EQ(d->raw, detail);
-
-  auto m = ParseModel(json::parse(
-      R"({"bundle_id":"b1","participants":[{"id":"P001","label":"MCI","file":"simulators/0000.bin","turns":9}]})"));
-  ASSERT_TRUE(m.ok());
-  ASSERT_EQ(m->participants.size(), 1u);
-  EXPECT_EQ(m->participants[0].label, "MCI");
-  EXPECT_FALSE(ParseModel(json::parse(R"({"bundle_id":"b1"})")).ok());
-}
-
-TEST(ApiWireTest, RequestBodiesFollowTheSchemas) {
-  ApiCreateSession live;
-  live.participant_ref = "P";
-  EXPECT_EQ(CreateSessionJson(live), json::parse(R"({"participant_ref":"P","mode":"live"})"));
-  ApiCreateSession sim;
-  sim.participant_ref = "P";
-  sim.mode = "simulated";
-  sim.simulator = "P001";
-  sim.max_turns = 5;
-  EXPECT_EQ(CreateSessionJson(sim),
-            json::parse(
-                R"({"participant_ref":"P","mode":"simulated","simulator":"P001","max_turns":5})"));
-  EXPECT_EQ(PostTurnJson(2, "q", std::nullopt), json::parse(R"({"turn":2,"question_id":"q"})"));
-  EXPECT_EQ(PostTurnJson(1, "q", std::string("hi")),
-            json::parse(R"({"turn":1,"question_id":"q","response_text":"hi"})"));
+TEST(ApiWireTest, IndentKeepsKeysOrderAndNumbers) {
+  const std::string body = R"({"turns":3,"label":"MCI","p_mci":0.7123456789012345,"tau":2})";
+  const std::string indented = IndentJson(body);
+  EXPECT_NE(indented.find("\n  \"turns\": 3,\n  \"label\""), std::string::npos) << indented;
+  EXPECT_EQ(nlohmann::ordered_json::parse(indented).dump(), body);
 }
 
 TEST(ApiWireTest, PathSegmentsAndEndReasons) {
@@ -160,6 +98,27 @@ TEST(HttpScreeningApiTest, ErrorsCarryTheProblemDetail) {
   auto n = api->GetNextQuestion("x");
   ASSERT_FALSE(n.ok());
   EXPECT_NE(n.status().message().find("not JSON"), std::string::npos);
+}
+
+TEST(HttpScreeningApiTest, SendsTheRequestBodiesAndNamesTheRequestInAnswerErrors) {
+  std::vector<std::string> bodies;
+  ScriptedServer server([&](const Request& req, int) {
+    bodies.push_back(req.body());
+    if (req.target() == "/v1/sessions/s%2F1/end") return Reply{JsonResponse(200, R"({"turn":1})")};
+    return Reply{JsonResponse(200, R"({"turn":2,"prediction":{"turns":1,"tau":0}})")};
+  });
+  auto api = Api(server.url());
+  auto turn = api->PostTurn("s/1", {2, "q.a", ""});
+  ASSERT_FALSE(turn.ok());
+  EXPECT_EQ(turn.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(turn.status().message(),
+            "unexpected answer from the server to POST /v1/sessions/s%2F1/turns: TurnResult field "
+            "'next_question' must be an object");
+  auto ended = api->EndSession("s/1", "budget");
+  ASSERT_FALSE(ended.ok());
+  EXPECT_NE(ended.status().message().find("SessionEnded field 'session_id'"), std::string::npos);
+  EXPECT_EQ(bodies, (std::vector<std::string>{R"({"turn":2,"question_id":"q.a"})",
+                                              R"({"reason":"budget"})"}));
 }
 
 }  // namespace

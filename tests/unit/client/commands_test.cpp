@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/unit/test_paths.h"
@@ -19,22 +20,22 @@ using json = nlohmann::json;
 class FakeApi : public ScreeningApi {
  public:
   struct Session {
-    ApiSessionSummary summary;
-    std::vector<ApiTranscriptTurn> turns;
+    api::SessionSummaryBody summary;
+    std::vector<api::TranscriptEntryBody> turns;
     std::string end_reason;
     double p = 0.5;
   };
-  std::vector<ApiModelParticipant> participants;
+  std::vector<api::ModelParticipantBody> participants;
   std::map<std::string, Session> sessions;
   std::vector<std::string> order;
-  std::vector<std::optional<std::string>> posted_texts;
+  std::vector<std::string> posted_texts;
   Status fail_posts = Status::Ok();
 
   static inline const std::vector<std::string> kScript = {"greetings.how_are_you", "q.a", "q.b",
                                                           "goodbye"};
 
-  ApiNextQuestion Next(const Session& s) const {
-    ApiNextQuestion n;
+  api::NextQuestionBody Next(const Session& s) const {
+    api::NextQuestionBody n;
     const int answered = static_cast<int>(s.turns.size());
     const bool said_goodbye = answered > 0 && s.turns.back().question_id == "goodbye";
     if (s.summary.status != "open" || said_goodbye || answered >= 1 + s.summary.max_turns ||
@@ -46,8 +47,8 @@ class FakeApi : public ScreeningApi {
     n.question = {kScript[answered], "text of " + kScript[answered], "x"};
     return n;
   }
-  ApiPrediction Prediction(const Session& s) const {
-    ApiPrediction p;
+  api::PredictionBody Prediction(const Session& s) const {
+    api::PredictionBody p;
     p.turns = static_cast<int>(s.turns.size());
     if (p.turns > 0) {
       p.p_mci = s.p;
@@ -60,54 +61,61 @@ class FakeApi : public ScreeningApi {
     return p;
   }
 
-  Result<ApiModel> GetModel() override { return ApiModel{"bundle-1", participants}; }
-  Result<ApiSessionCreated> CreateSession(const ApiCreateSession& r) override {
+  Result<api::ModelBody> GetModel() override { return api::ModelBody{"bundle-1", participants}; }
+  Result<api::SessionCreatedBody> CreateSession(const api::CreateSessionRequest& r) override {
     Session s;
     s.summary.session_id = "s" + std::to_string(sessions.size() + 1);
     s.summary.participant_ref = r.participant_ref;
-    s.summary.mode = r.mode;
-    s.summary.simulator = r.simulator;
-    s.summary.max_turns = r.max_turns.value_or(35);
+    s.summary.mode = r.mode.value_or("live");
+    s.summary.simulator = r.simulator.value_or("");
+    s.summary.max_turns = static_cast<int>(r.max_turns.value_or(35));
     s.summary.status = "open";
     s.summary.bundle_id = "bundle-1";
-    s.p = !r.simulator.empty() && r.simulator[0] == 'M' ? 0.9 : 0.2;
+    s.p = s.summary.simulator.starts_with("M") ? 0.9 : 0.2;
     order.push_back(s.summary.session_id);
     auto& stored = sessions[s.summary.session_id] = s;
-    return ApiSessionCreated{stored.summary, Next(stored)};
+    return api::SessionCreatedBody{stored.summary, Next(stored)};
   }
-  Result<ApiNextQuestion> GetNextQuestion(const std::string& id) override {
+  Result<api::NextQuestionBody> GetNextQuestion(const std::string& id) override {
     return Next(sessions.at(id));
   }
-  Result<ApiTurnResult> PostTurn(const std::string& id, int turn, const std::string& question_id,
-                                 const std::optional<std::string>& text) override {
+  Result<api::TurnResultBody> PostTurn(const std::string& id,
+                                       const api::TurnRequest& turn) override {
     if (!fail_posts.ok()) return fail_posts;
     Session& s = sessions.at(id);
-    const ApiNextQuestion n = Next(s);
-    if (n.done || n.turn != turn || n.question.id != question_id)
+    const api::NextQuestionBody n = Next(s);
+    if (n.done || n.turn != turn.turn || n.question.id != turn.question_id)
       return Status::FailedPrecondition("409 Conflict");
-    posted_texts.push_back(text);
-    s.turns.push_back({turn, question_id, n.question.text, text.value_or(""), s.p, turn});
-    return ApiTurnResult{turn, Prediction(s), Next(s)};
+    posted_texts.push_back(turn.response_text);
+    s.turns.push_back({n.turn, turn.question_id, n.question.text, turn.response_text, s.p, n.turn});
+    s.summary.turns = s.turns.size();
+    return api::TurnResultBody{turn.turn, Prediction(s), Next(s)};
   }
-  Result<ApiSessionEnded> EndSession(const std::string& id, const std::string& reason) override {
+  Result<api::SessionEndedBody> EndSession(const std::string& id,
+                                           const std::string& reason) override {
     Session& s = sessions.at(id);
     if (s.summary.status != "open") return Status::FailedPrecondition("already ended");
     s.summary.status = "ended";
     s.end_reason = reason;
-    return ApiSessionEnded{s.summary, Prediction(s)};
+    return api::SessionEndedBody{s.summary, Prediction(s)};
   }
-  Result<ApiSessionDetail> GetSession(const std::string& id) override {
+  Result<api::SessionDetailBody> GetSession(const std::string& id) override {
     auto it = sessions.find(id);
     if (it == sessions.end()) return Status::NotFound("no session " + id);
-    ApiSessionDetail d;
+    api::SessionDetailBody d;
     d.summary = it->second.summary;
     d.transcript = it->second.turns;
-    d.raw = {{"session_id", id}};
+    d.prediction = Prediction(it->second);
+    d.next_question = Next(it->second);
     return d;
   }
-  Result<std::vector<ApiSessionSummary>> ListSessions() override {
-    std::vector<ApiSessionSummary> out;
-    for (const auto& id : order) out.push_back(sessions.at(id).summary);
+  Result<std::vector<api::SessionListItemBody>> ListSessions() override {
+    std::vector<api::SessionListItemBody> out;
+    for (const auto& id : order) {
+      const api::SessionSummaryBody& s = sessions.at(id).summary;
+      out.push_back({s.session_id, s.participant_ref, s.mode, s.status, s.max_turns, s.bundle_id,
+                     s.created_ms});
+    }
     return out;
   }
 };
@@ -209,7 +217,7 @@ TEST(SimulateTest, AllRunsEveryParticipantWithoutTextAndReportsJson) {
   o.max_turns = 2;
   std::ostringstream out, err;
   ASSERT_TRUE(RunSimulate(api, o, out, err).ok());
-  for (const auto& t : api.posted_texts) EXPECT_FALSE(t.has_value());
+  for (const auto& t : api.posted_texts) EXPECT_EQ(t, "");  // simulated: no text
   ASSERT_EQ(api.sessions.size(), 3u);
   for (const auto& [id, s] : api.sessions) {
     EXPECT_EQ(s.summary.mode, "simulated");
@@ -241,7 +249,7 @@ TEST(SimulateTest, AnUnknownParticipantIsRefusedBeforeAnySession) {
 // ---------------------------------------------------------------- sessions
 
 TEST(SessionsTest, TranscriptLinesAlternateAndParseBack) {
-  ApiSessionDetail d;
+  api::SessionDetailBody d;
   d.summary.session_id = "s1";
   d.summary.participant_ref = "P-7";
   d.summary.mode = "live";
@@ -309,6 +317,33 @@ TEST(SessionsTest, ListAndShowAsJson) {
   ASSERT_TRUE(RunSessionsShow(api, "s1", false, shown).ok());
   EXPECT_NE(shown.str().find("[1] greetings.how_are_you"), std::string::npos);
   EXPECT_EQ(RunSessionsShow(api, "nope", true, shown).code(), StatusCode::kNotFound);
+}
+
+// The --json outputs hold the bodies exactly as the server writes them
+// (api::ToJson), only indented: compacted again they are the same bytes.
+TEST(SessionsTest, JsonOutputsAreTheServersBodies) {
+  using ordered = nlohmann::ordered_json;
+  FakeApi api;
+  std::istringstream in("hi\nI walk my dog\n");
+  std::ostringstream talk, result;
+  InterviewOptions io;
+  io.json = true;
+  ASSERT_TRUE(RunInterview(api, io, in, result, talk).ok());
+  api::PredictionBody last = api.Prediction(api.sessions.at("s1"));
+  EXPECT_EQ(ordered::parse(result.str())["prediction"].dump(), api::ToJson(last));
+
+  std::ostringstream shown;
+  ASSERT_TRUE(RunSessionsShow(api, "s1", true, shown).ok());
+  auto detail = api.GetSession("s1");
+  ASSERT_TRUE(detail.ok());
+  EXPECT_EQ(shown.str(), IndentJson(api::ToJson(*detail)) + "\n");
+  EXPECT_EQ(ordered::parse(shown.str()).dump(), api::ToJson(*detail));
+
+  std::ostringstream listed;
+  ASSERT_TRUE(RunSessionsList(api, true, listed).ok());
+  auto items = api.ListSessions();
+  ASSERT_TRUE(items.ok());
+  EXPECT_EQ(ordered::parse(listed.str()).dump(), api::ToJson(api::SessionListBody{*items, ""}));
 }
 
 }  // namespace
