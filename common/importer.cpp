@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <set>
 #include <unordered_map>
@@ -217,6 +218,231 @@ Status CheckOutputDir(const std::string& out_dir) {
   return Status::Ok();
 }
 
+// Compiles --participant-pattern; an empty pattern leaves `pattern` unset.
+Status CompileParticipantPattern(const std::string& spec, std::optional<std::regex>* pattern) {
+  if (spec.empty()) return Status::Ok();
+  try {
+    pattern->emplace(spec, std::regex::ECMAScript);
+  } catch (const std::regex_error& e) {
+    return Status::InvalidArgument("--participant-pattern: invalid regex: " +
+                                   std::string(e.what()));
+  }
+  return Status::Ok();
+}
+
+// A CHAT conversation is named by its file stem; stems that occur in
+// several folders (Pitt's cookie/001-0.cha, recall/001-0.cha) are
+// qualified by their folder so they stay separate conversations.
+std::map<std::string, int> CountChatStems(const std::vector<std::string>& files) {
+  std::map<std::string, int> stem_count;
+  for (const std::string& f : files)
+    if (fs::path(f).extension() == ".cha") ++stem_count[fs::path(f).stem().string()];
+  return stem_count;
+}
+
+// Stage 1: reads every input file into the collector; returns the bytes read.
+Result<std::size_t> ReadAllInputs(const ImportOptions& options, const std::regex* pattern,
+                                  Collector* c, ImportReport* report) {
+  const std::map<std::string, int> stem_count = CountChatStems(c->files_);
+  std::size_t input_bytes = 0;
+  for (std::uint32_t f = 0; f < c->files_.size(); ++f) {
+    const std::string& path = c->files_[f];
+    SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+    ++report->files;
+    input_bytes += text.size();
+    if (fs::path(path).extension() == ".cha") {
+      SCREENER_RETURN_IF_ERROR(ReadChat(path, f, text, ChatConversationId(path, stem_count),
+                                        options, pattern, c, report));
+    } else {
+      SCREENER_RETURN_IF_ERROR(ReadJsonl(path, f, text, c, report));
+    }
+  }
+  return input_bytes;
+}
+
+// Stage 2: reads the labels file (if any); participants without a label are
+// a problem and, when skipped, land in `dropped`.
+Status ReadImportLabels(const ImportOptions& options, Collector* c, ImportReport* report,
+                        std::map<std::string, Label>* labels, std::set<std::string>* dropped) {
+  if (options.labels_path.empty()) return Status::Ok();
+  std::vector<std::pair<std::size_t, std::string>> bad_rows;
+  SCREENER_ASSIGN_OR_RETURN(
+      *labels, ReadLabels(options.labels_path, options.skip_bad ? &bad_rows : nullptr));
+  for (auto& [line, problem] : bad_rows)
+    report->skipped.push_back({options.labels_path, line, std::move(problem)});
+  std::set<std::string> seen;
+  for (const Conversation& conv : c->conversations_) {
+    if (!seen.insert(conv.participant).second) continue;
+    if (!labels->count(conv.participant)) {
+      SCREENER_RETURN_IF_ERROR(c->Problem(
+          options.labels_path, 0, "missing label for participant \"" + conv.participant + "\""));
+      dropped->insert(conv.participant);
+    }
+  }
+  for (const auto& [p, _] : *labels)
+    if (!seen.count(p)) report->labels_without_transcripts.push_back(p);
+  return Status::Ok();
+}
+
+// Sorts a conversation by turn and drops repeated turn numbers: the later
+// line (in reading order) is the duplicate.
+Status SortAndDropDuplicateTurns(Collector* c, Conversation* conv) {
+  std::vector<RawLine>& lines = conv->lines;
+  std::stable_sort(lines.begin(), lines.end(),
+                   [](const RawLine& a, const RawLine& b) { return a.line.turn < b.line.turn; });
+  for (std::size_t i = 1; i < lines.size();) {
+    const RawLine& prev = lines[i - 1];
+    const RawLine& cur = lines[i];
+    if (cur.line.turn != prev.line.turn) {
+      ++i;
+      continue;
+    }
+    SCREENER_RETURN_IF_ERROR(c->Problem(c->files_[cur.file], cur.line_no,
+                                        "duplicate turn " + std::to_string(cur.line.turn) +
+                                            " in conversation \"" + cur.line.conversation +
+                                            "\" (first at " + c->files_[prev.file] + ":" +
+                                            std::to_string(prev.line_no) + ")"));
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+  return Status::Ok();
+}
+
+// Merges consecutive utterances of one speaker.
+std::vector<TranscriptLine> MergeSpeakerRuns(Conversation* conv, ImportReport* report) {
+  std::vector<TranscriptLine> merged;
+  merged.reserve(conv->lines.size());
+  for (RawLine& raw : conv->lines) {
+    if (!merged.empty() && merged.back().speaker == raw.line.speaker) {
+      TranscriptLine& prev = merged.back();
+      if (!raw.line.text.empty()) {
+        if (!prev.text.empty()) prev.text.push_back(' ');
+        prev.text += raw.line.text;
+      }
+      if (!raw.line.question_id.empty()) prev.question_id = raw.line.question_id;
+      ++report->merged;
+      continue;
+    }
+    merged.push_back(std::move(raw.line));
+  }
+  return merged;
+}
+
+// State of stage 3 shared across conversations.
+struct TurnMapping {
+  const QuestionCatalogue& catalogue;
+  QuestionMapper& mapper;
+  ImportReport* report;
+  double score_sum = 0;
+  std::int64_t scored = 0;
+};
+
+// Gives an interviewer turn its question (given or mapped) and counts it;
+// `topic` is the conversation's current topic, updated here.
+void MapInterviewerTurn(TranscriptLine* l, std::string* topic, TurnMapping* m) {
+  const QuestionCatalogue& catalogue = m->catalogue;
+  ImportReport* report = m->report;
+  std::size_t q;
+  if (!l->question_id.empty()) {
+    ++report->given_question_ids;
+    q = *catalogue.IndexOf(l->question_id);
+  } else {
+    QuestionMapping qm = m->mapper.MapCached(l->text, *topic);
+    q = qm.question;
+    m->score_sum += qm.score;
+    ++m->scored;
+    int bin = std::clamp(static_cast<int>(qm.score * 10), 0, 9);
+    ++report->score_histogram[bin];
+    if (qm.below_threshold)
+      ++report->below_threshold;
+    else
+      ++report->mapped;
+    l->question_id = catalogue.question(q).id;
+  }
+  ++report->per_category[std::string(CategoryName(catalogue.question(q).category))];
+  std::string_view t = m->mapper.TopicOfQuestion(q);
+  if (!t.empty() && catalogue.question(q).category != Category::kUnspecified) *topic = t;
+}
+
+// Renumbers a merged conversation's turns, maps its questions and appends
+// its lines to `out`.
+void AppendConversation(std::vector<TranscriptLine>* merged, TurnMapping* m, std::string* out) {
+  ImportReport* report = m->report;
+  std::string topic;
+  std::int64_t turn = 0;
+  for (std::size_t i = 0; i < merged->size(); ++i) {
+    TranscriptLine& l = (*merged)[i];
+    l.turn = ++turn;
+    if (l.speaker == Speaker::kInterviewer) {
+      ++report->turns;
+      if (i + 1 < merged->size()) ++report->answered_turns;
+      MapInterviewerTurn(&l, &topic, m);
+    } else if (i == 0 || (*merged)[i - 1].speaker != Speaker::kInterviewer) {
+      ++report->unprompted_responses;
+    }
+    *out += FormatTranscriptLine(l);
+    out->push_back('\n');
+  }
+  report->utterances += static_cast<std::int64_t>(merged->size());
+}
+
+// Stage 3: turn construction and mapping, conversation by conversation in
+// input order; fills `out` and the set of participants kept.
+Status BuildTranscripts(const QuestionCatalogue& catalogue, const ImportOptions& options,
+                        const std::set<std::string>& dropped, std::size_t input_bytes, Collector* c,
+                        ImportReport* report, std::string* out,
+                        std::set<std::string>* participants) {
+  QuestionMapper mapper(catalogue, options.mapper);
+  TurnMapping mapping{catalogue, mapper, report};
+  // Output is about the input's size plus ids: one allocation, no regrowth.
+  out->reserve(input_bytes + input_bytes / 4);
+  for (Conversation& conv : c->conversations_) {
+    if (dropped.count(conv.participant) || conv.lines.empty()) continue;
+    SCREENER_RETURN_IF_ERROR(SortAndDropDuplicateTurns(c, &conv));
+    std::vector<TranscriptLine> merged = MergeSpeakerRuns(&conv, report);
+    participants->insert(conv.participant);
+    ++report->conversations;
+    AppendConversation(&merged, &mapping, out);
+  }
+  report->participants = static_cast<int>(participants->size());
+  report->mean_score =
+      mapping.scored ? mapping.score_sum / static_cast<double>(mapping.scored) : 0.0;
+  if (report->utterances == 0) return Status::InvalidArgument("no utterances to import");
+  return Status::Ok();
+}
+
+// The labels of imported participants, counted by label in the report.
+std::map<std::string, Label> KeepImportedLabels(const std::map<std::string, Label>& labels,
+                                                const std::set<std::string>& participants,
+                                                ImportReport* report) {
+  std::map<std::string, Label> kept_labels;
+  for (const auto& [p, l] : labels) {
+    if (!participants.count(p)) continue;
+    kept_labels.emplace(p, l);
+    ++report->labels[std::string(LabelName(l))];
+  }
+  return kept_labels;
+}
+
+// Stage 4: writes everything or nothing.
+Status WriteImportOutputs(const std::string& out_dir, const ImportOptions& options,
+                          const QuestionCatalogue& catalogue, const ImportReport& report,
+                          const std::string& transcripts,
+                          const std::map<std::string, Label>& kept_labels) {
+  SCREENER_RETURN_IF_ERROR(CheckOutputDir(out_dir));
+  const std::string dir = fs::path(out_dir).string();
+  const std::string labels_text = FormatLabels(kept_labels);
+  const std::string report_text = report.ToJson(options, catalogue);
+  std::vector<std::pair<std::string, std::string_view>> files = {
+      {dir + "/" + kTranscriptsFile, transcripts}, {dir + "/" + kReportFile, report_text}};
+  if (!options.labels_path.empty()) files.emplace_back(dir + "/" + kLabelsFile, labels_text);
+  SCREENER_RETURN_IF_ERROR(WriteFilesAtomically(files));
+  if (options.labels_path.empty()) {
+    std::error_code ec;
+    fs::remove(dir + "/" + kLabelsFile, ec);  // stale output of an earlier import
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ParseSpeakerRoles(const std::string& spec, std::map<std::string, SpeakerRole>* out) {
@@ -290,164 +516,20 @@ Result<ImportReport> ImportCorpus(const QuestionCatalogue& catalogue, const Impo
   Collector c(options, catalogue, &report);
   SCREENER_RETURN_IF_ERROR(ExpandInputs(options.inputs, &c.files_));
   std::optional<std::regex> pattern;
-  if (!options.participant_pattern.empty()) {
-    try {
-      pattern.emplace(options.participant_pattern, std::regex::ECMAScript);
-    } catch (const std::regex_error& e) {
-      return Status::InvalidArgument("--participant-pattern: invalid regex: " +
-                                     std::string(e.what()));
-    }
-  }
-
-  // A CHAT conversation is named by its file stem; stems that occur in
-  // several folders (Pitt's cookie/001-0.cha, recall/001-0.cha) are
-  // qualified by their folder so they stay separate conversations.
-  std::map<std::string, int> stem_count;
-  for (const std::string& f : c.files_)
-    if (fs::path(f).extension() == ".cha") ++stem_count[fs::path(f).stem().string()];
-
-  // 1. Read every file.
-  std::size_t input_bytes = 0;
-  for (std::uint32_t f = 0; f < c.files_.size(); ++f) {
-    const std::string& path = c.files_[f];
-    SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
-    ++report.files;
-    input_bytes += text.size();
-    if (fs::path(path).extension() == ".cha") {
-      SCREENER_RETURN_IF_ERROR(ReadChat(path, f, text, ChatConversationId(path, stem_count),
-                                        options, pattern ? &*pattern : nullptr, &c, &report));
-    } else {
-      SCREENER_RETURN_IF_ERROR(ReadJsonl(path, f, text, &c, &report));
-    }
-  }
-
-  // 2. Labels.
+  SCREENER_RETURN_IF_ERROR(CompileParticipantPattern(options.participant_pattern, &pattern));
+  SCREENER_ASSIGN_OR_RETURN(std::size_t input_bytes,
+                            ReadAllInputs(options, pattern ? &*pattern : nullptr, &c, &report));
   std::map<std::string, Label> labels;
   std::set<std::string> dropped_participants;
-  if (!options.labels_path.empty()) {
-    std::vector<std::pair<std::size_t, std::string>> bad_rows;
-    SCREENER_ASSIGN_OR_RETURN(
-        labels, ReadLabels(options.labels_path, options.skip_bad ? &bad_rows : nullptr));
-    for (auto& [line, problem] : bad_rows)
-      report.skipped.push_back({options.labels_path, line, std::move(problem)});
-    std::set<std::string> seen;
-    for (const Conversation& conv : c.conversations_) {
-      if (!seen.insert(conv.participant).second) continue;
-      if (!labels.count(conv.participant)) {
-        SCREENER_RETURN_IF_ERROR(c.Problem(
-            options.labels_path, 0, "missing label for participant \"" + conv.participant + "\""));
-        dropped_participants.insert(conv.participant);
-      }
-    }
-    for (const auto& [p, _] : labels)
-      if (!seen.count(p)) report.labels_without_transcripts.push_back(p);
-  }
-
-  // 3. Turn construction and mapping, conversation by conversation in input order.
-  QuestionMapper mapper(catalogue, options.mapper);
+  SCREENER_RETURN_IF_ERROR(ReadImportLabels(options, &c, &report, &labels, &dropped_participants));
   std::string out;
-  // Output is about the input's size plus ids: one allocation, no regrowth.
-  out.reserve(input_bytes + input_bytes / 4);
   std::set<std::string> participants;
-  double score_sum = 0;
-  std::int64_t scored = 0;
-  for (Conversation& conv : c.conversations_) {
-    if (dropped_participants.count(conv.participant) || conv.lines.empty()) continue;
-    std::stable_sort(conv.lines.begin(), conv.lines.end(),
-                     [](const RawLine& a, const RawLine& b) { return a.line.turn < b.line.turn; });
-    // A turn number seen twice: the later line (in reading order) is the duplicate.
-    for (std::size_t i = 1; i < conv.lines.size();) {
-      const RawLine& prev = conv.lines[i - 1];
-      const RawLine& cur = conv.lines[i];
-      if (cur.line.turn != prev.line.turn) {
-        ++i;
-        continue;
-      }
-      SCREENER_RETURN_IF_ERROR(c.Problem(c.files_[cur.file], cur.line_no,
-                                         "duplicate turn " + std::to_string(cur.line.turn) +
-                                             " in conversation \"" + cur.line.conversation +
-                                             "\" (first at " + c.files_[prev.file] + ":" +
-                                             std::to_string(prev.line_no) + ")"));
-      conv.lines.erase(conv.lines.begin() + static_cast<std::ptrdiff_t>(i));
-    }
-    // Merge consecutive utterances of one speaker.
-    std::vector<TranscriptLine> merged;
-    merged.reserve(conv.lines.size());
-    for (RawLine& raw : conv.lines) {
-      if (!merged.empty() && merged.back().speaker == raw.line.speaker) {
-        TranscriptLine& prev = merged.back();
-        if (!raw.line.text.empty()) {
-          if (!prev.text.empty()) prev.text.push_back(' ');
-          prev.text += raw.line.text;
-        }
-        if (!raw.line.question_id.empty()) prev.question_id = raw.line.question_id;
-        ++report.merged;
-        continue;
-      }
-      merged.push_back(std::move(raw.line));
-    }
-    participants.insert(conv.participant);
-    ++report.conversations;
-    std::string topic;
-    std::int64_t turn = 0;
-    for (std::size_t i = 0; i < merged.size(); ++i) {
-      TranscriptLine& l = merged[i];
-      l.turn = ++turn;
-      if (l.speaker == Speaker::kInterviewer) {
-        ++report.turns;
-        if (i + 1 < merged.size()) ++report.answered_turns;
-        std::size_t q;
-        if (!l.question_id.empty()) {
-          ++report.given_question_ids;
-          q = *catalogue.IndexOf(l.question_id);
-        } else {
-          QuestionMapping m = mapper.MapCached(l.text, topic);
-          q = m.question;
-          score_sum += m.score;
-          ++scored;
-          int bin = std::clamp(static_cast<int>(m.score * 10), 0, 9);
-          ++report.score_histogram[bin];
-          if (m.below_threshold)
-            ++report.below_threshold;
-          else
-            ++report.mapped;
-          l.question_id = catalogue.question(q).id;
-        }
-        ++report.per_category[std::string(CategoryName(catalogue.question(q).category))];
-        std::string_view t = mapper.TopicOfQuestion(q);
-        if (!t.empty() && catalogue.question(q).category != Category::kUnspecified) topic = t;
-      } else if (i == 0 || merged[i - 1].speaker != Speaker::kInterviewer) {
-        ++report.unprompted_responses;
-      }
-      out += FormatTranscriptLine(l);
-      out.push_back('\n');
-    }
-    report.utterances += static_cast<std::int64_t>(merged.size());
-  }
-  report.participants = static_cast<int>(participants.size());
-  report.mean_score = scored ? score_sum / static_cast<double>(scored) : 0.0;
-  if (report.utterances == 0) return Status::InvalidArgument("no utterances to import");
-
-  std::map<std::string, Label> kept_labels;
-  for (const auto& [p, l] : labels) {
-    if (!participants.count(p)) continue;
-    kept_labels.emplace(p, l);
-    ++report.labels[std::string(LabelName(l))];
-  }
-
-  // 4. Write everything or nothing.
-  SCREENER_RETURN_IF_ERROR(CheckOutputDir(out_dir));
-  const std::string dir = fs::path(out_dir).string();
-  const std::string labels_text = FormatLabels(kept_labels);
-  const std::string report_text = report.ToJson(options, catalogue);
-  std::vector<std::pair<std::string, std::string_view>> files = {
-      {dir + "/" + kTranscriptsFile, out}, {dir + "/" + kReportFile, report_text}};
-  if (!options.labels_path.empty()) files.emplace_back(dir + "/" + kLabelsFile, labels_text);
-  SCREENER_RETURN_IF_ERROR(WriteFilesAtomically(files));
-  if (options.labels_path.empty()) {
-    std::error_code ec;
-    fs::remove(dir + "/" + kLabelsFile, ec);  // stale output of an earlier import
-  }
+  SCREENER_RETURN_IF_ERROR(BuildTranscripts(catalogue, options, dropped_participants, input_bytes,
+                                            &c, &report, &out, &participants));
+  const std::map<std::string, Label> kept_labels =
+      KeepImportedLabels(labels, participants, &report);
+  SCREENER_RETURN_IF_ERROR(
+      WriteImportOutputs(out_dir, options, catalogue, report, out, kept_labels));
   return report;
 }
 
