@@ -160,19 +160,19 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
   std::string error_;
 };
 
-// Fast path for the common shape of a line: one flat object whose string
-// values have no escapes or control bytes and whose "turn" is a plain
-// non-negative integer. Returns false on anything else (including every
-// error), and the caller then runs the exact nlohmann-based reader, which
-// stays the authority on what is valid and on error messages. About 10x
-// faster than the SAX reader on typical lines (docs/benchmarks.md).
-bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
+// Read position of the fast line reader over one line.
+struct FastCursor {
+  std::string_view s;
   std::size_t i = 0;
-  const std::size_t n = s.size();
-  auto ws = [&] {
+
+  bool At(char c) const { return i < s.size() && s[i] == c; }
+  void SkipSpace() {
+    const std::size_t n = s.size();
     while (i < n && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\n')) ++i;
-  };
-  auto str = [&](std::string_view* v) {
+  }
+  // A string with no escapes or control bytes, as a view into the line.
+  bool ReadPlainString(std::string_view* v) {
+    const std::size_t n = s.size();
     if (i >= n || s[i] != '"') return false;
     const std::size_t start = ++i;
     while (i < n) {
@@ -185,72 +185,62 @@ bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
     *v = s.substr(start, i - start);
     ++i;
     return true;
-  };
-  ws();
-  if (i >= n || s[i] != '{') return false;
-  ++i;
-  unsigned seen = 0;  // bit per field
-  std::string_view speaker;
-  for (bool first = true;; first = false) {
-    ws();
-    if (i < n && s[i] == '}' && first) return false;  // empty object: let the exact path explain
-    std::string_view key;
-    if (!str(&key)) return false;
-    ws();
-    if (i >= n || s[i] != ':') return false;
-    ++i;
-    ws();
-    unsigned bit;
-    if (key == "turn") {
-      bit = 1u << 2;
-      if (i >= n || s[i] < '0' || s[i] > '9') return false;
-      if (s[i] == '0' && i + 1 < n && s[i + 1] >= '0' && s[i + 1] <= '9') return false;
-      std::int64_t v = 0;
-      std::size_t digits = 0;
-      while (i < n && s[i] >= '0' && s[i] <= '9') {
-        v = v * 10 + (s[i] - '0');
-        ++i;
-        if (++digits > 17) return false;
-      }
-      if (i < n && (s[i] == '.' || s[i] == 'e' || s[i] == 'E')) return false;
-      out->turn = v;
-    } else {
-      std::string_view v;
-      if (!str(&v)) return false;
-      if (key == "participant") {
-        bit = 1u << 0;
-        out->participant.assign(v);
-      } else if (key == "conversation") {
-        bit = 1u << 1;
-        out->conversation.assign(v);
-      } else if (key == "speaker") {
-        bit = 1u << 3;
-        speaker = v;
-      } else if (key == "text") {
-        bit = 1u << 4;
-        out->text.assign(v);
-      } else if (key == "question_id") {
-        bit = 1u << 5;
-        out->question_id.assign(v);
-      } else {
-        return false;
-      }
-    }
-    if (seen & bit) return false;
-    seen |= bit;
-    ws();
-    if (i < n && s[i] == ',') {
-      ++i;
-      continue;
-    }
-    if (i < n && s[i] == '}') {
-      ++i;
-      break;
-    }
-    return false;
   }
-  ws();
-  if (i != n || (seen & 0x1f) != 0x1f) return false;
+  // A plain non-negative integer: no leading zero, fraction or exponent, at
+  // most 17 digits.
+  bool ReadPlainTurn(std::int64_t* turn) {
+    const std::size_t n = s.size();
+    if (i >= n || s[i] < '0' || s[i] > '9') return false;
+    if (s[i] == '0' && i + 1 < n && s[i + 1] >= '0' && s[i + 1] <= '9') return false;
+    std::int64_t v = 0;
+    std::size_t digits = 0;
+    while (i < n && s[i] >= '0' && s[i] <= '9') {
+      v = v * 10 + (s[i] - '0');
+      ++i;
+      if (++digits > 17) return false;
+    }
+    if (i < n && (s[i] == '.' || s[i] == 'e' || s[i] == 'E')) return false;
+    *turn = v;
+    return true;
+  }
+};
+
+// Reads the value of field `key` into `out` (the speaker into `speaker`) and
+// returns the field's bit; 0 for an unknown field or a value the fast path
+// does not take.
+inline unsigned ReadFastField(FastCursor& c, std::string_view key, TranscriptLine* out,
+                              std::string_view* speaker) {
+  if (key == "turn") return c.ReadPlainTurn(&out->turn) ? 1u << 2 : 0;
+  std::string_view v;
+  if (!c.ReadPlainString(&v)) return 0;
+  if (key == "participant") {
+    out->participant.assign(v);
+    return 1u << 0;
+  }
+  if (key == "conversation") {
+    out->conversation.assign(v);
+    return 1u << 1;
+  }
+  if (key == "speaker") {
+    *speaker = v;
+    return 1u << 3;
+  }
+  if (key == "text") {
+    out->text.assign(v);
+    return 1u << 4;
+  }
+  if (key == "question_id") {
+    out->question_id.assign(v);
+    return 1u << 5;
+  }
+  return 0;
+}
+
+// The checks after the closing brace: every required field seen, a known
+// speaker, non-empty ids, valid UTF-8, question_id only on interviewer lines.
+inline bool FinishFastLine(std::string_view s, unsigned seen, std::string_view speaker,
+                           TranscriptLine* out) {
+  if ((seen & 0x1f) != 0x1f) return false;
   if (speaker == "interviewer") {
     out->speaker = Speaker::kInterviewer;
   } else if (speaker == "participant") {
@@ -262,6 +252,47 @@ bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
   if (!IsValidUtf8(s)) return false;
   if ((seen & (1u << 5)) && out->speaker != Speaker::kInterviewer) return false;
   return true;
+}
+
+// Fast path for the common shape of a line: one flat object whose string
+// values have no escapes or control bytes and whose "turn" is a plain
+// non-negative integer. Returns false on anything else (including every
+// error), and the caller then runs the exact nlohmann-based reader, which
+// stays the authority on what is valid and on error messages. About 10x
+// faster than the SAX reader on typical lines (docs/benchmarks.md).
+bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
+  FastCursor c{s};
+  c.SkipSpace();
+  if (!c.At('{')) return false;
+  ++c.i;
+  unsigned seen = 0;  // bit per field
+  std::string_view speaker;
+  for (bool first = true;; first = false) {
+    c.SkipSpace();
+    if (first && c.At('}')) return false;  // empty object: let the exact path explain
+    std::string_view key;
+    if (!c.ReadPlainString(&key)) return false;
+    c.SkipSpace();
+    if (!c.At(':')) return false;
+    ++c.i;
+    c.SkipSpace();
+    const unsigned bit = ReadFastField(c, key, out, &speaker);
+    if (bit == 0 || (seen & bit)) return false;
+    seen |= bit;
+    c.SkipSpace();
+    if (c.At(',')) {
+      ++c.i;
+      continue;
+    }
+    if (c.At('}')) {
+      ++c.i;
+      break;
+    }
+    return false;
+  }
+  c.SkipSpace();
+  if (c.i != s.size()) return false;
+  return FinishFastLine(s, seen, speaker, out);
 }
 
 }  // namespace
@@ -541,16 +572,88 @@ Result<std::string> ReadFile(const std::string& path) {
 
 namespace screener {
 
+namespace {
+
+// Where each participant and conversation of the corpus being loaded sits,
+// and the previous line's conversation and turn.
+struct CorpusIndex {
+  std::unordered_map<std::string, std::size_t> participants;
+  std::unordered_map<std::string, std::pair<std::size_t, std::size_t>> conversations;
+  std::int64_t last_turn = -1;
+  std::string last_conversation;
+};
+
+// Finds or adds the line's participant and conversation, checking that a
+// conversation has one participant, contiguous lines and increasing turns.
+Status PlaceCorpusLine(const TranscriptLine& l, const std::string& where, CorpusIndex* index,
+                       Corpus* corpus, CorpusConversation** conv) {
+  auto [pit, pnew] = index->participants.emplace(l.participant, corpus->participants.size());
+  if (pnew) corpus->participants.push_back({l.participant, std::nullopt, {}});
+  auto [cit, cnew] = index->conversations.emplace(
+      l.conversation,
+      std::make_pair(pit->second, corpus->participants[pit->second].conversations.size()));
+  if (cnew) {
+    corpus->participants[pit->second].conversations.push_back({l.conversation, {}});
+  } else if (cit->second.first != pit->second) {
+    return Status::InvalidArgument(where + "conversation \"" + l.conversation +
+                                   "\" appears under two participants");
+  } else if (l.conversation != index->last_conversation) {
+    return Status::InvalidArgument(where + "lines of conversation \"" + l.conversation +
+                                   "\" are not contiguous (re-run screener-lab import)");
+  }
+  if (l.conversation == index->last_conversation && l.turn <= index->last_turn)
+    return Status::InvalidArgument(where + "turn " + std::to_string(l.turn) +
+                                   " is not after the previous turn");
+  index->last_conversation = l.conversation;
+  index->last_turn = l.turn;
+  *conv = &corpus->participants[cit->second.first].conversations[cit->second.second];
+  return Status::Ok();
+}
+
+// An interviewer line opens a turn; a participant line answers the open
+// turn. A participant line with no open question (unprompted) carries no turn.
+Status AddCorpusLine(TranscriptLine& l, const std::string& where,
+                     const QuestionCatalogue& catalogue, CorpusConversation* conv) {
+  if (l.speaker == Speaker::kInterviewer) {
+    if (l.question_id.empty())
+      return Status::InvalidArgument(where +
+                                     "interviewer line without question_id (import the "
+                                     "transcripts with screener-lab import first)");
+    auto q = catalogue.IndexOf(l.question_id);
+    if (!q)
+      return Status::InvalidArgument(where + "question_id \"" + l.question_id +
+                                     "\" is not in the catalogue");
+    conv->turns.push_back({*q, std::move(l.text), {}, false});
+  } else if (!conv->turns.empty() && !conv->turns.back().answered) {
+    conv->turns.back().response = std::move(l.text);
+    conv->turns.back().answered = true;
+  }
+  return Status::Ok();
+}
+
+// Attaches the labels of `dir`/labels.csv, when that file exists.
+Status AttachCorpusLabels(const std::string& dir, Corpus* corpus) {
+  const std::string labels_path = dir + "/labels.csv";
+  std::error_code ec;
+  if (!std::filesystem::exists(labels_path, ec)) return Status::Ok();
+  SCREENER_ASSIGN_OR_RETURN(auto labels, ReadLabels(labels_path));
+  corpus->has_labels = true;
+  for (auto& p : corpus->participants) {
+    auto it = labels.find(p.id);
+    if (it != labels.end()) p.label = it->second;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<Corpus> LoadCorpus(const std::string& dir, const QuestionCatalogue& catalogue) {
   const std::string path = dir + "/transcripts.jsonl";
   SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   Corpus corpus;
   corpus.transcripts_sha256 = Sha256Hex(text);
-  std::unordered_map<std::string, std::size_t> participant_index;
-  std::unordered_map<std::string, std::pair<std::size_t, std::size_t>> conversation_index;
+  CorpusIndex index;
   std::size_t pos = 0, line_no = 0;
-  std::int64_t last_turn = -1;
-  std::string last_conversation;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
@@ -561,55 +664,12 @@ Result<Corpus> LoadCorpus(const std::string& dir, const QuestionCatalogue& catal
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     auto parsed = ParseTranscriptLine(raw);
     if (!parsed.ok()) return parsed.status().WithContext(path + ":" + std::to_string(line_no));
-    TranscriptLine& l = *parsed;
-    auto [pit, pnew] = participant_index.emplace(l.participant, corpus.participants.size());
-    if (pnew) corpus.participants.push_back({l.participant, std::nullopt, {}});
-    auto [cit, cnew] = conversation_index.emplace(
-        l.conversation,
-        std::make_pair(pit->second, corpus.participants[pit->second].conversations.size()));
-    if (cnew) {
-      corpus.participants[pit->second].conversations.push_back({l.conversation, {}});
-    } else if (cit->second.first != pit->second) {
-      return Status::InvalidArgument(where + "conversation \"" + l.conversation +
-                                     "\" appears under two participants");
-    } else if (l.conversation != last_conversation) {
-      return Status::InvalidArgument(where + "lines of conversation \"" + l.conversation +
-                                     "\" are not contiguous (re-run screener-lab import)");
-    }
-    if (l.conversation == last_conversation && l.turn <= last_turn)
-      return Status::InvalidArgument(where + "turn " + std::to_string(l.turn) +
-                                     " is not after the previous turn");
-    last_conversation = l.conversation;
-    last_turn = l.turn;
-    CorpusConversation& conv =
-        corpus.participants[cit->second.first].conversations[cit->second.second];
-    if (l.speaker == Speaker::kInterviewer) {
-      if (l.question_id.empty())
-        return Status::InvalidArgument(where +
-                                       "interviewer line without question_id (import the "
-                                       "transcripts with screener-lab import first)");
-      auto q = catalogue.IndexOf(l.question_id);
-      if (!q)
-        return Status::InvalidArgument(where + "question_id \"" + l.question_id +
-                                       "\" is not in the catalogue");
-      conv.turns.push_back({*q, std::move(l.text), {}, false});
-    } else if (!conv.turns.empty() && !conv.turns.back().answered) {
-      conv.turns.back().response = std::move(l.text);
-      conv.turns.back().answered = true;
-    }
-    // A participant line with no open question (unprompted) carries no turn.
+    CorpusConversation* conv = nullptr;
+    SCREENER_RETURN_IF_ERROR(PlaceCorpusLine(*parsed, where, &index, &corpus, &conv));
+    SCREENER_RETURN_IF_ERROR(AddCorpusLine(*parsed, where, catalogue, conv));
   }
   if (corpus.participants.empty()) return Status::InvalidArgument(path + ": no transcript lines");
-  const std::string labels_path = dir + "/labels.csv";
-  std::error_code ec;
-  if (std::filesystem::exists(labels_path, ec)) {
-    SCREENER_ASSIGN_OR_RETURN(auto labels, ReadLabels(labels_path));
-    corpus.has_labels = true;
-    for (auto& p : corpus.participants) {
-      auto it = labels.find(p.id);
-      if (it != labels.end()) p.label = it->second;
-    }
-  }
+  SCREENER_RETURN_IF_ERROR(AttachCorpusLabels(dir, &corpus));
   return corpus;
 }
 
