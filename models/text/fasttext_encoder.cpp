@@ -74,6 +74,139 @@ class ByteCursor {
   std::size_t pos_ = 0;
 };
 
+Status TruncatedModel(const ByteCursor& c, std::size_t total, const char* where) {
+  return Status::InvalidArgument(std::string("truncated fastText model (file ends in ") + where +
+                                 " at byte " + std::to_string(c.pos()) + " of " +
+                                 std::to_string(total) + ")");
+}
+
+Status UnusableModel(const std::string& what) {
+  return Status::InvalidArgument("not a usable fastText model: " + what);
+}
+
+// The fields of Args::save the later sections depend on.
+struct FasttextArgsFields {
+  std::int32_t dim = 0;
+  std::int32_t bucket = 0;
+};
+
+// signModel: the magic number and a supported file-format version.
+Status CheckFasttextSignature(ByteCursor& c, std::size_t total) {
+  std::int32_t magic = 0, version = 0;
+  if (!c.Read(&magic) || magic != kMagic)
+    return UnusableModel("bad magic number (not a fastText .bin, or a pre-0.9 model)");
+  if (!c.Read(&version)) return TruncatedModel(c, total, "header");
+  if (version < kMinVersion || version > kMaxVersion)
+    return UnusableModel("unsupported file-format version " + std::to_string(version) +
+                         " (supported " + std::to_string(kMinVersion) + ".." +
+                         std::to_string(kMaxVersion) + ")");
+  return Status::Ok();
+}
+
+// Args::save: an unsupervised model with a known loss, a sane dimension and
+// consistent character n-gram settings.
+Status ReadFasttextArgs(ByteCursor& c, std::size_t total, FasttextArgsFields* out) {
+  std::int32_t a[12];
+  double t = 0;
+  for (auto& v : a)
+    if (!c.Read(&v)) return TruncatedModel(c, total, "arguments");
+  if (!c.Read(&t)) return TruncatedModel(c, total, "arguments");
+  const std::int32_t dim = a[0], loss = a[6], model = a[7], bucket = a[8], minn = a[9],
+                     maxn = a[10];
+  if (model == kModelSupervised)
+    return UnusableModel(
+        "a supervised (classification) model; the fasttext encoder needs word vectors "
+        "trained with -skipgram or -cbow");
+  if (model != kModelCbow && model != kModelSkipgram)
+    return UnusableModel("unknown model kind " + std::to_string(model));
+  if (loss < 1 || loss > 4) return UnusableModel("unknown loss " + std::to_string(loss));
+  if (dim < 1 || dim > kMaxDim)
+    return UnusableModel("dimension " + std::to_string(dim) + " out of range");
+  if (bucket < 0 || minn < 0 || maxn < 0)
+    return UnusableModel("negative bucket/minn/maxn (" + std::to_string(bucket) + "/" +
+                         std::to_string(minn) + "/" + std::to_string(maxn) + ")");
+  if (maxn > 0 && (bucket == 0 || minn == 0))
+    return UnusableModel("character n-grams enabled (maxn > 0) with bucket or minn 0");
+  out->dim = dim;
+  out->bucket = bucket;
+  return Status::Ok();
+}
+
+// Dictionary::save: consistent sizes, not pruned, words then labels, each
+// with a positive count. Sets `nwords`.
+Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t bucket,
+                              std::int32_t* nwords) {
+  std::int32_t size = 0, nlabels = 0;
+  std::int64_t ntokens = 0, pruneidx_size = 0;
+  if (!c.Read(&size) || !c.Read(nwords) || !c.Read(&nlabels) || !c.Read(&ntokens) ||
+      !c.Read(&pruneidx_size))
+    return TruncatedModel(c, total, "dictionary header");
+  if (*nwords < 1 || nlabels < 0 || size != static_cast<std::int64_t>(*nwords) + nlabels)
+    return UnusableModel("inconsistent dictionary sizes (size " + std::to_string(size) +
+                         ", words " + std::to_string(*nwords) + ", labels " +
+                         std::to_string(nlabels) + ")");
+  if (nlabels > bucket)
+    return UnusableModel("more labels than hash buckets (" + std::to_string(nlabels) + " > " +
+                         std::to_string(bucket) + ")");
+  if (pruneidx_size >= 0) return UnusableModel("a pruned (quantized) dictionary");
+  for (std::int32_t i = 0; i < size; ++i) {
+    std::string_view word;
+    std::int64_t count = 0;
+    std::int8_t type = 0;
+    if (!c.ReadCString(&word) || !c.Read(&count) || !c.Read(&type))
+      return TruncatedModel(c, total, "dictionary");
+    const std::int8_t expected = i < *nwords ? 0 : 1;  // words first, then labels
+    if (type != expected)
+      return UnusableModel("dictionary entry " + std::to_string(i) + " has bad type");
+    if (count < 1) return UnusableModel("dictionary entry " + std::to_string(i) + " has count < 1");
+  }
+  return Status::Ok();
+}
+
+// Checks that the `floats` weights at `p` (rows of `n`) are finite.
+Status CheckFiniteWeights(const char* name, const char* p, std::uint64_t floats, std::int64_t n) {
+  for (std::uint64_t k = 0; k < floats; ++k) {
+    float f;
+    std::memcpy(&f, p + k * sizeof(float), sizeof(float));
+    if (!std::isfinite(f))
+      return UnusableModel(std::string(name) + " holds a non-finite weight (row " +
+                           std::to_string(k / static_cast<std::uint64_t>(n)) + ")");
+  }
+  return Status::Ok();
+}
+
+// DenseMatrix::save: a rows x dim matrix, skipped after its checks.
+Status SkipFasttextMatrix(ByteCursor& c, std::size_t total, const char* name, std::int64_t rows,
+                          std::int32_t dim, bool check_finite) {
+  std::int64_t m = 0, n = 0;
+  if (!c.Read(&m) || !c.Read(&n)) return TruncatedModel(c, total, name);
+  if (m != rows || n != dim)
+    return UnusableModel(std::string(name) + " is " + std::to_string(m) + " x " +
+                         std::to_string(n) + ", expected " + std::to_string(rows) + " x " +
+                         std::to_string(dim));
+  const std::uint64_t floats = static_cast<std::uint64_t>(m) * static_cast<std::uint64_t>(n);
+  if (floats > c.remaining() / sizeof(float)) return TruncatedModel(c, total, name);
+  if (check_finite) SCREENER_RETURN_IF_ERROR(CheckFiniteWeights(name, c.here(), floats, n));
+  c.Skip(floats * sizeof(float));
+  return Status::Ok();
+}
+
+// bool quant, the input matrix, bool qout, the output matrix, then the end.
+Status ReadFasttextMatrices(ByteCursor& c, std::size_t total, std::int32_t nwords,
+                            const FasttextArgsFields& args) {
+  std::uint8_t quant = 0, qout = 0;
+  if (!c.Read(&quant)) return TruncatedModel(c, total, "input matrix");
+  if (quant != 0) return UnusableModel("a quantized (.ftz) model");
+  SCREENER_RETURN_IF_ERROR(SkipFasttextMatrix(
+      c, total, "input matrix", static_cast<std::int64_t>(nwords) + args.bucket, args.dim, true));
+  if (!c.Read(&qout)) return TruncatedModel(c, total, "output matrix");
+  if (qout != 0) return UnusableModel("a quantized output matrix");
+  SCREENER_RETURN_IF_ERROR(SkipFasttextMatrix(c, total, "output matrix", nwords, args.dim, false));
+  if (c.remaining() != 0)
+    return UnusableModel(std::to_string(c.remaining()) + " unexpected bytes after the model");
+  return Status::Ok();
+}
+
 // Checks that `bytes` is a complete, self-consistent unsupervised fastText
 // model that libfasttext can parse without looping, over-allocating or
 // indexing out of bounds. The layout follows FastText::saveModel (0.9.x):
@@ -81,97 +214,12 @@ class ByteCursor {
 // (int64 m, int64 n, m*n floats), bool qout, DenseMatrix::save.
 Status ValidateFasttextBin(std::string_view bytes) {
   ByteCursor c(bytes);
-  auto truncated = [&](const char* where) {
-    return Status::InvalidArgument(std::string("truncated fastText model (file ends in ") + where +
-                                   " at byte " + std::to_string(c.pos()) + " of " +
-                                   std::to_string(bytes.size()) + ")");
-  };
-  auto bad = [](const std::string& what) {
-    return Status::InvalidArgument("not a usable fastText model: " + what);
-  };
-  std::int32_t magic = 0, version = 0;
-  if (!c.Read(&magic) || magic != kMagic)
-    return bad("bad magic number (not a fastText .bin, or a pre-0.9 model)");
-  if (!c.Read(&version)) return truncated("header");
-  if (version < kMinVersion || version > kMaxVersion)
-    return bad("unsupported file-format version " + std::to_string(version) + " (supported " +
-               std::to_string(kMinVersion) + ".." + std::to_string(kMaxVersion) + ")");
-
-  std::int32_t a[12];
-  double t = 0;
-  for (auto& v : a)
-    if (!c.Read(&v)) return truncated("arguments");
-  if (!c.Read(&t)) return truncated("arguments");
-  const std::int32_t dim = a[0], loss = a[6], model = a[7], bucket = a[8], minn = a[9],
-                     maxn = a[10];
-  if (model == kModelSupervised)
-    return bad(
-        "a supervised (classification) model; the fasttext encoder needs word vectors "
-        "trained with -skipgram or -cbow");
-  if (model != kModelCbow && model != kModelSkipgram)
-    return bad("unknown model kind " + std::to_string(model));
-  if (loss < 1 || loss > 4) return bad("unknown loss " + std::to_string(loss));
-  if (dim < 1 || dim > kMaxDim) return bad("dimension " + std::to_string(dim) + " out of range");
-  if (bucket < 0 || minn < 0 || maxn < 0)
-    return bad("negative bucket/minn/maxn (" + std::to_string(bucket) + "/" + std::to_string(minn) +
-               "/" + std::to_string(maxn) + ")");
-  if (maxn > 0 && (bucket == 0 || minn == 0))
-    return bad("character n-grams enabled (maxn > 0) with bucket or minn 0");
-
-  std::int32_t size = 0, nwords = 0, nlabels = 0;
-  std::int64_t ntokens = 0, pruneidx_size = 0;
-  if (!c.Read(&size) || !c.Read(&nwords) || !c.Read(&nlabels) || !c.Read(&ntokens) ||
-      !c.Read(&pruneidx_size))
-    return truncated("dictionary header");
-  if (nwords < 1 || nlabels < 0 || size != static_cast<std::int64_t>(nwords) + nlabels)
-    return bad("inconsistent dictionary sizes (size " + std::to_string(size) + ", words " +
-               std::to_string(nwords) + ", labels " + std::to_string(nlabels) + ")");
-  if (nlabels > bucket)
-    return bad("more labels than hash buckets (" + std::to_string(nlabels) + " > " +
-               std::to_string(bucket) + ")");
-  if (pruneidx_size >= 0) return bad("a pruned (quantized) dictionary");
-  for (std::int32_t i = 0; i < size; ++i) {
-    std::string_view word;
-    std::int64_t count = 0;
-    std::int8_t type = 0;
-    if (!c.ReadCString(&word) || !c.Read(&count) || !c.Read(&type)) return truncated("dictionary");
-    const std::int8_t expected = i < nwords ? 0 : 1;  // words first, then labels
-    if (type != expected) return bad("dictionary entry " + std::to_string(i) + " has bad type");
-    if (count < 1) return bad("dictionary entry " + std::to_string(i) + " has count < 1");
-  }
-
-  auto read_matrix = [&](const char* name, std::int64_t rows, bool check_finite) -> Status {
-    std::int64_t m = 0, n = 0;
-    if (!c.Read(&m) || !c.Read(&n)) return truncated(name);
-    if (m != rows || n != dim)
-      return bad(std::string(name) + " is " + std::to_string(m) + " x " + std::to_string(n) +
-                 ", expected " + std::to_string(rows) + " x " + std::to_string(dim));
-    const std::uint64_t floats = static_cast<std::uint64_t>(m) * static_cast<std::uint64_t>(n);
-    if (floats > c.remaining() / sizeof(float)) return truncated(name);
-    if (check_finite) {
-      const char* p = c.here();
-      for (std::uint64_t k = 0; k < floats; ++k) {
-        float f;
-        std::memcpy(&f, p + k * sizeof(float), sizeof(float));
-        if (!std::isfinite(f))
-          return bad(std::string(name) + " holds a non-finite weight (row " +
-                     std::to_string(k / static_cast<std::uint64_t>(n)) + ")");
-      }
-    }
-    c.Skip(floats * sizeof(float));
-    return Status::Ok();
-  };
-  std::uint8_t quant = 0, qout = 0;
-  if (!c.Read(&quant)) return truncated("input matrix");
-  if (quant != 0) return bad("a quantized (.ftz) model");
-  SCREENER_RETURN_IF_ERROR(
-      read_matrix("input matrix", static_cast<std::int64_t>(nwords) + bucket, true));
-  if (!c.Read(&qout)) return truncated("output matrix");
-  if (qout != 0) return bad("a quantized output matrix");
-  SCREENER_RETURN_IF_ERROR(read_matrix("output matrix", nwords, false));
-  if (c.remaining() != 0)
-    return bad(std::to_string(c.remaining()) + " unexpected bytes after the model");
-  return Status::Ok();
+  SCREENER_RETURN_IF_ERROR(CheckFasttextSignature(c, bytes.size()));
+  FasttextArgsFields args;
+  SCREENER_RETURN_IF_ERROR(ReadFasttextArgs(c, bytes.size(), &args));
+  std::int32_t nwords = 0;
+  SCREENER_RETURN_IF_ERROR(ReadFasttextDictionary(c, bytes.size(), args.bucket, &nwords));
+  return ReadFasttextMatrices(c, bytes.size(), nwords, args);
 }
 
 // A read-only std::streambuf over memory the caller keeps alive.
@@ -245,6 +293,90 @@ class ScopedTempDir {
   std::string path_;
 };
 
+// The training texts, normalised, one per line; blank ones left out.
+Result<std::string> BuildTrainingCorpus(const std::vector<std::string>& training_texts) {
+  std::string corpus;
+  for (std::size_t i = 0; i < training_texts.size(); ++i) {
+    std::size_t bad = 0;
+    if (!IsValidUtf8(training_texts[i], &bad))
+      return Status::InvalidArgument("fasttext: training text " + std::to_string(i) +
+                                     ": invalid UTF-8 at byte " + std::to_string(bad));
+    std::string line = FasttextEncoder::NormalizeText(training_texts[i]);
+    if (line.empty()) continue;
+    corpus += line;
+    corpus += '\n';
+  }
+  if (corpus.empty())
+    return Status::InvalidArgument("fasttext: the " + std::to_string(training_texts.size()) +
+                                   " training texts contain no words");
+  return corpus;
+}
+
+Status WriteCorpusFile(const std::string& path, const std::string& corpus) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(corpus.data(), static_cast<std::streamsize>(corpus.size()));
+  f.close();
+  if (!f) return Status::IOError("fasttext: cannot write " + path);
+  return Status::Ok();
+}
+
+// fastText arguments for skip-gram training on `corpus_path`.
+fasttext::Args MakeTrainArgs(const FasttextTrainOptions& options, const std::string& corpus_path,
+                             const std::string& model_path) {
+  fasttext::Args args;
+  args.input = corpus_path;
+  args.output = model_path;
+  args.model = fasttext::model_name::sg;
+  args.loss = options.loss == FasttextLoss::kHierarchicalSoftmax ? fasttext::loss_name::hs
+                                                                 : fasttext::loss_name::ns;
+  args.dim = options.dim;
+  args.epoch = options.epoch;
+  args.minCount = options.min_count;
+  args.minn = options.minn;
+  args.maxn = options.maxn;
+  args.ws = options.window;
+  args.neg = options.negatives;
+  args.lr = options.learning_rate;
+  args.bucket = options.maxn > 0 ? options.bucket : 0;
+  args.t = options.sampling_threshold;
+  args.wordNgrams = 1;
+  args.thread = options.threads;
+  args.seed = FoldSeed(options.seed);
+  args.verbose = 0;
+  return args;
+}
+
+// Trains with `args` and saves the model to args.output, reporting progress.
+Status RunFasttextTraining(const fasttext::Args& args, const FasttextTrainOptions& options) {
+  fasttext::FastText::TrainCallback callback;
+  if (options.progress)
+    callback = [&options](float progress, float, double, double, int64_t) {
+      options.progress(std::min(1.0, std::max(0.0, static_cast<double>(progress))));
+    };
+  try {
+    fasttext::FastText ft;
+    ft.train(args, callback);
+    ft.saveModel(args.output);
+  } catch (const fasttext::DenseMatrix::EncounteredNaNError&) {
+    return Status::Internal("fasttext: training diverged (NaN); lower learning_rate");
+  } catch (const std::invalid_argument& e) {
+    return Status::InvalidArgument(std::string("fasttext: training failed: ") + e.what());
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("fasttext: training failed: ") + e.what());
+  }
+  if (options.progress) options.progress(1.0);
+  return Status::Ok();
+}
+
+// Writes the model bytes to `out_bin`, creating its directory.
+Status WriteModelFile(const std::string& out_bin, const std::string& bytes) {
+  std::error_code ec;
+  const fs::path parent = fs::path(out_bin).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  if (ec) return Status::IOError(parent.string() + ": cannot create directory: " + ec.message());
+  return WriteFileAtomically(out_bin, bytes);
+}
+
 }  // namespace
 
 struct FasttextEncoder::Impl {
@@ -311,76 +443,15 @@ Result<std::unique_ptr<FasttextEncoder>> FasttextEncoder::Train(
     const std::vector<std::string>& training_texts, const FasttextTrainOptions& options,
     const std::string& out_bin) {
   SCREENER_RETURN_IF_ERROR(CheckTrainOptions(options));
-  std::string corpus;
-  for (std::size_t i = 0; i < training_texts.size(); ++i) {
-    std::size_t bad = 0;
-    if (!IsValidUtf8(training_texts[i], &bad))
-      return Status::InvalidArgument("fasttext: training text " + std::to_string(i) +
-                                     ": invalid UTF-8 at byte " + std::to_string(bad));
-    std::string line = NormalizeText(training_texts[i]);
-    if (line.empty()) continue;
-    corpus += line;
-    corpus += '\n';
-  }
-  if (corpus.empty())
-    return Status::InvalidArgument("fasttext: the " + std::to_string(training_texts.size()) +
-                                   " training texts contain no words");
-
+  SCREENER_ASSIGN_OR_RETURN(std::string corpus, BuildTrainingCorpus(training_texts));
   SCREENER_ASSIGN_OR_RETURN(auto tmp, ScopedTempDir::Create());
   const std::string corpus_path = tmp->File("corpus.txt");
   const std::string model_path = tmp->File("model.bin");
-  {
-    std::ofstream f(corpus_path, std::ios::binary);
-    f.write(corpus.data(), static_cast<std::streamsize>(corpus.size()));
-    f.close();
-    if (!f) return Status::IOError("fasttext: cannot write " + corpus_path);
-  }
-
-  fasttext::Args args;
-  args.input = corpus_path;
-  args.output = model_path;
-  args.model = fasttext::model_name::sg;
-  args.loss = options.loss == FasttextLoss::kHierarchicalSoftmax ? fasttext::loss_name::hs
-                                                                 : fasttext::loss_name::ns;
-  args.dim = options.dim;
-  args.epoch = options.epoch;
-  args.minCount = options.min_count;
-  args.minn = options.minn;
-  args.maxn = options.maxn;
-  args.ws = options.window;
-  args.neg = options.negatives;
-  args.lr = options.learning_rate;
-  args.bucket = options.maxn > 0 ? options.bucket : 0;
-  args.t = options.sampling_threshold;
-  args.wordNgrams = 1;
-  args.thread = options.threads;
-  args.seed = FoldSeed(options.seed);
-  args.verbose = 0;
-
-  fasttext::FastText::TrainCallback callback;
-  if (options.progress)
-    callback = [&options](float progress, float, double, double, int64_t) {
-      options.progress(std::min(1.0, std::max(0.0, static_cast<double>(progress))));
-    };
-  try {
-    fasttext::FastText ft;
-    ft.train(args, callback);
-    ft.saveModel(model_path);
-  } catch (const fasttext::DenseMatrix::EncounteredNaNError&) {
-    return Status::Internal("fasttext: training diverged (NaN); lower learning_rate");
-  } catch (const std::invalid_argument& e) {
-    return Status::InvalidArgument(std::string("fasttext: training failed: ") + e.what());
-  } catch (const std::exception& e) {
-    return Status::Internal(std::string("fasttext: training failed: ") + e.what());
-  }
-  if (options.progress) options.progress(1.0);
-
+  SCREENER_RETURN_IF_ERROR(WriteCorpusFile(corpus_path, corpus));
+  SCREENER_RETURN_IF_ERROR(
+      RunFasttextTraining(MakeTrainArgs(options, corpus_path, model_path), options));
   SCREENER_ASSIGN_OR_RETURN(std::string bytes, ReadFile(model_path));
-  std::error_code ec;
-  const fs::path parent = fs::path(out_bin).parent_path();
-  if (!parent.empty()) fs::create_directories(parent, ec);
-  if (ec) return Status::IOError(parent.string() + ": cannot create directory: " + ec.message());
-  SCREENER_RETURN_IF_ERROR(WriteFileAtomically(out_bin, bytes));
+  SCREENER_RETURN_IF_ERROR(WriteModelFile(out_bin, bytes));
   return FromBytes(std::move(bytes), out_bin);
 }
 
