@@ -143,6 +143,39 @@ Status Repair(int fd, std::size_t offset, const std::string& header, const std::
   return Status::Ok();
 }
 
+// Takes the file's lock and reads all of it into `bytes`.
+Status ReadLockedFile(int fd, const std::string& path, std::string* bytes) {
+  SCREENER_RETURN_IF_ERROR(Lock(fd, path));
+  struct stat sb;
+  if (::fstat(fd, &sb) != 0) return Status::IOError(Errno("stat failed", path));
+  return ReadAll(fd, static_cast<std::size_t>(sb.st_size), bytes, path);
+}
+
+// Why a file's header is not the one encoder `id` would write: another
+// format version, another encoder, another dimension, or damage.
+std::string HeaderMismatchReason(const std::string& bytes, const std::string& id) {
+  std::string why = "damaged or unknown header";
+  const std::size_t fixed = sizeof(kMagic) + 3 * sizeof(std::uint32_t);
+  if (bytes.size() < fixed || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) return why;
+  std::uint32_t version = 0, dim = 0, id_len = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&dim, bytes.data() + 12, 4);
+  std::memcpy(&id_len, bytes.data() + 16, 4);
+  const std::size_t full = fixed + id_len + sizeof(std::uint64_t);
+  if (version != kFormatVersion) {
+    why = "format version " + std::to_string(version);
+  } else if (id_len <= kMaxIdBytes && bytes.size() >= full) {
+    std::uint64_t sum = 0;
+    std::memcpy(&sum, bytes.data() + fixed + id_len, sizeof(sum));
+    if (sum == Fnv1a64(std::string_view(bytes.data(), fixed + id_len))) {
+      const std::string other(bytes.data() + fixed, id_len);
+      why = other != id ? "file belongs to encoder \"" + other + "\""
+                        : "dimension " + std::to_string(dim) + " in file";
+    }
+  }
+  return why;
+}
+
 }  // namespace
 
 struct EncodingCache::State {
@@ -172,6 +205,46 @@ struct EncodingCache::State {
     rec.append(reinterpret_cast<const char*>(Row(r)), dim * sizeof(float));
     Append(&rec, Fnv1a64(rec));
     return rec;
+  }
+
+  // Adds the intact records of file contents `bytes` (after the header);
+  // returns where reading stopped, with `damage` saying why if before the end.
+  std::size_t ReadRecords(const std::string& bytes, std::string_view* damage) {
+    std::size_t pos = header.size();
+    while (pos < bytes.size()) {
+      if (bytes.size() - pos < record_bytes) {
+        *damage = "truncated last record";
+        break;
+      }
+      const char* rec = bytes.data() + pos;
+      const std::size_t body = record_bytes - sizeof(std::uint64_t);
+      std::uint64_t sum = 0;
+      std::memcpy(&sum, rec + body, sizeof(sum));
+      if (sum != Fnv1a64(std::string_view(rec, body))) {
+        *damage = "record checksum mismatch";
+        break;
+      }
+      Key k;
+      std::memcpy(k.data(), rec, kKeyBytes);
+      // Duplicates (two processes encoded the same text) are identical; keep the first.
+      if (!index.contains(k)) Add(k, rec + kKeyBytes);
+      pos += record_bytes;
+    }
+    return pos;
+  }
+
+  // Loads the records of `bytes`, the contents of open file `fd`; a damaged
+  // tail is cut off the file and reported in `warning`.
+  Status LoadRecords(const std::string& bytes, int fd) {
+    std::string_view damage;
+    const std::size_t pos = ReadRecords(bytes, &damage);
+    flushed_rows = keys.size();
+    if (damage.empty()) return Status::Ok();
+    warning = path + ": " + std::string(damage) + " at byte " + std::to_string(pos) + "; kept " +
+              std::to_string(keys.size()) + " vectors, dropped " +
+              std::to_string(bytes.size() - pos) + " bytes";
+    spdlog::warn("encoding cache: {}", warning);
+    return Repair(fd, pos, header, path);
   }
 };
 
@@ -221,7 +294,6 @@ Result<EncodingCache> EncodingCache::Open(const std::string& dir, const Encoder&
     return Status::InvalidArgument("encoding cache: encoder id longer than " +
                                    std::to_string(kMaxIdBytes) + " bytes");
   st->header = HeaderBytes(id, static_cast<std::uint32_t>(st->dim));
-
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Status::IOError(dir + ": cannot create cache directory: " + ec.message());
@@ -230,76 +302,22 @@ Result<EncodingCache> EncodingCache::Open(const std::string& dir, const Encoder&
 
   Fd fd(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644));
   if (fd.get() < 0) return Status::IOError(Errno("cannot open cache", path));
-  SCREENER_RETURN_IF_ERROR(Lock(fd.get(), path));
-  struct stat sb;
-  if (::fstat(fd.get(), &sb) != 0) return Status::IOError(Errno("stat failed", path));
   std::string bytes;
-  SCREENER_RETURN_IF_ERROR(ReadAll(fd.get(), static_cast<std::size_t>(sb.st_size), &bytes, path));
-
+  SCREENER_RETURN_IF_ERROR(ReadLockedFile(fd.get(), path, &bytes));
   if (bytes.empty()) {  // new file
     SCREENER_RETURN_IF_ERROR(Repair(fd.get(), 0, st->header, path));
     SCREENER_RETURN_IF_ERROR(SyncDirectory(dir));
     return EncodingCache(std::move(st));
   }
-
   // Header: must be exactly what this encoder would write.
   if (bytes.compare(0, st->header.size(), st->header) != 0) {
-    std::string why = "damaged or unknown header";
-    const std::size_t fixed = sizeof(kMagic) + 3 * sizeof(std::uint32_t);
-    if (bytes.size() >= fixed && std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0) {
-      std::uint32_t version = 0, dim = 0, id_len = 0;
-      std::memcpy(&version, bytes.data() + 8, 4);
-      std::memcpy(&dim, bytes.data() + 12, 4);
-      std::memcpy(&id_len, bytes.data() + 16, 4);
-      const std::size_t full = fixed + id_len + sizeof(std::uint64_t);
-      if (version != kFormatVersion) {
-        why = "format version " + std::to_string(version);
-      } else if (id_len <= kMaxIdBytes && bytes.size() >= full) {
-        std::uint64_t sum = 0;
-        std::memcpy(&sum, bytes.data() + fixed + id_len, sizeof(sum));
-        if (sum == Fnv1a64(std::string_view(bytes.data(), fixed + id_len))) {
-          const std::string other(bytes.data() + fixed, id_len);
-          why = other != id ? "file belongs to encoder \"" + other + "\""
-                            : "dimension " + std::to_string(dim) + " in file";
-        }
-      }
-    }
-    st->warning = path + ": " + why + "; rebuilt empty for encoder \"" + id + "\"";
+    st->warning = path + ": " + HeaderMismatchReason(bytes, id) + "; rebuilt empty for encoder \"" +
+                  id + "\"";
     spdlog::warn("encoding cache: {}", st->warning);
     SCREENER_RETURN_IF_ERROR(Repair(fd.get(), 0, st->header, path));
     return EncodingCache(std::move(st));
   }
-
-  // Records.
-  std::size_t pos = st->header.size();
-  std::string_view damage;
-  while (pos < bytes.size()) {
-    if (bytes.size() - pos < st->record_bytes) {
-      damage = "truncated last record";
-      break;
-    }
-    const char* rec = bytes.data() + pos;
-    const std::size_t body = st->record_bytes - sizeof(std::uint64_t);
-    std::uint64_t sum = 0;
-    std::memcpy(&sum, rec + body, sizeof(sum));
-    if (sum != Fnv1a64(std::string_view(rec, body))) {
-      damage = "record checksum mismatch";
-      break;
-    }
-    Key k;
-    std::memcpy(k.data(), rec, kKeyBytes);
-    // Duplicates (two processes encoded the same text) are identical; keep the first.
-    if (!st->index.contains(k)) st->Add(k, rec + kKeyBytes);
-    pos += st->record_bytes;
-  }
-  st->flushed_rows = st->keys.size();
-  if (!damage.empty()) {
-    st->warning = path + ": " + std::string(damage) + " at byte " + std::to_string(pos) +
-                  "; kept " + std::to_string(st->keys.size()) + " vectors, dropped " +
-                  std::to_string(bytes.size() - pos) + " bytes";
-    spdlog::warn("encoding cache: {}", st->warning);
-    SCREENER_RETURN_IF_ERROR(Repair(fd.get(), pos, st->header, path));
-  }
+  SCREENER_RETURN_IF_ERROR(st->LoadRecords(bytes, fd.get()));
   return EncodingCache(std::move(st));
 }
 
