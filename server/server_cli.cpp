@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "common/catalogue.h"
@@ -49,7 +51,13 @@ struct ServeArgs {
   std::string sync = "full";
 };
 
-int Serve(const ServeArgs& a) {
+// The request log and the start-up/shutdown log.
+struct ServerLogs {
+  std::shared_ptr<spdlog::logger> log;
+  std::shared_ptr<spdlog::logger> boot;
+};
+
+ServerLogs MakeServerLogs() {
   // Asynchronous: request threads only queue their log line; one thread
   // writes them to stderr (flushed at start-up and at shutdown).
   spdlog::init_thread_pool(8192, 1);
@@ -59,50 +67,79 @@ int Serve(const ServeArgs& a) {
   auto boot = spdlog::stderr_logger_mt("screener-server-boot");
   boot->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
   log->set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
+  return {log, boot};
+}
+
+// The transport options of `a`, with --listen split into host and port.
+Status MakeHttpOptions(const ServeArgs& a, HttpServerOptions* ho) {
   const std::size_t colon = a.listen.rfind(':');
-  if (colon == std::string::npos) return Fail("--listen must be HOST:PORT, got '" + a.listen + "'");
-  HttpServerOptions ho;
-  ho.host = a.listen.substr(0, colon);
+  if (colon == std::string::npos)
+    return Status::InvalidArgument("--listen must be HOST:PORT, got '" + a.listen + "'");
+  ho->host = a.listen.substr(0, colon);
   try {
     const int port = std::stoi(a.listen.substr(colon + 1));
     if (port < 0 || port > 65535) throw std::out_of_range("port");
-    ho.port = static_cast<std::uint16_t>(port);
+    ho->port = static_cast<std::uint16_t>(port);
   } catch (const std::exception&) {
-    return Fail("--listen: bad port in '" + a.listen + "'");
+    return Status::InvalidArgument("--listen: bad port in '" + a.listen + "'");
   }
-  ho.threads = a.threads;
-  ho.body_limit = a.body_limit;
-  ho.max_connections = a.max_connections;
-  ho.read_timeout_ms = a.read_timeout_ms;
-  ho.tls_cert = a.tls_cert;
-  ho.tls_key = a.tls_key;
+  ho->threads = a.threads;
+  ho->body_limit = a.body_limit;
+  ho->max_connections = a.max_connections;
+  ho->read_timeout_ms = a.read_timeout_ms;
+  ho->tls_cert = a.tls_cert;
+  ho->tls_key = a.tls_key;
+  return Status::Ok();
+}
 
+// What the service runs on; `api` points into the other three, which must
+// outlive it.
+struct Service {
+  std::unique_ptr<QuestionCatalogue> catalogue;
+  std::unique_ptr<Bundle> bundle;
+  std::unique_ptr<Store> store;
+  std::unique_ptr<Api> api;
+};
+
+Status OpenService(const ServeArgs& a, Service* svc) {
   auto cat = QuestionCatalogue::Load(a.catalogue.empty() ? DefaultCataloguePath() : a.catalogue);
-  if (!cat.ok()) return Fail(cat.status().message());
-  auto bundle = LoadBundle(a.bundle, *cat, MakeAnyEncoder);
-  if (!bundle.ok()) return Fail(bundle.status().message());
+  if (!cat.ok()) return cat.status();
+  svc->catalogue = std::make_unique<QuestionCatalogue>(std::move(cat).value());
+  auto bundle = LoadBundle(a.bundle, *svc->catalogue, MakeAnyEncoder);
+  if (!bundle.ok()) return bundle.status();
+  svc->bundle = std::move(bundle).value();
   StoreOptions so;
   so.synchronous_full = a.sync == "full";
   auto store = Store::Open(a.db, so);
-  if (!store.ok()) return Fail(store.status().message());
+  if (!store.ok()) return store.status();
+  svc->store = std::move(store).value();
   ApiOptions ao;
   ao.rate_per_second = a.rate;
   ao.rate_burst = a.burst;
   ao.early_stop_turns = a.early_stop_turns;
-  auto api = Api::Create(bundle->get(), &*cat, store->get(), ao);
-  if (!api.ok()) return Fail(api.status().message());
-  Api* api_ptr = api->get();
+  auto api = Api::Create(svc->bundle.get(), svc->catalogue.get(), svc->store.get(), ao);
+  if (!api.ok()) return api.status();
+  svc->api = std::move(api).value();
+  return Status::Ok();
+}
 
-  // SIGTERM/SIGINT: the handler (on whichever thread the kernel picks; some
-  // library threads exist before main) only writes the signal number to a
-  // pipe; a watcher thread reads it and starts the graceful shutdown.
-  if (pipe(g_signal_pipe) != 0) return Fail("cannot create the signal pipe");
+// SIGTERM/SIGINT: the handler (on whichever thread the kernel picks; some
+// library threads exist before main) only writes the signal number to a
+// pipe; a watcher thread reads it and starts the graceful shutdown.
+Status InstallSignalHandlers() {
+  if (pipe(g_signal_pipe) != 0) return Status::Internal("cannot create the signal pipe");
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
+  return Status::Ok();
+}
 
+// The HTTP server over `api`, logging one line per request and per
+// transport event.
+Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho, Api* api_ptr,
+                                                     std::shared_ptr<spdlog::logger> log) {
   auto handler = [api_ptr, log](const HttpRequest& req) {
     const auto t0 = std::chrono::steady_clock::now();
     RequestInfo info;
@@ -118,12 +155,13 @@ int Serve(const ServeArgs& a) {
     api_ptr->Observe("transport", status, 0.0);
     log->warn("transport status={} reason=\"{}\"", status, why);
   };
-  auto server = HttpServer::Create(ho, handler, transport);
-  if (!server.ok()) return Fail(server.status().message());
-  HttpServer* srv = server->get();
+  return HttpServer::Create(ho, handler, transport);
+}
 
-  std::atomic<bool> done{false};
-  std::thread signals([&] {
+// Watches the signal pipe until `done`; on a signal, shuts `srv` down.
+std::thread StartSignalWatcher(const std::atomic<bool>& done, HttpServer* srv,
+                               std::shared_ptr<spdlog::logger> log) {
+  return std::thread([&done, srv, log] {
     while (!done) {
       pollfd pfd{g_signal_pipe[0], POLLIN, 0};
       if (poll(&pfd, 1, 200) <= 0) continue;
@@ -134,27 +172,127 @@ int Serve(const ServeArgs& a) {
       return;
     }
   });
-  boot->info(
+}
+
+void AnnounceListening(const ServeArgs& a, const HttpServerOptions& ho, const HttpServer& srv,
+                       const Service& svc, spdlog::logger& boot) {
+  boot.info(
       "listening on {}://{}:{} bundle={} participants={} resumed_sessions={} threads={} sync={}",
-      srv->tls() ? "https" : "http", ho.host, srv->port(), (*bundle)->bundle_id,
-      (*bundle)->participants.size(), api_ptr->resumed_sessions(), ho.threads, a.sync);
+      srv.tls() ? "https" : "http", ho.host, srv.port(), svc.bundle->bundle_id,
+      svc.bundle->participants.size(), svc.api->resumed_sessions(), ho.threads, a.sync);
   if (a.sync != "full") {
-    boot->warn(
+    boot.warn(
         "--sync {}: acknowledged turns survive a crash of this process but not a power "
         "cut or an operating-system crash; not for clinical use",
         a.sync);
   }
-  std::printf("listening on %s:%u\n", ho.host.c_str(), srv->port());
+  std::printf("listening on %s:%u\n", ho.host.c_str(), srv.port());
   std::fflush(stdout);
+}
+
+int Serve(const ServeArgs& a) {
+  const ServerLogs logs = MakeServerLogs();
+  HttpServerOptions ho;
+  if (Status s = MakeHttpOptions(a, &ho); !s.ok()) return Fail(s.message());
+  Service svc;
+  if (Status s = OpenService(a, &svc); !s.ok()) return Fail(s.message());
+  if (Status s = InstallSignalHandlers(); !s.ok()) return Fail(s.message());
+  auto server = CreateHttpServer(ho, svc.api.get(), logs.log);
+  if (!server.ok()) return Fail(server.status().message());
+  HttpServer* srv = server->get();
+  std::atomic<bool> done{false};
+  std::thread signals = StartSignalWatcher(done, srv, logs.log);
+  AnnounceListening(a, ho, *srv, svc, *logs.boot);
   srv->Run();
   done = true;
   signals.join();
   server->reset();
-  api->reset();
-  store->reset();      // closes the database (WAL checkpoint)
+  svc.api.reset();
+  svc.store.reset();   // closes the database (WAL checkpoint)
   spdlog::shutdown();  // drains the request-log queue first
-  boot->info("stopped cleanly");
+  logs.boot->info("stopped cleanly");
   return 0;
+}
+
+void AddServeOptions(CLI::App& app, ServeArgs* a) {
+  app.add_option("--bundle", a->bundle, "trained bundle directory (screener-lab train)");
+  app.add_option("--db", a->db, "SQLite session store (created if missing)");
+  app.add_option("--listen", a->listen, "HOST:PORT (default 127.0.0.1:8080; port 0 = any free)");
+  app.add_option("--threads", a->threads, "worker threads")->check(CLI::Range(1, 256));
+  app.add_option("--catalogue", a->catalogue, "question catalogue (default schema/questions.json)");
+  app.add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve HTTPS");
+  app.add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert");
+  app.add_option("--body-limit", a->body_limit, "largest request body in bytes (413 above)")
+      ->check(CLI::Range(1024, 64 * 1024 * 1024));
+  app.add_option("--max-connections", a->max_connections, "open connections cap (503 above)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--read-timeout-ms", a->read_timeout_ms, "per-request read timeout")
+      ->check(CLI::Range(10, 600000));
+  app.add_option("--rate", a->rate, "requests per second per token (sustained)")
+      ->check(CLI::Range(0.01, 1e9));
+  app.add_option("--burst", a->burst, "requests per token at once")->check(CLI::Range(1.0, 1e9));
+  app.add_option("--sync", a->sync,
+                 "full (default): every acknowledged write is fsync'ed; normal: survives a "
+                 "process crash only (throw-away simulations, benchmarks)")
+      ->check(CLI::IsMember({"full", "normal"}));
+  app.add_option("--early-stop-turns", a->early_stop_turns,
+                 "consecutive confident turns before early stop is advised")
+      ->check(CLI::Range(1, 35));
+}
+
+// The "token" subcommand's arguments and its sub-subcommands.
+struct TokenCommand {
+  std::string db, role, label;
+  std::int64_t id = 0;
+  CLI::App* token = nullptr;
+  CLI::App* create = nullptr;
+  CLI::App* list = nullptr;
+  CLI::App* revoke = nullptr;
+};
+
+void AddTokenCommands(CLI::App& app, TokenCommand* t) {
+  t->token = app.add_subcommand("token", "manage bearer tokens");
+  t->create = t->token->add_subcommand("create", "create a token (printed once, last word)");
+  t->create->add_option("--db", t->db, "SQLite session store")->required();
+  t->create->add_option("--role", t->role, "clinician or admin")
+      ->required()
+      ->check(CLI::IsMember({"clinician", "admin"}));
+  t->create->add_option("--label", t->label, "who the token is for");
+  t->list = t->token->add_subcommand("list", "list tokens (never their values)");
+  t->list->add_option("--db", t->db, "SQLite session store")->required();
+  t->revoke = t->token->add_subcommand("revoke", "revoke a token by id");
+  t->revoke->add_option("--db", t->db, "SQLite session store")->required();
+  t->revoke->add_option("--id", t->id, "token id")->required();
+  t->token->require_subcommand(1);
+}
+
+// Runs the chosen token subcommand; nullopt if none was chosen.
+std::optional<int> RunTokenCommand(const TokenCommand& t) {
+  auto store = Store::Open(t.db);
+  if (!store.ok()) return Fail(store.status().message());
+  if (*t.create) {
+    auto token = (*store)->CreateToken(t.role, t.label);
+    if (!token.ok()) return Fail(token.status().message());
+    (void)(*store)->Audit(std::nullopt, "token.create", "", t.role);
+    std::cout << "created " << t.role << " token (store it now; it is not shown again): " << *token
+              << "\n";
+    return 0;
+  }
+  if (*t.list) {
+    auto ts = (*store)->ListTokens();
+    if (!ts.ok()) return Fail(ts.status().message());
+    for (const auto& r : *ts)
+      std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
+                << r.label << "\n";
+    return 0;
+  }
+  if (*t.revoke) {
+    Status s = (*store)->RevokeToken(t.id);
+    if (!s.ok()) return Fail(s.message());
+    (void)(*store)->Audit(std::nullopt, "token.revoke", "", std::to_string(t.id));
+    return 0;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -162,76 +300,16 @@ int Serve(const ServeArgs& a) {
 int RunServerCli(int argc, char** argv) {
   CLI::App app{"screener-server: the MCI screening service (HTTP/JSON)"};
   ServeArgs a;
-  app.add_option("--bundle", a.bundle, "trained bundle directory (screener-lab train)");
-  app.add_option("--db", a.db, "SQLite session store (created if missing)");
-  app.add_option("--listen", a.listen, "HOST:PORT (default 127.0.0.1:8080; port 0 = any free)");
-  app.add_option("--threads", a.threads, "worker threads")->check(CLI::Range(1, 256));
-  app.add_option("--catalogue", a.catalogue, "question catalogue (default schema/questions.json)");
-  app.add_option("--tls-cert", a.tls_cert, "PEM certificate chain: serve HTTPS");
-  app.add_option("--tls-key", a.tls_key, "PEM private key for --tls-cert");
-  app.add_option("--body-limit", a.body_limit, "largest request body in bytes (413 above)")
-      ->check(CLI::Range(1024, 64 * 1024 * 1024));
-  app.add_option("--max-connections", a.max_connections, "open connections cap (503 above)")
-      ->check(CLI::Range(1, 100000));
-  app.add_option("--read-timeout-ms", a.read_timeout_ms, "per-request read timeout")
-      ->check(CLI::Range(10, 600000));
-  app.add_option("--rate", a.rate, "requests per second per token (sustained)")
-      ->check(CLI::Range(0.01, 1e9));
-  app.add_option("--burst", a.burst, "requests per token at once")->check(CLI::Range(1.0, 1e9));
-  app.add_option("--sync", a.sync,
-                 "full (default): every acknowledged write is fsync'ed; normal: survives a "
-                 "process crash only (throw-away simulations, benchmarks)")
-      ->check(CLI::IsMember({"full", "normal"}));
-  app.add_option("--early-stop-turns", a.early_stop_turns,
-                 "consecutive confident turns before early stop is advised")
-      ->check(CLI::Range(1, 35));
-
-  auto* token = app.add_subcommand("token", "manage bearer tokens");
-  std::string t_db, t_role, t_label;
-  std::int64_t t_id = 0;
-  auto* create = token->add_subcommand("create", "create a token (printed once, last word)");
-  create->add_option("--db", t_db, "SQLite session store")->required();
-  create->add_option("--role", t_role, "clinician or admin")
-      ->required()
-      ->check(CLI::IsMember({"clinician", "admin"}));
-  create->add_option("--label", t_label, "who the token is for");
-  auto* list = token->add_subcommand("list", "list tokens (never their values)");
-  list->add_option("--db", t_db, "SQLite session store")->required();
-  auto* revoke = token->add_subcommand("revoke", "revoke a token by id");
-  revoke->add_option("--db", t_db, "SQLite session store")->required();
-  revoke->add_option("--id", t_id, "token id")->required();
-  token->require_subcommand(1);
-
+  AddServeOptions(app, &a);
+  TokenCommand t;
+  AddTokenCommands(app, &t);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (*token) {
-    auto store = Store::Open(t_db);
-    if (!store.ok()) return Fail(store.status().message());
-    if (*create) {
-      auto t = (*store)->CreateToken(t_role, t_label);
-      if (!t.ok()) return Fail(t.status().message());
-      (void)(*store)->Audit(std::nullopt, "token.create", "", t_role);
-      std::cout << "created " << t_role << " token (store it now; it is not shown again): " << *t
-                << "\n";
-      return 0;
-    }
-    if (*list) {
-      auto ts = (*store)->ListTokens();
-      if (!ts.ok()) return Fail(ts.status().message());
-      for (const auto& r : *ts)
-        std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
-                  << r.label << "\n";
-      return 0;
-    }
-    if (*revoke) {
-      Status s = (*store)->RevokeToken(t_id);
-      if (!s.ok()) return Fail(s.message());
-      (void)(*store)->Audit(std::nullopt, "token.revoke", "", std::to_string(t_id));
-      return 0;
-    }
+  if (*t.token) {
+    if (std::optional<int> rc = RunTokenCommand(t)) return *rc;
   }
   if (a.bundle.empty() || a.db.empty()) {
     std::cerr << "screener-server: --bundle and --db are required to serve\n" << app.help();
