@@ -191,7 +191,7 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
 
 std::string ChatConversationId(const std::string& path, const std::map<std::string, int>& stems) {
   const fs::path p(path);
-  const std::string stem = p.stem().string();
+  std::string stem = p.stem().string();
   auto it = stems.find(stem);
   if (it == stems.end() || it->second < 2) return stem;
   const std::string folder = p.parent_path().filename().string();

@@ -322,7 +322,7 @@ Result<EncodingCache> EncodingCache::Open(const std::string& dir, const Encoder&
 }
 
 Status EncodingCache::EncodeAll(const std::vector<std::string>& texts, std::vector<float>* out,
-                                ProgressFn progress) {
+                                const ProgressFn& progress) {
   State& st = *state_;
   const std::size_t d = st.dim, n = texts.size();
   out->assign(n * d, 0.0f);

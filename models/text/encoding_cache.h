@@ -69,7 +69,7 @@ class EncodingCache {
   // vectors of earlier chunks stay cached); kInternal when the encoder
   // returns a wrong-sized batch.
   Status EncodeAll(const std::vector<std::string>& texts, std::vector<float>* out,
-                   ProgressFn progress = nullptr);
+                   const ProgressFn& progress = nullptr);
 
   // Appends the vectors added since the last Flush() and fsync()s.
   // Errors: kIOError (the vectors stay pending and a later Flush() retries).
