@@ -62,8 +62,8 @@ struct HttpServerOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 8080;  // 0: an ephemeral port (see HttpServer::port())
   int threads = 2;
-  std::size_t body_limit = 64 * 1024;
-  std::size_t header_limit = 16 * 1024;
+  std::size_t body_limit = std::size_t{64} * 1024;
+  std::size_t header_limit = std::size_t{16} * 1024;
   int read_timeout_ms = 10000;
   int max_connections = 512;
   int drain_timeout_ms = 10000;

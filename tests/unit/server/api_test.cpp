@@ -8,6 +8,7 @@
 
 #include "models/runtime/screening.h"
 #include "models/trainer/bundle_writer.h"
+#include "tests/unit/server/faulty_store.h"
 #include "tests/unit/tiny_bundle.h"
 
 namespace screener::server {
@@ -16,62 +17,7 @@ namespace {
 using json = nlohmann::json;
 using ::testing::HasSubstr;
 
-// A real store whose writes can be made to fail, as a full disk would.
-class FlakyStore final : public Store {
- public:
-  explicit FlakyStore(std::unique_ptr<Store> inner) : inner_(std::move(inner)) {}
-  std::atomic<bool> fail_writes{false};
-
-  Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
-  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
-    return inner_->CreateToken(r, l);
-  }
-  Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
-    return inner_->FindToken(p);
-  }
-  Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
-  Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
-  Status CreateSession(const SessionRecord& s, const std::optional<SessionAudit>& a) override {
-    if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->CreateSession(s, a);
-  }
-  Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
-    return inner_->GetSession(id);
-  }
-  Result<SessionPage> ListSessions(std::optional<std::int64_t> t, int l,
-                                   std::string_view a) override {
-    return inner_->ListSessions(t, l, a);
-  }
-  Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
-  Status EndSession(std::string_view id, std::string_view r, std::string_view e, std::string_view b,
-                    const std::optional<SessionAudit>& a) override {
-    if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->EndSession(id, r, e, b, a);
-  }
-  Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
-    return inner_->GetEpisode(id);
-  }
-  Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
-    if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->AppendTurn(t);
-  }
-  Result<std::vector<TurnRecord>> GetTurns(std::string_view id) override {
-    return inner_->GetTurns(id);
-  }
-  Status Audit(std::optional<std::int64_t> t, std::string_view a, std::string_view s,
-               std::string_view d) override {
-    return inner_->Audit(t, a, s, d);
-  }
-  Result<std::vector<AuditRecord>> AuditLog(int l) override { return inner_->AuditLog(l); }
-  Status IntegrityCheck() override { return inner_->IntegrityCheck(); }
-  Status ProbeWritable() override {
-    if (fail_writes) return Status::Unavailable("disk full (test)");
-    return inner_->ProbeWritable();
-  }
-
- private:
-  std::unique_ptr<Store> inner_;
-};
+using ::screener::testing::FaultyStore;  // tests/unit/server/faulty_store.h
 
 class ApiTest : public ::testing::Test {
  protected:
@@ -102,7 +48,7 @@ class ApiTest : public ::testing::Test {
   void SetUp() override {
     auto s = Store::Open(scratch_.File("db.sqlite"));
     ASSERT_TRUE(s.ok()) << s.status().ToString();
-    store_ = std::make_unique<FlakyStore>(std::move(s).value());
+    store_ = std::make_unique<FaultyStore>(std::move(s).value());
     token_ = *store_->CreateToken("clinician", "t");
   }
 
@@ -129,7 +75,7 @@ class ApiTest : public ::testing::Test {
   static Bundle *bundle_, *other_;
   static testing::TempDir* dir_;
   testing::TempDir scratch_;
-  std::unique_ptr<FlakyStore> store_;
+  std::unique_ptr<FaultyStore> store_;
   std::string token_;
 };
 QuestionCatalogue* ApiTest::catalogue_ = nullptr;

@@ -6,6 +6,7 @@
 #include <atomic>
 
 #include "models/trainer/bundle_writer.h"
+#include "tests/unit/server/faulty_store.h"
 #include "tests/unit/tiny_bundle.h"
 
 namespace screener::service {
@@ -13,65 +14,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The real store with appends that fail on command (a full disk) or that
-// report a chosen outcome without writing (another writer got there first).
-class FaultyStore final : public Store {
- public:
-  explicit FaultyStore(std::unique_ptr<Store> inner) : inner_(std::move(inner)) {}
-  std::atomic<bool> fail_appends{false};
-  std::optional<AppendOutcome::Kind> fake_outcome;
-
-  Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
-  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
-    return inner_->CreateToken(r, l);
-  }
-  Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
-    return inner_->FindToken(p);
-  }
-  Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
-  Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
-  Status CreateSession(const SessionRecord& s, const std::optional<SessionAudit>& a) override {
-    return inner_->CreateSession(s, a);
-  }
-  Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
-    return inner_->GetSession(id);
-  }
-  Result<SessionPage> ListSessions(std::optional<std::int64_t> t, int l,
-                                   std::string_view a) override {
-    return inner_->ListSessions(t, l, a);
-  }
-  Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
-  Status EndSession(std::string_view id, std::string_view r, std::string_view e, std::string_view b,
-                    const std::optional<SessionAudit>& a) override {
-    return inner_->EndSession(id, r, e, b, a);
-  }
-  Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
-    return inner_->GetEpisode(id);
-  }
-  Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
-    if (fail_appends) return Status::Unavailable("disk full (test)");
-    if (fake_outcome) {
-      AppendOutcome o;
-      o.kind = *fake_outcome;
-      o.next_turn = t.turn + 1;
-      return o;
-    }
-    return inner_->AppendTurn(t);
-  }
-  Result<std::vector<TurnRecord>> GetTurns(std::string_view id) override {
-    return inner_->GetTurns(id);
-  }
-  Status Audit(std::optional<std::int64_t> t, std::string_view a, std::string_view s,
-               std::string_view d) override {
-    return inner_->Audit(t, a, s, d);
-  }
-  Result<std::vector<AuditRecord>> AuditLog(int l) override { return inner_->AuditLog(l); }
-  Status IntegrityCheck() override { return inner_->IntegrityCheck(); }
-  Status ProbeWritable() override { return inner_->ProbeWritable(); }
-
- private:
-  std::unique_ptr<Store> inner_;
-};
+using ::screener::testing::FaultyStore;  // tests/unit/server/faulty_store.h
 
 class ScreeningServiceTest : public ::testing::Test {
  protected:

@@ -1,0 +1,82 @@
+// A test double for the server's tests: the real store, with writes that
+// fail on command (as a full disk would) or appends that report a chosen
+// outcome without writing (as when another writer got there first).
+//
+// Thread-safety: as the wrapped store; the flags are atomics or set before
+// use.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+#include "server/store/store.h"
+
+namespace screener::testing {
+
+class FaultyStore final : public Store {
+ public:
+  explicit FaultyStore(std::unique_ptr<Store> inner) : inner_(std::move(inner)) {}
+  std::atomic<bool> fail_writes{false};             // every write and ProbeWritable: kUnavailable
+  std::atomic<bool> fail_appends{false};            // AppendTurn only: kUnavailable
+  std::optional<AppendOutcome::Kind> fake_outcome;  // AppendTurn answers this, writes nothing
+
+  Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
+  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
+    return inner_->CreateToken(r, l);
+  }
+  Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
+    return inner_->FindToken(p);
+  }
+  Status RevokeToken(std::int64_t id) override { return inner_->RevokeToken(id); }
+  Result<std::vector<TokenRecord>> ListTokens() override { return inner_->ListTokens(); }
+  Status CreateSession(const SessionRecord& s, const std::optional<SessionAudit>& a) override {
+    if (fail_writes) return Full();
+    return inner_->CreateSession(s, a);
+  }
+  Result<std::optional<SessionRecord>> GetSession(std::string_view id) override {
+    return inner_->GetSession(id);
+  }
+  Result<SessionPage> ListSessions(std::optional<std::int64_t> t, int l,
+                                   std::string_view a) override {
+    return inner_->ListSessions(t, l, a);
+  }
+  Result<std::vector<SessionRecord>> OpenSessions() override { return inner_->OpenSessions(); }
+  Status EndSession(std::string_view id, std::string_view r, std::string_view e, std::string_view b,
+                    const std::optional<SessionAudit>& a) override {
+    if (fail_writes) return Full();
+    return inner_->EndSession(id, r, e, b, a);
+  }
+  Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
+    return inner_->GetEpisode(id);
+  }
+  Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
+    if (fail_writes || fail_appends) return Full();
+    if (fake_outcome) {
+      AppendOutcome o;
+      o.kind = *fake_outcome;
+      o.next_turn = t.turn + 1;
+      return o;
+    }
+    return inner_->AppendTurn(t);
+  }
+  Result<std::vector<TurnRecord>> GetTurns(std::string_view id) override {
+    return inner_->GetTurns(id);
+  }
+  Status Audit(std::optional<std::int64_t> t, std::string_view a, std::string_view s,
+               std::string_view d) override {
+    return inner_->Audit(t, a, s, d);
+  }
+  Result<std::vector<AuditRecord>> AuditLog(int l) override { return inner_->AuditLog(l); }
+  Status IntegrityCheck() override { return inner_->IntegrityCheck(); }
+  Status ProbeWritable() override {
+    if (fail_writes) return Full();
+    return inner_->ProbeWritable();
+  }
+
+ private:
+  static Status Full() { return Status::Unavailable("disk full (test)"); }
+  std::unique_ptr<Store> inner_;
+};
+
+}  // namespace screener::testing
