@@ -231,16 +231,39 @@ void DrawInterviews(const EncodedCorpus& corpus, const AnswerModel& model, std::
   }
 }
 
-// Stage 4: held-out partial interviews of each fold.
-Result<std::vector<PartialInterview>> HeldOutInterviews(const EncodedCorpus& corpus,
-                                                        const std::vector<std::size_t>& train,
-                                                        std::size_t num_questions,
-                                                        const AnswerModelOptions& o,
-                                                        std::uint64_t seed) {
+// Uncalibrated log-odds after each answer of random orders of participant
+// `p`'s answers (stored in p_mci until the calibration is known).
+void DrawPaths(const EncodedCorpus& corpus, const AnswerModel& model, std::size_t p,
+               const AnswerModelOptions& o, Rng* rng, std::vector<HeldOutPath>* out) {
+  std::vector<Answer> answers = AnswersOf(corpus, p);
+  const std::size_t n = std::min(answers.size(), static_cast<std::size_t>(o.path_length));
+  for (int d = 0; d < o.path_draws; ++d) {
+    rng->Shuffle(&answers);
+    HeldOutPath path{p, corpus.participants[p].label, {}};
+    AnswerModel::Evidence e;
+    path.p_mci.push_back(model.LogOdds(e));
+    for (std::size_t i = 0; i < n; ++i) {
+      e = model.Add(e, answers[i].question,
+                    model.Score(answers[i].question, corpus.vector(answers[i].row)));
+      path.p_mci.push_back(model.LogOdds(e));
+    }
+    out->push_back(std::move(path));
+  }
+}
+
+struct HeldOut {
+  std::vector<PartialInterview> interviews;
+  std::vector<HeldOutPath> paths;  // log-odds, not yet calibrated
+};
+
+// Stage 4: held-out partial interviews and paths of each fold.
+Result<HeldOut> HeldOutInterviews(const EncodedCorpus& corpus,
+                                  const std::vector<std::size_t>& train, std::size_t num_questions,
+                                  const AnswerModelOptions& o, std::uint64_t seed) {
   std::vector<std::size_t> order = train;
-  Rng rng(DeriveSeed(seed, 1));
+  Rng rng(DeriveSeed(seed, 1)), path_rng(DeriveSeed(seed, 2));
   rng.Shuffle(&order);
-  std::vector<PartialInterview> out;
+  HeldOut out;
   const std::size_t folds = static_cast<std::size_t>(o.calibration_folds);
   for (std::size_t f = 0; f < folds; ++f) {
     std::vector<std::size_t> fit, held;
@@ -251,7 +274,10 @@ Result<std::vector<PartialInterview>> HeldOutInterviews(const EncodedCorpus& cor
         FitUncalibrated(corpus, fit, num_questions, o, DeriveSeed(seed, 10 + f)));
     SCREENER_ASSIGN_OR_RETURN(AnswerModel model, AnswerModel::Create(std::move(p)));
     std::sort(held.begin(), held.end());
-    for (std::size_t h : held) DrawInterviews(corpus, model, h, o, &rng, &out);
+    for (std::size_t h : held) {
+      DrawInterviews(corpus, model, h, o, &rng, &out.interviews);
+      DrawPaths(corpus, model, h, o, &path_rng, &out.paths);
+    }
   }
   return out;
 }
@@ -267,7 +293,7 @@ Status ValidateOptions(const EncodedCorpus& corpus, const std::vector<std::size_
   if (per_label[0] < 2 || per_label[1] < 2)
     return Status::InvalidArgument("answer model: needs at least 2 participants of each label");
   if (o.calibration_folds < 2 || o.calibration_draws < 1 || o.calibration_k.empty() ||
-      !(o.question_prior >= 0) || !(o.class_prior > 0))
+      !(o.question_prior >= 0) || !(o.class_prior > 0) || o.path_draws < 0 || o.path_length < 1)
     return Status::InvalidArgument("answer model: options out of range");
   if (o.calibration_folds > per_label[0] + per_label[1])
     return Status::InvalidArgument("answer model: more calibration folds than participants");
@@ -281,8 +307,9 @@ Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
                                    const AnswerModelOptions& options, std::uint64_t seed,
                                    AnswerModelFitReport* report) {
   SCREENER_RETURN_IF_ERROR(ValidateOptions(corpus, train, options));
-  SCREENER_ASSIGN_OR_RETURN(std::vector<PartialInterview> held,
+  SCREENER_ASSIGN_OR_RETURN(HeldOut held_out,
                             HeldOutInterviews(corpus, train, num_questions, options, seed));
+  std::vector<PartialInterview>& held = held_out.interviews;
   std::vector<double> f;
   std::vector<int> y;
   for (const PartialInterview& h : held) {
@@ -299,6 +326,9 @@ Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
   if (report) {
     for (PartialInterview& h : held) h.p_mci = sig.Probability(h.log_odds);
     report->held_out = std::move(held);
+    for (HeldOutPath& path : held_out.paths)
+      for (double& v : path.p_mci) v = sig.Probability(v);
+    report->paths = std::move(held_out.paths);
   }
   return model;
 }

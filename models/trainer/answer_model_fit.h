@@ -36,6 +36,10 @@ struct AnswerModelOptions {
   // Interview lengths and draws per held-out participant for the calibration.
   std::vector<int> calibration_k = {1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30, 35};
   int calibration_draws = 6;
+  // Held-out interview paths for choosing the stop rule: random orders of a
+  // held-out participant's answers, up to path_length answers each.
+  int path_draws = 4;
+  int path_length = 36;
   std::string direction_classifier = "lr_l1";  // a linear kind (docs/classifiers.md)
 };
 
@@ -48,8 +52,17 @@ struct PartialInterview {
   int label = 0;
 };
 
+// One held-out interview in a random order: the calibrated P(MCI) after
+// 0, 1, ..., n answers (p_mci[0] is the prior).
+struct HeldOutPath {
+  std::size_t participant = 0;  // index into the corpus
+  int label = 0;
+  std::vector<double> p_mci;
+};
+
 struct AnswerModelFitReport {
   std::vector<PartialInterview> held_out;  // the calibration's interviews
+  std::vector<HeldOutPath> paths;          // for the stop rule (stop_rule_fit.h)
 };
 
 // Fits on `train` (indices into corpus.participants; both labels present).
