@@ -446,6 +446,35 @@ class AtomicStreamFile {
   std::string buffer_;
 };
 
+Result<SynthOptions> ReadTruthOptions(const nlohmann::json& truth) {
+  if (!truth.is_object() || truth.value("format", "") != "screener-synthetic-truth")
+    return Status::InvalidArgument("truth.json: \"format\" is not \"screener-synthetic-truth\"");
+  if (truth.value("generator_version", 0) != kSyntheticCohortVersion)
+    return Status::InvalidArgument("truth.json: generator_version is not " +
+                                   std::to_string(kSyntheticCohortVersion));
+  const auto it = truth.find("options");
+  if (it == truth.end() || !it->is_object())
+    return Status::InvalidArgument("truth.json: no \"options\" object");
+  const nlohmann::json& o = *it;
+  SynthOptions out;
+  if (!o.contains("seed") || !o["seed"].is_number_unsigned() || !o.contains("participants") ||
+      !o["participants"].is_number_integer() || !o.contains("mci_fraction") ||
+      !o["mci_fraction"].is_number())
+    return Status::InvalidArgument(
+        "truth.json: options.seed, options.participants or options.mci_fraction missing or "
+        "mistyped");
+  out.seed = o["seed"].get<std::uint64_t>();
+  out.participants = o["participants"].get<int>();
+  out.mci_fraction = o["mci_fraction"].get<double>();
+  out.with_question_ids = o.value("with_question_ids", false);
+  const std::string profile = o.value("yield_profile", "default");
+  const std::optional<YieldProfile> yp = ParseYieldProfile(profile);
+  if (!yp) return Status::InvalidArgument("truth.json: options.yield_profile '" + profile + "'");
+  out.yield_profile = *yp;
+  SCREENER_RETURN_IF_ERROR(ValidateSynthOptions(out));
+  return out;
+}
+
 nlohmann::ordered_json OptionsJson(const SynthOptions& options) {
   nlohmann::ordered_json opts;
   opts["seed"] = options.seed;
@@ -556,6 +585,12 @@ Result<SynthSummary> WriteSyntheticCohort(const QuestionCatalogue& catalogue,
   SCREENER_RETURN_IF_ERROR(WriteFileAtomically(dir + "/labels.csv", FormatLabels(labels)));
   SCREENER_RETURN_IF_ERROR(WriteFileAtomically(dir + "/truth.json", truth));
   return summary;
+}
+
+Result<SynthOptions> SynthOptionsFromTruth(std::string_view truth_json) {
+  const nlohmann::json truth = nlohmann::json::parse(truth_json, nullptr, false);
+  if (truth.is_discarded()) return Status::InvalidArgument("truth.json: not JSON");
+  return ReadTruthOptions(truth);
 }
 
 }  // namespace screener

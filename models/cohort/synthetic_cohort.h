@@ -103,6 +103,12 @@ Result<SynthSummary> GenerateCohort(const QuestionCatalogue& catalogue, const Sy
                                     const std::function<void(const TranscriptLine&)>& on_line,
                                     std::map<std::string, Label>* labels, std::string* truth_json);
 
+// The generation options recorded in a truth.json text (its "options"),
+// for the evaluation's live respondent only. Errors: kInvalidArgument for
+// text that is not a truth.json of generator version kSyntheticCohortVersion
+// (the message names the field), or options that do not validate.
+Result<SynthOptions> SynthOptionsFromTruth(std::string_view truth_json);
+
 // Generates and writes `dir`/transcripts.jsonl (FormatTranscriptLine + '\n',
 // streamed to a temporary file that is fsync'ed and renamed), labels.csv
 // (FormatLabels) and truth.json, each atomically, creating `dir` and its

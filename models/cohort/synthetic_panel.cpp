@@ -78,6 +78,14 @@ Result<SyntheticPanel> SyntheticPanel::Fresh(const QuestionCatalogue& catalogue,
 
 const std::vector<std::string>& SyntheticPanel::ids() const { return state_->ids; }
 
+std::vector<double> SyntheticPanel::QuestionWeights() const {
+  const synth::Model& m = state_->model;
+  std::vector<double> w;
+  for (std::size_t q = 0; q < m.intent_of_question.size(); ++q)
+    w.push_back(m.Weight(m.IntentOf(q), state_->options.yield_profile));
+  return w;
+}
+
 Result<Label> SyntheticPanel::LabelOf(std::string_view participant_id) const {
   for (const auto& p : state_->participants)
     if (p.id == participant_id) return p.label;

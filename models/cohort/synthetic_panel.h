@@ -69,6 +69,11 @@ class SyntheticPanel {
   Result<SyntheticReply> Answer(std::string_view participant_id, std::string_view question_id,
                                 int turn) const;
 
+  // The generator's diagnostic weight of each catalogue question under the
+  // panel's yield profile (catalogue order): ground truth, for checking what
+  // a policy learned (the evaluation's yield check), never for learning.
+  std::vector<double> QuestionWeights() const;
+
   struct State;  // private
 
  private:

@@ -3,43 +3,45 @@
 
 #include "models/eval/agent_eval.h"
 #include "models/eval/report.h"
+#include "models/eval/report_screening.h"
+#include "models/eval/screening_eval.h"
 #include "models/tools/lab_flags.h"
+#include "models/tools/lab_live.h"
 
 namespace screener {
 namespace {
 
 struct EvaluateArgs {
-  std::string corpus, out, ks, rl_budgets;
+  std::string corpus, out, html, ks, rl_budgets, protocol, truth;
+  bool tables = false, no_dqn = false;
+  LiveRespondentOptions live;
   AgentArgs agent;
   SplitOptions splits;
 };
 
-int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
-  auto cat = LoadCatalogue(catalogue);
-  if (!cat.ok()) return Fail(cat.status());
-  auto corpus = LoadLabelledCorpus(a.corpus, *cat);
-  if (!corpus.ok()) return Fail(corpus.status());
-  EvaluationOptions o;
-  auto po = a.agent.Build(a.splits.seed);
-  if (!po.ok()) return Fail(po.status());
-  o.pipeline = *po;
-  o.splits = a.splits;
-  if (o.pipeline.profile == "quick") {
-    o.ks = {1, 3, 5, 10};
-    o.rl_budgets = {5, 10};
-  }
+// The k values: the profile's, capped by --max-turns, or --ks.
+Result<std::vector<int>> Ks(const EvaluateArgs& a, const AgentPipelineOptions& po) {
+  std::vector<int> ks = {1, 3, 5, 7, 10, 15, 20, 25, 30, 35};
+  if (po.profile == "quick") ks = {1, 3, 5, 10};
   if (a.agent.max_turns > 0) {
-    std::vector<int> ks;
-    for (int k : o.ks)
-      if (k < a.agent.max_turns) ks.push_back(k);
-    ks.push_back(a.agent.max_turns);
-    o.ks = ks;
+    std::vector<int> capped;
+    for (int k : ks)
+      if (k < a.agent.max_turns) capped.push_back(k);
+    capped.push_back(a.agent.max_turns);
+    ks = capped;
   }
-  if (!a.ks.empty()) {
-    auto ks = ParseIntList(a.ks, "--ks");
-    if (!ks.ok()) return Fail(ks.status());
-    o.ks = *ks;
-  }
+  if (!a.ks.empty()) return ParseIntList(a.ks, "--ks");
+  return ks;
+}
+
+// The method's Tables 1, 4 and 5 (--tables): the paper's protocol only.
+int RunTables(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalogue& cat,
+              const AgentPipelineOptions& po, const std::vector<int>& ks) {
+  EvaluationOptions o;
+  o.pipeline = po;
+  o.splits = a.splits;
+  o.ks = ks;
+  if (po.profile == "quick") o.rl_budgets = {5, 10};
   if (!a.rl_budgets.empty()) {
     auto b = ParseIntList(a.rl_budgets, "--rl-budgets");
     if (!b.ok()) return Fail(b.status());
@@ -50,7 +52,7 @@ int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
     bars.Update(stage, done, total);
   };
   const auto t0 = std::chrono::steady_clock::now();
-  auto doc = RunEvaluation(*corpus, *cat, o);
+  auto doc = RunEvaluation(corpus, cat, o);
   bars.Clear();
   if (!doc.ok()) return Fail(doc.status());
   Status st = WriteFileAtomically(a.out, doc->ToJson());
@@ -60,17 +62,114 @@ int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
   return kExitOk;
 }
 
+// Spearman of each policy's use of a question in turns 1-5 against its
+// generator weight (greeting and goodbye left out: every policy opens with
+// the one and never asks the other).
+YieldCheck CheckYield(const ScreeningEvaluation& doc, const LiveRespondent& live,
+                      const QuestionCatalogue& cat) {
+  YieldCheck y;
+  y.yield_profile = live.yield_profile;
+  for (const QuestionUse& use : doc.question_use) {
+    std::vector<double> counts, weights;
+    for (std::size_t i = 0; i < use.questions.size(); ++i) {
+      auto q = cat.IndexOf(use.questions[i]);
+      if (!q || cat.question(*q).category == Category::kGreetings || *q == cat.goodbye_index())
+        continue;
+      counts.push_back(use.counts[i]);
+      weights.push_back(live.question_weights[*q]);
+    }
+    y.spearman.emplace_back(use.policy, SpearmanCorrelation(counts, weights));
+  }
+  return y;
+}
+
+Result<ScreeningEvalOptions> ScreeningOptions(const EvaluateArgs& a, const QuestionCatalogue& cat,
+                                              const AgentPipelineOptions& po,
+                                              const std::vector<int>& ks,
+                                              std::optional<LiveRespondent>* live) {
+  ScreeningEvalOptions o;
+  o.pipeline = po;
+  o.splits = a.splits;
+  o.ks = ks;
+  o.dqn = !a.no_dqn;
+  const std::string truth = GeneratorTruthPath(a.corpus, a.truth);
+  const std::string name =
+      a.protocol.empty() ? (truth.empty() ? "restricted" : "live") : a.protocol;
+  const std::optional<EvalProtocol> protocol = ParseProtocol(name);
+  if (!protocol)
+    return Status::InvalidArgument("--protocol: expected live, restricted or paper, got '" + name +
+                                   "'");
+  o.protocol = *protocol;
+  o.respondent_name = name == "paper" ? "each participant's own simulator"
+                                      : "the participants' real answers (restricted)";
+  if (o.protocol == EvalProtocol::kLive) {
+    SCREENER_ASSIGN_OR_RETURN(*live, MakeLiveRespondent(truth, cat, a.live));
+    o.live_respondent = (*live)->factory;
+    o.respondent_name = (*live)->description;
+  }
+  return o;
+}
+
+int RunScreening(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalogue& cat,
+                 const AgentPipelineOptions& po, const std::vector<int>& ks) {
+  std::optional<LiveRespondent> live;
+  auto o = ScreeningOptions(a, cat, po, ks, &live);
+  if (!o.ok()) return Fail(o.status());
+  StageBars bars(a.agent.quiet);
+  o->progress = [&](const std::string& stage, int done, int total) {
+    bars.Update(stage, done, total);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto doc = RunScreeningEvaluation(corpus, cat, *o);
+  bars.Clear();
+  if (!doc.ok()) return Fail(doc.status());
+  if (live) doc->yield = CheckYield(*doc, *live, cat);
+  Status st = WriteFileAtomically(a.out, doc->ToJson());
+  if (st.ok() && !a.html.empty()) st = WriteFileAtomically(a.html, RenderScreeningHtml(*doc));
+  if (!st.ok()) return Fail(st);
+  std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
+  if (!a.agent.quiet) std::cout << RenderScreeningMarkdown(*doc);
+  return kExitOk;
+}
+
+int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto corpus = LoadLabelledCorpus(a.corpus, *cat);
+  if (!corpus.ok()) return Fail(corpus.status());
+  auto po = a.agent.Build(a.splits.seed);
+  if (!po.ok()) return Fail(po.status());
+  auto ks = Ks(a, *po);
+  if (!ks.ok()) return Fail(ks.status());
+  if (a.tables) return RunTables(a, *corpus, *cat, *po, *ks);
+  return RunScreening(a, *corpus, *cat, *po, *ks);
+}
+
 }  // namespace
 
 LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue) {
   auto ev = std::make_shared<EvaluateArgs>();
-  auto* eva =
-      app->add_subcommand("evaluate", "the agent's evaluation (the method's Tables 1, 4, 5)");
+  auto* eva = app->add_subcommand(
+      "evaluate",
+      "every question policy on new people: AUC, calibration and stops after k questions");
   eva->add_option("--corpus", ev->corpus, "imported corpus directory with labels.csv")->required();
   eva->add_option("--out", ev->out, "results JSON to write")->required();
+  eva->add_option("--protocol", ev->protocol,
+                  "live (the generator answers; default with truth.json), restricted (real "
+                  "answers; default otherwise) or paper (each person's own simulator)");
+  eva->add_option("--truth", ev->truth,
+                  "live: the generator's truth.json (default: truth.json in the corpus directory)");
+  eva->add_option("--html", ev->html, "also write the HTML report (reliability, curves)");
   eva->add_option("--ks", ev->ks, "comma-separated numbers of questions k");
+  eva->add_option("--fresh", ev->live.fresh_per_split,
+                  "live: fresh generator participants per split (default 300)");
+  eva->add_option("--fresh-seed", ev->live.fresh_seed,
+                  "live: seed of the fresh participants (default 777; not the corpus's)");
+  eva->add_flag("--no-dqn", ev->no_dqn, "leave the agent out (no simulators, no DQN training)");
+  eva->add_flag("--tables", ev->tables,
+                "the method's Tables 1, 4, 5 instead (paper protocol, rl_T/pi/pi_real rows)");
   eva->add_option("--rl-budgets", ev->rl_budgets,
-                  "budgets T to train rl_T agents for (default: every k)");
+                  "--tables: budgets T to train rl_T agents for (default: every k)");
   ev->agent.Add(eva);
   AddSplitFlags(eva, &ev->splits);
   return {eva, [ev, catalogue] { return RunEvaluateCommand(*ev, *catalogue); }};

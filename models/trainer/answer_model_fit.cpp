@@ -1,5 +1,6 @@
 #include "models/trainer/answer_model_fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -82,6 +83,35 @@ std::vector<double> Normalised(const EncodedCorpus& corpus, const Answer& a,
   return z;
 }
 
+// Stage 2, "lda": the shrinkage linear discriminant w = S^-1 (m1 - m0) of
+// the question-normalised answers, S the pooled within-class covariance
+// shrunk towards its mean variance (S = (1 - a) S_w + a tr(S_w)/d I).
+Status FitLdaDirection(const EncodedCorpus& corpus, const std::vector<Answer>& answers,
+                       double shrinkage, AnswerModel::Parameters* p) {
+  const auto d = static_cast<Eigen::Index>(corpus.dim);
+  Eigen::VectorXd mean[2] = {Eigen::VectorXd::Zero(d), Eigen::VectorXd::Zero(d)};
+  Eigen::MatrixXd z(static_cast<Eigen::Index>(answers.size()), d);
+  std::vector<int> y(answers.size());
+  double n[2] = {0, 0};
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const std::vector<double> zi = Normalised(corpus, answers[i], *p);
+    z.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::VectorXd>(zi.data(), d);
+    y[i] = corpus.participants[answers[i].participant].label;
+    mean[y[i]] += z.row(static_cast<Eigen::Index>(i)).transpose();
+    n[y[i]] += 1;
+  }
+  if (n[0] < 1 || n[1] < 1) return Status::InvalidArgument("answer model: one class has no answer");
+  for (int c = 0; c < 2; ++c) mean[c] /= n[c];
+  for (std::size_t i = 0; i < answers.size(); ++i)
+    z.row(static_cast<Eigen::Index>(i)) -= mean[y[i]].transpose();
+  Eigen::MatrixXd s = (z.transpose() * z) / static_cast<double>(answers.size());
+  const double avg = s.trace() / static_cast<double>(d);
+  s = (1 - shrinkage) * s + shrinkage * avg * Eigen::MatrixXd::Identity(d, d);
+  const Eigen::VectorXd w = s.ldlt().solve(mean[1] - mean[0]);
+  p->direction.assign(w.data(), w.data() + d);
+  return Status::Ok();
+}
+
 // Stage 2: the discriminant direction on question-normalised answers.
 Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
                     const std::string& kind, std::uint64_t seed, AnswerModel::Parameters* p) {
@@ -90,6 +120,7 @@ Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>&
   // participant's label. Many more examples than participants (the
   // direction generalises better to new people than one fitted on 41 means).
   const std::vector<Answer> answers = AnswersOf(corpus, train);
+  if (kind == "lda") return FitLdaDirection(corpus, answers, 0.1, p);
   Matrix x(answers.size(), d);
   std::vector<int> y;
   for (std::size_t i = 0; i < answers.size(); ++i) {

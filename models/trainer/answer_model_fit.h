@@ -6,8 +6,11 @@
 // Stages (FitAnswerModel):
 //   1. question statistics: each question's mean and sd of the answers,
 //      shrunk towards all answers by `question_prior` pseudo-answers;
-//   2. direction: a linear classifier (lr_l1) on the question-normalised
-//      answers, each labelled with its participant's label; its weights,
+//   2. direction: a discriminant on the question-normalised answers, each
+//      labelled with its participant's label: "lda" (default; the shrinkage
+//      linear discriminant, closed form, 10% shrinkage towards the mean
+//      variance) or a linear classifier kind such as lr_l1 (cross-validated,
+//      several hundred times slower on a 41-person cohort); its weights,
 //      scaled so that the scores of all training answers have sd 1;
 //   3. score model: class means per question (shrunk towards the class mean
 //      by `class_prior` pseudo-answers), per-question noise (shrunk the same
@@ -40,7 +43,7 @@ struct AnswerModelOptions {
   // held-out participant's answers, up to path_length answers each.
   int path_draws = 4;
   int path_length = 36;
-  std::string direction_classifier = "lr_l1";  // a linear kind (docs/classifiers.md)
+  std::string direction_classifier = "lda";  // "lda" or a linear kind (docs/classifiers.md)
 };
 
 // One held-out partial interview of the calibration stage.

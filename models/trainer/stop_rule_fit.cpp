@@ -19,7 +19,7 @@ double At(const HeldOutPath& path, int answers) {
 StopRuleFit Replay(const std::vector<HeldOutPath>& paths, const StopRule& rule, int budget) {
   StopRuleFit fit;
   fit.rule = rule;
-  int right_stop = 0, right_budget = 0;
+  int right_stop = 0, right_budget = 0, agree = 0;
   double saved = 0.0;
   for (const HeldOutPath& path : paths) {
     const int end = std::min(budget, static_cast<int>(path.p_mci.size()) - 1);
@@ -29,6 +29,7 @@ StopRuleFit Replay(const std::vector<HeldOutPath>& paths, const StopRule& rule, 
       ++fit.stopped;
       right_stop += Correct(At(path, n), path.label);
       right_budget += Correct(At(path, end), path.label);
+      agree += (At(path, n) >= 0.5) == (At(path, end) >= 0.5);
       saved += end - n;
       break;
     }
@@ -36,6 +37,7 @@ StopRuleFit Replay(const std::vector<HeldOutPath>& paths, const StopRule& rule, 
   if (fit.stopped > 0) {
     fit.accuracy_at_stop = static_cast<double>(right_stop) / fit.stopped;
     fit.accuracy_at_budget = static_cast<double>(right_budget) / fit.stopped;
+    fit.agreement = static_cast<double>(agree) / fit.stopped;
   }
   fit.answers_saved = fit.paths ? saved / fit.paths : 0.0;
   return fit;
@@ -70,12 +72,18 @@ Result<StopRuleFit> FitStopRule(const std::vector<HeldOutPath>& paths,
                                 const StopRuleFitOptions& options) {
   SCREENER_RETURN_IF_ERROR(Validate(paths, options));
   StopRuleFit best = Replay(paths, StopRule{}, options.budget);
+  double prior = 0;
+  for (const HeldOutPath& path : paths) prior += path.p_mci.front();
+  prior /= static_cast<double>(paths.size());
+  const double floor = std::max(prior, 1 - prior) + options.prior_margin;
   bool found = false;
   for (int m : options.min_answers)
     for (double c : options.confidences) {
+      if (c < floor) continue;
       const StopRuleFit fit = Replay(paths, StopRule{m, c}, options.budget);
       const bool passes = fit.stopped >= options.min_stopped &&
-                          fit.accuracy_at_stop >= fit.accuracy_at_budget - options.tolerance;
+                          fit.accuracy_at_stop >= fit.accuracy_at_budget - options.tolerance &&
+                          fit.agreement >= options.min_agreement;
       if (passes && (!found || Better(fit, best))) {
         best = fit;
         found = true;

@@ -5,12 +5,16 @@
 // answer) are replayed under every candidate rule.
 //
 // A candidate (min_answers m, confidence c) stops a path at the first answer
-// count n >= m with max(P, 1 - P) >= c, if that is at most budget answers.
-// It passes when it stops at least `min_stopped` paths and the decision
-// (P(MCI) >= 0.5) at the stop is right at least as often as the same paths'
-// decision at the budget, minus `tolerance`. Of the passing candidates, the
-// one saving the most answers wins (ties: the higher confidence, then the
-// larger m); none passing gives a rule that never stops.
+// count n >= m with max(P, 1 - P) >= c, if that is before the budget. Only
+// confidences at least `prior_margin` above the prior's own confidence
+// max(P0, 1 - P0) are candidates (P0: the paths' mean P(MCI) before any
+// answer), so a stop always rests on evidence, never on the base rate alone.
+// A candidate passes when it stops at least `min_stopped` paths, the
+// decision (P(MCI) >= 0.5) at the stop is right at least as often as the
+// same paths' decision at the budget, minus `tolerance`, and it agrees with
+// the decision at the budget on at least `min_agreement` of them. Of the
+// passing candidates, the one saving the most answers wins (ties: the higher
+// confidence, then the larger m); none passing gives a rule that never stops.
 //
 // Thread-safety: a pure function.
 #pragma once
@@ -29,6 +33,8 @@ struct StopRuleFitOptions {
   std::vector<double> confidences = {0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.88, 0.9, 0.92, 0.94, 0.96};
   int min_stopped = 20;
   double tolerance = 0.0;
+  double min_agreement = 0.9;
+  double prior_margin = 0.05;
 };
 
 struct StopRuleFit {
@@ -37,6 +43,7 @@ struct StopRuleFit {
   int stopped = 0;                  // stopped by the chosen rule
   double accuracy_at_stop = 0.0;    // of the stopped paths, at the stop
   double accuracy_at_budget = 0.0;  // of the same paths, at the budget
+  double agreement = 0.0;           // of the stopped paths: same decision as at the budget
   double answers_saved = 0.0;       // mean over all paths
 };
 

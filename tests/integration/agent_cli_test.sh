@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Integration test of the agent commands of screener-lab on a small synthetic
-# cohort: evaluate (schema-valid document), report of an evaluation (HTML with
-# charts), train (schema-valid bundle manifest, --force), and bad flags.
+# cohort: evaluate --tables (schema-valid document), the screening evaluation
+# (restricted and live protocols), report of an evaluation (HTML with charts),
+# train (schema-valid bundle manifest, --force; truth.json never read), and
+# bad flags.
 # Usage: agent_cli_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 BIN=$1
@@ -16,8 +18,36 @@ source "$SRC/tests/integration/lib.sh"
 run 0 "synth" "$LAB" synth --participants 12 --mci-fraction 0.4 --seed 5 --out "$TMP/raw"
 run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/labels.csv" --out "$TMP/c"
 
-# Evaluate: a schema-valid evaluation document.
-run 0 "evaluate" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/eval.json" --profile quick --splits 2 --quiet
+# The screening evaluation: restricted by default on an imported corpus (no
+# truth.json), live with the generator's truth.
+S="$SRC/schema/screening-evaluation.schema.json"
+run 0 "evaluate (restricted)" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/r.json" --profile quick --splits 2 --quiet
+check "restricted document matches schema" $V "$S" "$TMP/r.json"
+check "restricted has every policy, corpus order included" /usr/bin/python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['protocol'] == 'restricted', d['protocol']
+assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus'}
+assert 'yield' not in d
+" "$TMP/r.json"
+run 0 "evaluate (live)" "$LAB" evaluate --corpus "$TMP/c" --truth "$TMP/raw/truth.json" --fresh 6 --no-dqn \
+  --out "$TMP/l.json" --html "$TMP/l.html" --profile quick --splits 2 --quiet
+check "live document matches schema" $V "$S" "$TMP/l.json"
+check "live has the yield check and fresh people" /usr/bin/python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['protocol'] == 'live' and d['yield']['yield_profile'] == 'default'
+assert d['test_people_per_split'] > 6, d['test_people_per_split']
+" "$TMP/l.json"
+check "live html has the reliability plot" grep -q "Reliability after 5 questions" "$TMP/l.html"
+run 1 "evaluate live without truth" "$LAB" evaluate --corpus "$TMP/c" --protocol live --out "$TMP/y.json" --quiet
+check "missing truth explained" err_has "truth.json"
+run 1 "evaluate with the corpus's seed for fresh people" "$LAB" evaluate --corpus "$TMP/c" --truth "$TMP/raw/truth.json" \
+  --fresh-seed 5 --out "$TMP/y.json" --quiet
+check "seed clash explained" err_has "seed other than the corpus"
+
+# Evaluate --tables: a schema-valid evaluation document.
+run 0 "evaluate --tables" "$LAB" evaluate --tables --corpus "$TMP/c" --out "$TMP/eval.json" --profile quick --splits 2 --quiet
 check "evaluation matches schema" $V "$SRC/schema/evaluation.schema.json" "$TMP/eval.json"
 check "evaluation has every policy" /usr/bin/python3 -c "
 import json, sys
@@ -50,12 +80,24 @@ check "existing bundle reported" err_has "exists"
 check "existing bundle kept" test -s "$TMP/bundle/manifest.json"
 run 0 "train again with --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2 --force
 check "forced manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$TMP/bundle/manifest.json"
+# Training never reads the generator's truth: the same bundle with truth.json
+# in the corpus directory.
+cp "$TMP/raw/truth.json" "$TMP/c/truth.json"
+run 0 "train with truth.json beside the corpus" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-t" --profile quick --quiet --episodes 2
+rm "$TMP/c/truth.json"
+check "bundle identical with and without truth.json (files and bundle id)" bash -c \
+  "cd '$TMP' && for f in \$(cd bundle && find . -type f ! -name manifest.json | sort); do cmp -s bundle/\$f bundle-t/\$f || exit 1; done"
+check "same bundle id" /usr/bin/python3 -c "
+import json, sys
+a, b = (json.load(open(p))['bundle_id'] for p in sys.argv[1:3])
+assert a == b, (a, b)
+" "$TMP/bundle/manifest.json" "$TMP/bundle-t/manifest.json"
 
 # Bad flags.
-run 1 "evaluate with a fitted encoder" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/y.json" --profile quick --splits 2 \
+run 1 "evaluate with a fitted encoder" "$LAB" evaluate --tables --corpus "$TMP/c" --out "$TMP/y.json" --profile quick --splits 2 \
   --quiet --encoder counts
 check "fitted encoder explained" err_has "fitted per split"
-run 1 "evaluate with unknown masking" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/y.json" --profile quick --splits 2 \
+run 1 "evaluate with unknown masking" "$LAB" evaluate --tables --corpus "$TMP/c" --out "$TMP/y.json" --profile quick --splits 2 \
   --quiet --masking bogus
 check "unknown masking named" err_has "bogus"
 check "no results for bad flags" test ! -e "$TMP/y.json"

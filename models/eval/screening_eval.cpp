@@ -1,0 +1,305 @@
+#include "models/eval/screening_eval.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "common/random.h"
+#include "models/agent/question_policy.h"
+#include "models/eval/screening_interview.h"
+#include "models/eval/screening_summary.h"
+#include "models/learn/classifier.h"
+#include "models/learn/torch_threads.h"
+#include "models/learn/versions.h"
+
+namespace screener {
+
+std::string_view ProtocolName(EvalProtocol protocol) {
+  switch (protocol) {
+    case EvalProtocol::kLive:
+      return "live";
+    case EvalProtocol::kRestricted:
+      return "restricted";
+    case EvalProtocol::kPaper:
+      return "paper";
+  }
+  return "?";
+}
+
+std::optional<EvalProtocol> ParseProtocol(std::string_view name) {
+  for (EvalProtocol p : {EvalProtocol::kLive, EvalProtocol::kRestricted, EvalProtocol::kPaper})
+    if (ProtocolName(p) == name) return p;
+  return std::nullopt;
+}
+
+namespace {
+
+using ProgressFn = std::function<void(const std::string&, int, int)>;
+
+// What every split reads.
+struct Shared {
+  const QuestionCatalogue* catalogue = nullptr;
+  const EncodedCorpus* corpus = nullptr;
+  const Encoder* encoder = nullptr;
+  const ScreeningEvalOptions* options = nullptr;
+  std::size_t greeting = 0;
+  int budget = 0;
+  std::vector<std::optional<UserSimulator>> simulators;  // empty unless needed
+  std::vector<std::vector<float>> summaries;             // per participant, with simulators
+  std::vector<std::string> policies;
+};
+
+// Classifier seed as in the baselines harness (DeriveSeed(split, 200 + c)).
+std::uint64_t ScorerSeed(const std::string& classifier, std::uint64_t split_seed) {
+  const auto& names = ClassifierNames();
+  const auto c =
+      static_cast<std::uint64_t>(std::find(names.begin(), names.end(), classifier) - names.begin());
+  return DeriveSeed(split_seed, 200 + c);
+}
+
+std::vector<float> MeanSummary(const Shared& sh, const std::vector<std::size_t>& train) {
+  std::vector<float> mean(static_cast<std::size_t>(sh.options->pipeline.simulator.hidden), 0.0f);
+  if (sh.summaries.empty()) return mean;
+  for (std::size_t p : train)
+    for (std::size_t j = 0; j < mean.size(); ++j) mean[j] += sh.summaries[p][j];
+  for (float& v : mean) v /= static_cast<float>(train.size());
+  return mean;
+}
+
+Result<DialogueEnvironment> MakeEnvironment(const Shared& sh, const MciScorer& scorer) {
+  const AgentPipelineOptions& po = sh.options->pipeline;
+  EnvironmentOptions eo = po.environment;
+  eo.max_turns = sh.budget;
+  return DialogueEnvironment::Create(*sh.catalogue, scorer, sh.corpus->dim,
+                                     static_cast<std::size_t>(po.simulator.hidden), sh.greeting,
+                                     eo);
+}
+
+// The agent with budget T, trained in the training people's simulators.
+Result<QPolicy> TrainSplitAgent(const Shared& sh, const Split& split, DialogueEnvironment* env,
+                                std::uint64_t split_seed) {
+  std::vector<AgentParticipant> train;
+  for (std::size_t p : split.train) {
+    AgentParticipant ap;
+    ap.env.simulator = &*sh.simulators[p];
+    ap.env.summary = sh.summaries[p];
+    ap.env.label = sh.corpus->participants[p].label;
+    ap.corpus_questions = CorpusQuestionSequences(sh.corpus->participants[p], *sh.catalogue);
+    train.push_back(std::move(ap));
+  }
+  return TrainAgent(env, train, sh.options->pipeline.dqn,
+                    DeriveSeed(split_seed, 300 + static_cast<std::uint64_t>(sh.budget)), nullptr,
+                    nullptr);
+}
+
+Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::uint64_t seed) {
+  const ScreeningEvalOptions& o = *sh.options;
+  AnswerModelFitReport report;
+  SCREENER_ASSIGN_OR_RETURN(AnswerModel model,
+                            FitAnswerModel(*sh.corpus, split.train, sh.catalogue->size(),
+                                           o.answer_model, DeriveSeed(seed, 500), &report));
+  StopRuleFitOptions so = o.stop_rule;
+  so.budget = sh.budget + 1;
+  SCREENER_ASSIGN_OR_RETURN(StopRuleFit stop, FitStopRule(report.paths, so));
+  SCREENER_ASSIGN_OR_RETURN(MciScorer scorer,
+                            FitScorer(*sh.corpus, split.train, o.pipeline.classifier,
+                                      ScorerSeed(o.pipeline.classifier, seed)));
+  SplitModels m{std::move(model), stop, std::move(scorer), std::nullopt, {}, 0.0};
+  m.mean_summary = MeanSummary(sh, split.train);
+  const std::vector<int> y = sh.corpus->Labels(split.train);
+  m.base_rate = static_cast<double>(std::count(y.begin(), y.end(), 1)) / y.size();
+  if (o.dqn) {
+    SCREENER_ASSIGN_OR_RETURN(DialogueEnvironment env, MakeEnvironment(sh, m.scorer));
+    SCREENER_ASSIGN_OR_RETURN(QPolicy agent, TrainSplitAgent(sh, split, &env, seed));
+    m.agent = std::move(agent);
+  }
+  return m;
+}
+
+Result<std::unique_ptr<Respondent>> SplitRespondent(const Shared& sh, const Split& split,
+                                                    std::size_t index) {
+  switch (sh.options->protocol) {
+    case EvalProtocol::kLive: {
+      std::vector<std::string> ids;
+      for (std::size_t p : split.test) ids.push_back(sh.corpus->participants[p].id);
+      return sh.options->live_respondent(index, ids);
+    }
+    case EvalProtocol::kRestricted:
+      return std::unique_ptr<Respondent>(
+          std::make_unique<CorpusRespondent>(sh.corpus, split.test, sh.catalogue->size()));
+    case EvalProtocol::kPaper:
+      return std::unique_ptr<Respondent>(
+          std::make_unique<SimulatorRespondent>(sh.corpus, &sh.simulators, split.test));
+  }
+  return Status::Internal("unknown protocol");
+}
+
+// One policy's interviews of every person of the split's respondent.
+Result<std::vector<Interview>> RunPolicy(const InterviewContext& cx, const std::string& policy,
+                                         std::uint64_t seed) {
+  GreedyPolicy greedy(&cx.models->model);
+  RankedPolicy ranked = RankedPolicy::FromModel(cx.models->model);
+  RandomPolicy random(seed);
+  QuestionPolicy* chooser = policy == "greedy"   ? static_cast<QuestionPolicy*>(&greedy)
+                            : policy == "ranked" ? static_cast<QuestionPolicy*>(&ranked)
+                            : policy == "random" ? static_cast<QuestionPolicy*>(&random)
+                                                 : nullptr;
+  std::vector<Interview> out;
+  for (std::size_t i = 0; i < cx.respondent->size(); ++i) {
+    SCREENER_ASSIGN_OR_RETURN(Interview iv, RunInterview(cx, policy, chooser, i));
+    out.push_back(std::move(iv));
+  }
+  return out;
+}
+
+Result<SplitOutput> RunSplit(const Shared& sh, const Split& split, std::size_t index) {
+  const std::uint64_t seed = DeriveSeed(sh.options->splits.seed, index);
+  SCREENER_ASSIGN_OR_RETURN(SplitModels models, FitSplitModels(sh, split, seed));
+  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Respondent> respondent,
+                            SplitRespondent(sh, split, index));
+  SCREENER_ASSIGN_OR_RETURN(DialogueEnvironment env, MakeEnvironment(sh, models.scorer));
+  const InterviewContext cx{sh.catalogue, sh.encoder, &sh.corpus->scaler, respondent.get(),
+                            &models,      &env,       sh.greeting,        sh.budget};
+  SplitOutput out;
+  out.split = index;
+  out.base_rate = models.base_rate;
+  out.rule = models.stop;
+  for (std::size_t i = 0; i < respondent->size(); ++i) out.labels.push_back(respondent->label(i));
+  for (std::size_t p = 0; p < sh.policies.size(); ++p) {
+    SCREENER_ASSIGN_OR_RETURN(out.interviews[sh.policies[p]],
+                              RunPolicy(cx, sh.policies[p], DeriveSeed(seed, 400 + p)));
+  }
+  return out;
+}
+
+// Every split on options.pipeline.threads workers.
+Result<std::vector<SplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
+                                              const ProgressFn& progress) {
+  std::vector<Result<SplitOutput>> outputs(splits.size(), Status::Internal("not run"));
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex mu;
+  auto worker = [&] {
+    TorchThreadsScope threads(1);
+    for (std::size_t s = next++; s < splits.size(); s = next++) {
+      outputs[s] = RunSplit(sh, splits[s], s);
+      std::lock_guard<std::mutex> lock(mu);
+      progress("splits", ++done, static_cast<int>(splits.size()));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, sh.options->pipeline.threads); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  std::vector<SplitOutput> out;
+  for (auto& o : outputs) {
+    SCREENER_RETURN_IF_ERROR(o.status());
+    out.push_back(std::move(o).value());
+  }
+  return out;
+}
+
+Status Validate(const ScreeningEvalOptions& o) {
+  if (o.ks.empty()) return Status::InvalidArgument("evaluate: no k values");
+  for (int k : o.ks)
+    if (k < 1 || k > 1000)
+      return Status::InvalidArgument("evaluate: k out of range: " + std::to_string(k));
+  if (o.pipeline.classifier != "lr_l1" && o.pipeline.classifier != "svm_l1" &&
+      o.pipeline.classifier != "svm_l2")
+    return Status::InvalidArgument(
+        "evaluate: the classifier must be linear (lr_l1, svm_l1, "
+        "svm_l2), got '" +
+        o.pipeline.classifier + "'");
+  if (o.protocol == EvalProtocol::kLive && !o.live_respondent)
+    return Status::InvalidArgument(
+        "evaluate: the live protocol needs a generator (the corpus has no truth.json)");
+  if (o.ece_bins < 1) return Status::InvalidArgument("evaluate: ece bins must be at least 1");
+  return ValidateDqnOptions(o.pipeline.dqn);
+}
+
+std::vector<std::string> Policies(const ScreeningEvalOptions& o) {
+  std::vector<std::string> p;
+  if (o.dqn) p.push_back("dqn");
+  p.insert(p.end(), {"greedy", "ranked", "random"});
+  if (o.protocol == EvalProtocol::kRestricted) p.push_back("corpus");
+  return p;
+}
+
+// Simulators (and summaries) on every conversation, when dqn or paper needs them.
+Status AddSimulators(const ProgressFn& progress, Shared* sh) {
+  const ScreeningEvalOptions& o = *sh->options;
+  if (!o.dqn && o.protocol != EvalProtocol::kPaper) return Status::Ok();
+  SCREENER_ASSIGN_OR_RETURN(sh->simulators,
+                            TrainSimulators(*sh->corpus, sh->catalogue->size(), o.pipeline, nullptr,
+                                            [&](int d, int t) { progress("simulators", d, t); }));
+  for (const auto& sim : sh->simulators) {
+    if (!sim) return Status::FailedPrecondition("evaluate: a participant without a simulator");
+    sh->summaries.push_back(SimulatorSummary(*sim, o.pipeline, sh->greeting));
+  }
+  return Status::Ok();
+}
+
+ScreeningEvaluation Provenance(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+                               const EncodedCorpus& corpus, const ScreeningEvalOptions& o,
+                               const Shared& sh, std::size_t split_count) {
+  const AgentPipelineOptions& po = o.pipeline;
+  ScreeningEvaluation r;
+  r.versions_json = VersionsJson().dump();
+  r.protocol = std::string(ProtocolName(o.protocol));
+  r.respondent = o.respondent_name;
+  r.corpus_sha256 = corpus_in.transcripts_sha256;
+  r.catalogue_sha256 = catalogue.content_hash();
+  r.encoder_id = corpus.encoder_id;
+  r.options = {PipelineOptionsJson(po), po.profile, po.classifier,
+               std::string(MaskingName(po.dqn.masking))};
+  r.split_count = split_count;
+  r.test_fraction = o.splits.test_fraction;
+  r.seed = o.splits.seed;
+  r.ks = o.ks;
+  r.budget = sh.budget;
+  r.participants = corpus.participants.size();
+  for (const auto& p : corpus.participants) r.mci += p.label;
+  r.policies = sh.policies;
+  return r;
+}
+
+}  // namespace
+
+Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus_in,
+                                                   const QuestionCatalogue& catalogue,
+                                                   const ScreeningEvalOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SCREENER_RETURN_IF_ERROR(Validate(options));
+  const ProgressFn progress = [&](const std::string& stage, int d, int t) {
+    if (options.progress) options.progress(stage, d, t);
+  };
+  Shared sh;
+  sh.catalogue = &catalogue;
+  sh.options = &options;
+  sh.budget = *std::max_element(options.ks.begin(), options.ks.end());
+  sh.policies = Policies(options);
+  SCREENER_ASSIGN_OR_RETURN(sh.greeting, GreetingIndex(catalogue, options.pipeline));
+  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Encoder> encoder,
+                            MakePipelineEncoder(options.pipeline));
+  SCREENER_ASSIGN_OR_RETURN(EncodedCorpus corpus,
+                            EncodeCorpus(corpus_in, *encoder, [&](std::size_t d, std::size_t t) {
+                              progress("encode", static_cast<int>(d), static_cast<int>(t));
+                            }));
+  sh.corpus = &corpus;
+  sh.encoder = encoder.get();
+  std::vector<std::size_t> all(corpus.participants.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  SCREENER_ASSIGN_OR_RETURN(std::vector<Split> splits,
+                            StratifiedShuffleSplits(corpus.Labels(all), options.splits));
+  SCREENER_RETURN_IF_ERROR(AddSimulators(progress, &sh));
+  SCREENER_ASSIGN_OR_RETURN(std::vector<SplitOutput> outputs, RunAllSplits(sh, splits, progress));
+  ScreeningEvaluation r = Provenance(corpus_in, catalogue, corpus, options, sh, splits.size());
+  SummariseScreening(outputs, catalogue, options, &r);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace screener

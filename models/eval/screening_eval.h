@@ -1,0 +1,77 @@
+// The screening evaluation (`screener-lab evaluate`; docs/method.md,
+// "Evaluation protocols"): how well each question policy predicts MCI after
+// k questions for people it has never seen, every policy on the same
+// respondents, answer model, stop rule and splits.
+//
+// Per stratified shuffle split (models/learn/splits.h), on training people
+// only: the partial-interview answer model and its stop rule
+// (models/trainer/answer_model_fit.h, stop_rule_fit.h), and, for dqn, the
+// MCI scorer and an agent with budget T = max k trained in simulators of
+// the training people (as `screener-lab train` does). Then every test person
+// of the split's respondent (respondent.h) is interviewed by every policy
+// up to T questions after the opening (the greeting):
+//   dqn     the agent (goodbye masked: stopping is the stop rule's job);
+//   greedy  the largest expected information given the answers so far;
+//   ranked  the training side's order of expected information before any answer;
+//   random  uniformly random allowed questions (seeded per split);
+//   corpus  the interviewer's real order (restricted protocol only).
+// Every policy asks only allowed questions: the method's policy mask, no
+// repeats, nothing the respondent cannot answer. P(MCI) after k questions
+// is the answer model's for every policy, so rows differ only by the
+// questions asked. The stop rule is applied afterwards to each interview.
+//
+// Nothing here reads a synthetic generator or its truth: a live respondent
+// is handed in by the caller.
+//
+// Thread-safety: a pure function; splits run on options.pipeline.threads
+// workers with per-split seeds (results do not depend on the thread count).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/catalogue.h"
+#include "common/corpus.h"
+#include "common/status.h"
+#include "models/eval/respondent.h"
+#include "models/eval/screening_result.h"
+#include "models/learn/splits.h"
+#include "models/trainer/agent_pipeline.h"
+#include "models/trainer/answer_model_fit.h"
+#include "models/trainer/stop_rule_fit.h"
+
+namespace screener {
+
+enum class EvalProtocol { kLive, kRestricted, kPaper };
+std::string_view ProtocolName(EvalProtocol protocol);  // "live", "restricted", "paper"
+std::optional<EvalProtocol> ParseProtocol(std::string_view name);
+
+struct ScreeningEvalOptions {
+  AgentPipelineOptions pipeline;
+  SplitOptions splits;
+  EvalProtocol protocol = EvalProtocol::kRestricted;
+  // The live protocol's respondent (required for kLive; restricted and
+  // paper build their own from the corpus). `respondent_name` describes it.
+  RespondentFactory live_respondent;
+  std::string respondent_name;
+  std::vector<int> ks = {1, 3, 5, 7, 10, 15, 20, 25, 30, 35};
+  bool dqn = true;  // train and run the agent
+  AnswerModelOptions answer_model;
+  StopRuleFitOptions stop_rule;     // budget is set to T + 1 answers
+  std::vector<int> reliability_ks;  // default {1, 5, T}
+  int ece_bins = 10;
+  // Called as (stage, done, total) for "encode", "simulators", "splits".
+  std::function<void(const std::string&, int, int)> progress;
+};
+
+// Errors: kInvalidArgument for bad options (no k, k out of 1..1000, a
+// non-linear classifier, kLive without a respondent); whatever encoding,
+// fitting, training or a respondent reports.
+Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus,
+                                                   const QuestionCatalogue& catalogue,
+                                                   const ScreeningEvalOptions& options);
+
+}  // namespace screener

@@ -1,0 +1,146 @@
+#include "models/eval/screening_interview.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace screener {
+namespace {
+
+// The state of one interview in progress.
+class InterviewRun {
+ public:
+  InterviewRun(const InterviewContext& cx, std::size_t person)
+      : cx_(cx), person_(person), occurrences_(cx.catalogue->size(), 0) {
+    participant_.summary = cx.models->mean_summary;
+    cx_.env->Begin(&participant_);
+  }
+
+  bool Askable(std::size_t q) const { return cx_.respondent->Askable(person_, q, occurrences_[q]); }
+  // The greeting, else the person's real opening, else (nothing answerable)
+  // an empty opening the environment needs but the evidence does not count.
+  Status Open();
+  // Asks `q`; records P(MCI) after it.
+  Status Ask(std::size_t q);
+  // Questions allowed now: the environment's mask, no goodbye, askable.
+  std::vector<unsigned char> Allowed() const;
+  Interview Finish();
+
+  const AnswerModel::Evidence& evidence() const { return evidence_; }
+  const DialogueEnvironment& env() const { return *cx_.env; }
+  std::size_t person() const { return person_; }
+  int asked() const { return static_cast<int>(trace_.questions.size()); }
+
+ private:
+  Result<std::vector<float>> AnswerVector(std::size_t q, int turn);
+  void Record(std::size_t q, const std::vector<float>& v);
+
+  const InterviewContext& cx_;
+  std::size_t person_;
+  EnvParticipant participant_;
+  std::vector<int> occurrences_;
+  AnswerModel::Evidence evidence_;
+  Interview trace_;
+};
+
+Result<std::vector<float>> InterviewRun::AnswerVector(std::size_t q, int turn) {
+  const Respondent& r = *cx_.respondent;
+  auto answer = r.Answer(person_, q, turn, occurrences_[q]);
+  if (!answer.ok())
+    return answer.status().WithContext("person " + r.id(person_) + ", question " +
+                                       cx_.catalogue->question(q).id + ", turn " +
+                                       std::to_string(turn));
+  if (answer->text.empty() && !answer->vector.empty()) return std::move(answer->vector);
+  std::vector<float> v(cx_.encoder->dim());
+  Status st = cx_.encoder->Encode(answer->text, v.data());
+  if (!st.ok())
+    return st.WithContext("encoding the answer of " + r.id(person_) + " to " +
+                          cx_.catalogue->question(q).id);
+  cx_.scaler->Apply(v.data());
+  return v;
+}
+
+void InterviewRun::Record(std::size_t q, const std::vector<float>& v) {
+  const AnswerModel& m = cx_.models->model;
+  evidence_ = m.Add(evidence_, q, m.Score(q, v.data()));
+  ++occurrences_[q];
+  cx_.env->Observe(q, v.data());
+  trace_.p_mci.push_back(m.ProbabilityMci(evidence_));
+  trace_.answers.push_back(evidence_.answers);
+}
+
+Status InterviewRun::Open() {
+  std::size_t q = cx_.greeting;
+  if (!Askable(q)) {
+    const std::vector<std::size_t> order = cx_.respondent->CorpusOrder(person_);
+    if (order.empty() || !Askable(order.front())) {
+      const std::vector<float> zero(cx_.scaler->dim(), 0.0f);
+      cx_.env->Observe(cx_.greeting, zero.data());
+      trace_.p_mci.push_back(cx_.models->model.ProbabilityMci(evidence_));
+      trace_.answers.push_back(0);
+      return Status::Ok();
+    }
+    q = order.front();
+  }
+  SCREENER_ASSIGN_OR_RETURN(std::vector<float> v, AnswerVector(q, 0));
+  Record(q, v);
+  return Status::Ok();
+}
+
+Status InterviewRun::Ask(std::size_t q) {
+  SCREENER_ASSIGN_OR_RETURN(std::vector<float> v, AnswerVector(q, asked() + 1));
+  Record(q, v);
+  trace_.questions.push_back(q);
+  return Status::Ok();
+}
+
+std::vector<unsigned char> InterviewRun::Allowed() const {
+  std::vector<unsigned char> mask = cx_.env->mask();
+  mask[cx_.env->goodbye()] = 0;
+  for (std::size_t q = 0; q < mask.size(); ++q)
+    if (mask[q] && !Askable(q)) mask[q] = 0;
+  return mask;
+}
+
+Interview InterviewRun::Finish() {
+  const auto n = static_cast<std::size_t>(cx_.budget) + 1;
+  trace_.p_mci.resize(n, trace_.p_mci.back());
+  trace_.answers.resize(n, trace_.answers.back());
+  return std::move(trace_);
+}
+
+// The next question of `policy`, or nullopt when nothing is allowed.
+std::optional<std::size_t> Choose(const InterviewRun& run, const std::string& policy,
+                                  QuestionPolicy* chooser, const InterviewContext& cx,
+                                  std::size_t* corpus_pos) {
+  if (policy == "corpus") {
+    const std::vector<std::size_t> order = cx.respondent->CorpusOrder(run.person());
+    while (++*corpus_pos < order.size()) {
+      const std::size_t q = order[*corpus_pos];
+      if (q != cx.env->goodbye() && run.Askable(q)) return q;
+    }
+    return std::nullopt;
+  }
+  const std::vector<unsigned char> mask = run.Allowed();
+  if (std::find(mask.begin(), mask.end(), 1) == mask.end()) return std::nullopt;
+  if (policy == "dqn") return cx.models->agent->Greedy(run.env().state().data(), mask.data());
+  const std::vector<PolicyCandidate> c = chooser->Choose(run.evidence(), mask, 1);
+  if (c.empty()) return std::nullopt;
+  return c.front().question;
+}
+
+}  // namespace
+
+Result<Interview> RunInterview(const InterviewContext& cx, const std::string& policy,
+                               QuestionPolicy* chooser, std::size_t i) {
+  InterviewRun run(cx, i);
+  SCREENER_RETURN_IF_ERROR(run.Open());
+  std::size_t corpus_pos = 0;
+  while (run.asked() < cx.budget) {
+    const std::optional<std::size_t> q = Choose(run, policy, chooser, cx, &corpus_pos);
+    if (!q) break;
+    SCREENER_RETURN_IF_ERROR(run.Ask(*q));
+  }
+  return run.Finish();
+}
+
+}  // namespace screener

@@ -1,0 +1,74 @@
+// Private to the screening evaluation (screening_eval.cpp): one split's
+// fitted models, one interview of one person by one policy, and what a split
+// hands to the summary (screening_summary.h).
+//
+// Thread-safety: an InterviewContext and its environment belong to one
+// split's worker; the models and respondent are read-only.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/catalogue.h"
+#include "common/status.h"
+#include "models/agent/answer_model.h"
+#include "models/agent/dialogue_env.h"
+#include "models/agent/mci_scorer.h"
+#include "models/agent/q_policy.h"
+#include "models/agent/question_policy.h"
+#include "models/eval/respondent.h"
+#include "models/text/encoder.h"
+#include "models/text/response_scaler.h"
+#include "models/trainer/stop_rule_fit.h"
+
+namespace screener {
+
+// Fitted on one split's training people.
+struct SplitModels {
+  AnswerModel model;
+  StopRuleFit stop;
+  MciScorer scorer;              // the agent's state
+  std::optional<QPolicy> agent;  // dqn
+  std::vector<float> mean_summary;
+  double base_rate = 0;  // MCI share of the training people
+};
+
+// One interview: after k = 0..budget questions (k = 0: the opening alone),
+// P(MCI) and the number of answers it rests on; an interview that runs out
+// of askable questions keeps its last values.
+struct Interview {
+  std::vector<double> p_mci;
+  std::vector<int> answers;
+  std::vector<std::size_t> questions;  // asked after the opening, in order
+};
+
+struct InterviewContext {
+  const QuestionCatalogue* catalogue;
+  const Encoder* encoder;
+  const ResponseScaler* scaler;
+  const Respondent* respondent;
+  const SplitModels* models;
+  DialogueEnvironment* env;  // reused: Begin() per interview
+  std::size_t greeting;
+  int budget;
+};
+
+// Interviews person `i` with `policy` ("dqn", "corpus", or the name of
+// `chooser`, which must be non-null for the others). Errors: a respondent's
+// or encoder's failure, naming the person, question and turn.
+Result<Interview> RunInterview(const InterviewContext& cx, const std::string& policy,
+                               QuestionPolicy* chooser, std::size_t i);
+
+// One split's interviews, per policy in test-person order.
+struct SplitOutput {
+  std::size_t split = 0;
+  double base_rate = 0;
+  StopRuleFit rule;
+  std::vector<int> labels;
+  std::map<std::string, std::vector<Interview>> interviews;
+};
+
+}  // namespace screener

@@ -1,0 +1,199 @@
+#include "models/eval/screening_eval.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "models/eval/screening_summary.h"
+#include "tests/unit/tiny_bundle.h"
+
+namespace screener {
+namespace {
+
+using json = nlohmann::json;
+
+// Two people: p0 answered question 3 twice and question 5 once; p1 answered
+// question 4 once (2-dimensional vectors numbered by row).
+EncodedCorpus HandMadeCorpus() {
+  EncodedCorpus c;
+  c.dim = 2;
+  auto turn = [](std::size_t q, bool answered, std::size_t row) {
+    return EncodedTurn{q, answered, row};
+  };
+  c.participants.push_back({"p0",
+                            1,
+                            {{"c0", {turn(0, true, 0), turn(3, true, 1), turn(5, true, 2)}},
+                             {"c1", {turn(3, true, 3), turn(6, false, 0)}}}});
+  c.participants.push_back({"p1", 0, {{"c2", {turn(4, true, 4)}}}});
+  for (int r = 0; r < 5; ++r) c.vectors.insert(c.vectors.end(), {float(r), float(10 * r)});
+  return c;
+}
+
+TEST(CorpusRespondentTest, OnlyRealAnswersAreAskableAndRepeatsTakeTheNextOne) {
+  const EncodedCorpus c = HandMadeCorpus();
+  const CorpusRespondent r(&c, {0, 1}, 8);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.id(0), "p0");
+  EXPECT_EQ(r.label(0), 1);
+  EXPECT_EQ(r.label(1), 0);
+  EXPECT_TRUE(r.Askable(0, 3, 0));
+  EXPECT_TRUE(r.Askable(0, 3, 1));
+  EXPECT_FALSE(r.Askable(0, 3, 2));
+  EXPECT_FALSE(r.Askable(0, 6, 0));  // asked but not answered
+  EXPECT_FALSE(r.Askable(0, 4, 0));  // p1's question
+  EXPECT_TRUE(r.Askable(1, 4, 0));
+  auto first = r.Answer(0, 3, 1, 0), second = r.Answer(0, 3, 7, 1);
+  ASSERT_TRUE(first.ok() && second.ok());
+  EXPECT_TRUE(first->text.empty());
+  EXPECT_EQ(first->vector, (std::vector<float>{1, 10}));
+  EXPECT_EQ(second->vector, (std::vector<float>{3, 30}));
+  EXPECT_EQ(r.Answer(0, 6, 1, 0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(r.CorpusOrder(0), (std::vector<std::size_t>{0, 3, 5}));
+}
+
+TEST(CalibrationTest, ExpectedCalibrationErrorWeighsBinsByCount) {
+  // Bin [0.2, 0.3): 4 predictions of 0.25, one MCI (rate 0.25): error 0.
+  // Bin [0.8, 0.9): 2 predictions of 0.8, no MCI: error 0.8.
+  const std::vector<double> p = {0.25, 0.25, 0.25, 0.25, 0.8, 0.8};
+  const std::vector<int> y = {1, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(ExpectedCalibrationError(p, y, 10), 0.8 * 2 / 6, 1e-12);
+  const auto bins = ReliabilityBins(p, y, 10);
+  ASSERT_EQ(bins.size(), 10u);
+  EXPECT_EQ(bins[2].count, 4u);
+  EXPECT_DOUBLE_EQ(bins[2].mci_rate, 0.25);
+  EXPECT_EQ(bins[8].count, 2u);
+  EXPECT_DOUBLE_EQ(ExpectedCalibrationError({0.0, 1.0}, {0, 1}, 10), 0.0);
+}
+
+class ScreeningEvalTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto cat = testing::ShippedCatalogue();
+    ASSERT_TRUE(cat.ok());
+    catalogue_ = new QuestionCatalogue(std::move(cat).value());
+    dir_ = new testing::TempDir();
+    auto corpus = testing::SmallCohort(*catalogue_, dir_->path(), 16, 0.5);
+    ASSERT_TRUE(corpus.ok());
+    corpus_ = new Corpus(std::move(corpus).value());
+  }
+  static void TearDownTestSuite() {
+    delete corpus_;
+    delete catalogue_;
+    delete dir_;
+  }
+  static ScreeningEvalOptions Options(EvalProtocol protocol, int threads) {
+    ScreeningEvalOptions o;
+    o.pipeline = *PipelineProfile("quick");
+    o.pipeline.simulator.hidden = 16;
+    o.pipeline.dqn.hidden = 16;
+    o.pipeline.dqn.episodes_per_participant = 2;
+    o.pipeline.threads = threads;
+    o.splits.splits = 2;
+    o.protocol = protocol;
+    o.ks = {1, 3, 6};
+    o.answer_model.calibration_folds = 3;
+    return o;
+  }
+  static json Stable(const ScreeningEvaluation& e) {
+    json d = json::parse(e.ToJson());
+    d.erase("seconds");
+    return d;
+  }
+  static QuestionCatalogue* catalogue_;
+  static Corpus* corpus_;
+  static testing::TempDir* dir_;
+};
+QuestionCatalogue* ScreeningEvalTest::catalogue_ = nullptr;
+Corpus* ScreeningEvalTest::corpus_ = nullptr;
+testing::TempDir* ScreeningEvalTest::dir_ = nullptr;
+
+TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
+  auto e = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kRestricted, 2));
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  EXPECT_EQ(e->protocol, "restricted");
+  std::set<std::string> policies;
+  for (const ScreeningRow& r : e->rows) {
+    policies.insert(r.policy);
+    EXPECT_LE(r.mean_questions, r.k);
+    EXPECT_GE(r.ece, 0.0);
+    EXPECT_EQ(r.per_split_auc.size(), 2u);
+  }
+  EXPECT_EQ(policies, (std::set<std::string>{"dqn", "greedy", "ranked", "random", "corpus"}));
+  EXPECT_EQ(e->stops.size(), 5u);
+  EXPECT_EQ(e->stop_rules.size(), 2u);
+  EXPECT_FALSE(e->paired.empty());
+  EXPECT_EQ(e->budget, 6);
+}
+
+TEST_F(ScreeningEvalTest, SameSeedSameDocumentAcrossThreadCounts) {
+  auto a = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kPaper, 1));
+  auto b = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kPaper, 2));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(Stable(*a).dump(), Stable(*b).dump());
+  EXPECT_EQ(a->protocol, "paper");
+}
+
+TEST_F(ScreeningEvalTest, SimulatorRespondentAnswersWithThePersonsOwnSimulator) {
+  const ScreeningEvalOptions o = Options(EvalProtocol::kPaper, 1);
+  auto encoder = MakePipelineEncoder(o.pipeline);
+  ASSERT_TRUE(encoder.ok());
+  auto corpus = EncodeCorpus(*corpus_, **encoder);
+  ASSERT_TRUE(corpus.ok());
+  auto sims = TrainSimulators(*corpus, catalogue_->size(), o.pipeline, nullptr, nullptr);
+  ASSERT_TRUE(sims.ok());
+  const SimulatorRespondent r(&*corpus, &*sims, {3, 1});
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.id(0), corpus->participants[3].id);
+  EXPECT_EQ(r.label(1), corpus->participants[1].label);
+  EXPECT_TRUE(r.Askable(0, 7, 0));
+  std::vector<float> expected(corpus->dim);
+  (*sims)[3]->Predict(7, expected.data());
+  auto a = r.Answer(0, 7, 4, 0);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->vector, expected);
+  EXPECT_TRUE(a->text.empty());
+}
+
+// A respondent that answers every question with the same words: no policy
+// can learn anything from it, and the factory sees the split's test ids.
+class ConstantRespondent : public Respondent {
+ public:
+  explicit ConstantRespondent(std::vector<std::string> ids) : ids_(std::move(ids)) {}
+  std::size_t size() const override { return ids_.size(); }
+  const std::string& id(std::size_t i) const override { return ids_[i]; }
+  int label(std::size_t i) const override { return static_cast<int>(i % 2); }
+  bool Askable(std::size_t, std::size_t, int) const override { return true; }
+  Result<RespondentAnswer> Answer(std::size_t, std::size_t, int, int) const override {
+    return RespondentAnswer{"well i went to the shop and bought some bread", {}};
+  }
+
+ private:
+  std::vector<std::string> ids_;
+};
+
+TEST_F(ScreeningEvalTest, LiveUsesTheGivenRespondentAndRefusesToRunWithoutOne) {
+  ScreeningEvalOptions o = Options(EvalProtocol::kLive, 2);
+  o.dqn = false;
+  EXPECT_EQ(RunScreeningEvaluation(*corpus_, *catalogue_, o).status().code(),
+            StatusCode::kInvalidArgument);
+  std::vector<std::size_t> sizes;
+  o.live_respondent =
+      [](std::size_t, const std::vector<std::string>& ids) -> Result<std::unique_ptr<Respondent>> {
+    std::vector<std::string> people = ids;
+    people.insert(people.end(), {"x1", "x2"});
+    return std::unique_ptr<Respondent>(std::make_unique<ConstantRespondent>(people));
+  };
+  auto e = RunScreeningEvaluation(*corpus_, *catalogue_, o);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  for (const ScreeningRow& r : e->rows) {
+    // Greedy and ranked ask everyone the same questions, who all answer
+    // alike: nobody can be told apart.
+    if (r.policy != "random") EXPECT_DOUBLE_EQ(r.auc.mean, 0.5) << r.policy << "@" << r.k;
+    EXPECT_DOUBLE_EQ(r.mean_questions, r.k);  // every question askable
+  }
+  EXPECT_EQ(e->test_people_per_split, e->rows.front().interviews / 2);
+}
+
+}  // namespace
+}  // namespace screener
