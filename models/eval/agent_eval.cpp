@@ -1,19 +1,16 @@
 #include "models/eval/agent_eval.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <unordered_map>
 
 #include "common/random.h"
 #include "common/stats.h"
+#include "models/eval/parallel_splits.h"
 #include "models/learn/classifier.h"
-#include "models/learn/torch_threads.h"
 #include "models/learn/versions.h"
 
 namespace screener {
@@ -526,28 +523,10 @@ std::vector<SimulatorFit> SimulatorFits(const EncodedCorpus& corpus,
 // Stage 3: every split on options.pipeline.threads workers.
 Result<std::vector<SplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
                                               const ProgressFn& progress) {
-  std::vector<Result<SplitOutput>> outputs(splits.size(), Status::Internal("not run"));
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex mu;
-  auto worker = [&] {
-    TorchThreadsScope threads(1);
-    for (std::size_t s = next++; s < splits.size(); s = next++) {
-      outputs[s] = RunSplit(sh, splits[s], s);
-      std::lock_guard<std::mutex> lock(mu);
-      progress("splits", ++done, static_cast<int>(splits.size()));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, sh.options->pipeline.threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  std::vector<SplitOutput> out;
-  for (auto& o : outputs) {
-    SCREENER_RETURN_IF_ERROR(o.status());
-    out.push_back(std::move(o).value());
-  }
-  return out;
+  return RunSplitsInParallel<SplitOutput>(
+      splits.size(), sh.options->pipeline.threads,
+      [&](std::size_t s) { return RunSplit(sh, splits[s], s); },
+      [&](int done, int total) { progress("splits", done, total); });
 }
 
 // Stage 4a: the rows, mean and sd over splits, in policy order.

@@ -1,18 +1,14 @@
 #include "models/eval/screening_eval.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <map>
-#include <mutex>
-#include <thread>
 
 #include "common/random.h"
-#include "models/agent/question_policy.h"
+#include "models/eval/parallel_splits.h"
 #include "models/eval/screening_interview.h"
 #include "models/eval/screening_summary.h"
 #include "models/learn/classifier.h"
-#include "models/learn/torch_threads.h"
 #include "models/learn/versions.h"
 
 namespace screener {
@@ -49,8 +45,15 @@ struct Shared {
   int budget = 0;
   std::vector<std::optional<UserSimulator>> simulators;  // empty unless needed
   std::vector<std::vector<float>> summaries;             // per participant, with simulators
-  std::vector<std::string> policies;
 };
+
+std::vector<std::string> Policies(const ScreeningEvalOptions& o, EvalProtocol protocol) {
+  std::vector<std::string> p;
+  if (o.dqn) p.push_back("dqn");
+  p.insert(p.end(), {"greedy", "ranked", "random"});
+  if (protocol == EvalProtocol::kRestricted) p.push_back("corpus");
+  return p;
+}
 
 // Classifier seed as in the baselines harness (DeriveSeed(split, 200 + c)).
 std::uint64_t ScorerSeed(const std::string& classifier, std::uint64_t split_seed) {
@@ -120,8 +123,8 @@ Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::ui
 }
 
 Result<std::unique_ptr<Respondent>> SplitRespondent(const Shared& sh, const Split& split,
-                                                    std::size_t index) {
-  switch (sh.options->protocol) {
+                                                    std::size_t index, EvalProtocol protocol) {
+  switch (protocol) {
     case EvalProtocol::kLive: {
       std::vector<std::string> ids;
       for (std::size_t p : split.test) ids.push_back(sh.corpus->participants[p].id);
@@ -137,29 +140,12 @@ Result<std::unique_ptr<Respondent>> SplitRespondent(const Shared& sh, const Spli
   return Status::Internal("unknown protocol");
 }
 
-// One policy's interviews of every person of the split's respondent.
-Result<std::vector<Interview>> RunPolicy(const InterviewContext& cx, const std::string& policy,
-                                         std::uint64_t seed) {
-  GreedyPolicy greedy(&cx.models->model);
-  RankedPolicy ranked = RankedPolicy::FromModel(cx.models->model);
-  RandomPolicy random(seed);
-  QuestionPolicy* chooser = policy == "greedy"   ? static_cast<QuestionPolicy*>(&greedy)
-                            : policy == "ranked" ? static_cast<QuestionPolicy*>(&ranked)
-                            : policy == "random" ? static_cast<QuestionPolicy*>(&random)
-                                                 : nullptr;
-  std::vector<Interview> out;
-  for (std::size_t i = 0; i < cx.respondent->size(); ++i) {
-    SCREENER_ASSIGN_OR_RETURN(Interview iv, RunInterview(cx, policy, chooser, i));
-    out.push_back(std::move(iv));
-  }
-  return out;
-}
-
-Result<SplitOutput> RunSplit(const Shared& sh, const Split& split, std::size_t index) {
+// Every policy's interviews of one protocol's respondent.
+Result<SplitOutput> RunProtocol(const Shared& sh, const Split& split, std::size_t index,
+                                const SplitModels& models, EvalProtocol protocol) {
   const std::uint64_t seed = DeriveSeed(sh.options->splits.seed, index);
-  SCREENER_ASSIGN_OR_RETURN(SplitModels models, FitSplitModels(sh, split, seed));
   SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Respondent> respondent,
-                            SplitRespondent(sh, split, index));
+                            SplitRespondent(sh, split, index, protocol));
   SCREENER_ASSIGN_OR_RETURN(DialogueEnvironment env, MakeEnvironment(sh, models.scorer));
   const InterviewContext cx{sh.catalogue, sh.encoder, &sh.corpus->scaler, respondent.get(),
                             &models,      &env,       sh.greeting,        sh.budget};
@@ -168,37 +154,39 @@ Result<SplitOutput> RunSplit(const Shared& sh, const Split& split, std::size_t i
   out.base_rate = models.base_rate;
   out.rule = models.stop;
   for (std::size_t i = 0; i < respondent->size(); ++i) out.labels.push_back(respondent->label(i));
-  for (std::size_t p = 0; p < sh.policies.size(); ++p) {
-    SCREENER_ASSIGN_OR_RETURN(out.interviews[sh.policies[p]],
-                              RunPolicy(cx, sh.policies[p], DeriveSeed(seed, 400 + p)));
+  const std::vector<std::string> policies = Policies(*sh.options, protocol);
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    SCREENER_ASSIGN_OR_RETURN(out.interviews[policies[p]],
+                              RunPolicyInterviews(cx, policies[p], DeriveSeed(seed, 400 + p)));
+  }
+  return out;
+}
+
+// One split: models fitted once, then every protocol (in options order).
+Result<std::vector<SplitOutput>> RunSplit(const Shared& sh, const Split& split, std::size_t index) {
+  const std::uint64_t seed = DeriveSeed(sh.options->splits.seed, index);
+  SCREENER_ASSIGN_OR_RETURN(SplitModels models, FitSplitModels(sh, split, seed));
+  std::vector<SplitOutput> out;
+  for (EvalProtocol protocol : sh.options->protocols) {
+    SCREENER_ASSIGN_OR_RETURN(SplitOutput o, RunProtocol(sh, split, index, models, protocol));
+    out.push_back(std::move(o));
   }
   return out;
 }
 
 // Every split on options.pipeline.threads workers.
-Result<std::vector<SplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
-                                              const ProgressFn& progress) {
-  std::vector<Result<SplitOutput>> outputs(splits.size(), Status::Internal("not run"));
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex mu;
-  auto worker = [&] {
-    TorchThreadsScope threads(1);
-    for (std::size_t s = next++; s < splits.size(); s = next++) {
-      outputs[s] = RunSplit(sh, splits[s], s);
-      std::lock_guard<std::mutex> lock(mu);
-      progress("splits", ++done, static_cast<int>(splits.size()));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, sh.options->pipeline.threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  std::vector<SplitOutput> out;
-  for (auto& o : outputs) {
-    SCREENER_RETURN_IF_ERROR(o.status());
-    out.push_back(std::move(o).value());
-  }
+// Returns the outputs per protocol, each in split order.
+Result<std::vector<std::vector<SplitOutput>>> RunAllSplits(const Shared& sh,
+                                                           const std::vector<Split>& splits,
+                                                           const ProgressFn& progress) {
+  SCREENER_ASSIGN_OR_RETURN(auto per_split,
+                            RunSplitsInParallel<std::vector<SplitOutput>>(
+                                splits.size(), sh.options->pipeline.threads,
+                                [&](std::size_t s) { return RunSplit(sh, splits[s], s); },
+                                [&](int done, int total) { progress("splits", done, total); }));
+  std::vector<std::vector<SplitOutput>> out(sh.options->protocols.size());
+  for (auto& o : per_split)
+    for (std::size_t p = 0; p < out.size(); ++p) out[p].push_back(std::move(o[p]));
   return out;
 }
 
@@ -213,25 +201,27 @@ Status Validate(const ScreeningEvalOptions& o) {
         "evaluate: the classifier must be linear (lr_l1, svm_l1, "
         "svm_l2), got '" +
         o.pipeline.classifier + "'");
-  if (o.protocol == EvalProtocol::kLive && !o.live_respondent)
+  if (o.protocols.empty()) return Status::InvalidArgument("evaluate: no protocol");
+  for (std::size_t i = 0; i < o.protocols.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.protocols[i] == o.protocols[j])
+        return Status::InvalidArgument("evaluate: protocol " +
+                                       std::string(ProtocolName(o.protocols[i])) + " twice");
+  const bool live =
+      std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kLive) != o.protocols.end();
+  if (live && !o.live_respondent)
     return Status::InvalidArgument(
         "evaluate: the live protocol needs a generator (the corpus has no truth.json)");
   if (o.ece_bins < 1) return Status::InvalidArgument("evaluate: ece bins must be at least 1");
   return ValidateDqnOptions(o.pipeline.dqn);
 }
 
-std::vector<std::string> Policies(const ScreeningEvalOptions& o) {
-  std::vector<std::string> p;
-  if (o.dqn) p.push_back("dqn");
-  p.insert(p.end(), {"greedy", "ranked", "random"});
-  if (o.protocol == EvalProtocol::kRestricted) p.push_back("corpus");
-  return p;
-}
-
 // Simulators (and summaries) on every conversation, when dqn or paper needs them.
 Status AddSimulators(const ProgressFn& progress, Shared* sh) {
   const ScreeningEvalOptions& o = *sh->options;
-  if (!o.dqn && o.protocol != EvalProtocol::kPaper) return Status::Ok();
+  const bool paper =
+      std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kPaper) != o.protocols.end();
+  if (!o.dqn && !paper) return Status::Ok();
   SCREENER_ASSIGN_OR_RETURN(sh->simulators,
                             TrainSimulators(*sh->corpus, sh->catalogue->size(), o.pipeline, nullptr,
                                             [&](int d, int t) { progress("simulators", d, t); }));
@@ -244,12 +234,14 @@ Status AddSimulators(const ProgressFn& progress, Shared* sh) {
 
 ScreeningEvaluation Provenance(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
                                const EncodedCorpus& corpus, const ScreeningEvalOptions& o,
-                               const Shared& sh, std::size_t split_count) {
+                               const Shared& sh, std::size_t split_count, EvalProtocol protocol) {
   const AgentPipelineOptions& po = o.pipeline;
   ScreeningEvaluation r;
   r.versions_json = VersionsJson().dump();
-  r.protocol = std::string(ProtocolName(o.protocol));
-  r.respondent = o.respondent_name;
+  r.protocol = std::string(ProtocolName(protocol));
+  r.respondent = protocol == EvalProtocol::kLive    ? o.live_name
+                 : protocol == EvalProtocol::kPaper ? "each participant's own simulator"
+                                                    : "the participants' real answers (restricted)";
   r.corpus_sha256 = corpus_in.transcripts_sha256;
   r.catalogue_sha256 = catalogue.content_hash();
   r.encoder_id = corpus.encoder_id;
@@ -262,15 +254,15 @@ ScreeningEvaluation Provenance(const Corpus& corpus_in, const QuestionCatalogue&
   r.budget = sh.budget;
   r.participants = corpus.participants.size();
   for (const auto& p : corpus.participants) r.mci += p.label;
-  r.policies = sh.policies;
+  r.policies = Policies(o, protocol);
   return r;
 }
 
 }  // namespace
 
-Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus_in,
-                                                   const QuestionCatalogue& catalogue,
-                                                   const ScreeningEvalOptions& options) {
+Result<std::vector<ScreeningEvaluation>> RunScreeningEvaluation(
+    const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+    const ScreeningEvalOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   SCREENER_RETURN_IF_ERROR(Validate(options));
   const ProgressFn progress = [&](const std::string& stage, int d, int t) {
@@ -280,7 +272,6 @@ Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus_in,
   sh.catalogue = &catalogue;
   sh.options = &options;
   sh.budget = *std::max_element(options.ks.begin(), options.ks.end());
-  sh.policies = Policies(options);
   SCREENER_ASSIGN_OR_RETURN(sh.greeting, GreetingIndex(catalogue, options.pipeline));
   SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Encoder> encoder,
                             MakePipelineEncoder(options.pipeline));
@@ -295,11 +286,18 @@ Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus_in,
   SCREENER_ASSIGN_OR_RETURN(std::vector<Split> splits,
                             StratifiedShuffleSplits(corpus.Labels(all), options.splits));
   SCREENER_RETURN_IF_ERROR(AddSimulators(progress, &sh));
-  SCREENER_ASSIGN_OR_RETURN(std::vector<SplitOutput> outputs, RunAllSplits(sh, splits, progress));
-  ScreeningEvaluation r = Provenance(corpus_in, catalogue, corpus, options, sh, splits.size());
-  SummariseScreening(outputs, catalogue, options, &r);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  SCREENER_ASSIGN_OR_RETURN(auto outputs, RunAllSplits(sh, splits, progress));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<ScreeningEvaluation> docs;
+  for (std::size_t p = 0; p < options.protocols.size(); ++p) {
+    ScreeningEvaluation r =
+        Provenance(corpus_in, catalogue, corpus, options, sh, splits.size(), options.protocols[p]);
+    SummariseScreening(outputs[p], catalogue, options, &r);
+    r.seconds = seconds;
+    docs.push_back(std::move(r));
+  }
+  return docs;
 }
 
 }  // namespace screener

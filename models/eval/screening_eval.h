@@ -52,11 +52,13 @@ std::optional<EvalProtocol> ParseProtocol(std::string_view name);
 struct ScreeningEvalOptions {
   AgentPipelineOptions pipeline;
   SplitOptions splits;
-  EvalProtocol protocol = EvalProtocol::kRestricted;
+  // The protocols to run, each on the same fitted models (one results
+  // document per protocol, in this order).
+  std::vector<EvalProtocol> protocols = {EvalProtocol::kRestricted};
   // The live protocol's respondent (required for kLive; restricted and
-  // paper build their own from the corpus). `respondent_name` describes it.
+  // paper build their own from the corpus). `live_name` describes it.
   RespondentFactory live_respondent;
-  std::string respondent_name;
+  std::string live_name;
   std::vector<int> ks = {1, 3, 5, 7, 10, 15, 20, 25, 30, 35};
   bool dqn = true;  // train and run the agent
   AnswerModelOptions answer_model;
@@ -67,11 +69,11 @@ struct ScreeningEvalOptions {
   std::function<void(const std::string&, int, int)> progress;
 };
 
-// Errors: kInvalidArgument for bad options (no k, k out of 1..1000, a
-// non-linear classifier, kLive without a respondent); whatever encoding,
+// One document per options.protocols entry. Errors: kInvalidArgument for
+// bad options (no k, k out of 1..1000, a non-linear classifier, no or a
+// repeated protocol, kLive without a respondent); whatever encoding,
 // fitting, training or a respondent reports.
-Result<ScreeningEvaluation> RunScreeningEvaluation(const Corpus& corpus,
-                                                   const QuestionCatalogue& catalogue,
-                                                   const ScreeningEvalOptions& options);
+Result<std::vector<ScreeningEvaluation>> RunScreeningEvaluation(
+    const Corpus& corpus, const QuestionCatalogue& catalogue, const ScreeningEvalOptions& options);
 
 }  // namespace screener

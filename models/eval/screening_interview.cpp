@@ -143,4 +143,21 @@ Result<Interview> RunInterview(const InterviewContext& cx, const std::string& po
   return run.Finish();
 }
 
+Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
+                                                   const std::string& policy, std::uint64_t seed) {
+  GreedyPolicy greedy(&cx.models->model);
+  RankedPolicy ranked = RankedPolicy::FromModel(cx.models->model);
+  RandomPolicy random(seed);
+  QuestionPolicy* chooser = policy == "greedy"   ? static_cast<QuestionPolicy*>(&greedy)
+                            : policy == "ranked" ? static_cast<QuestionPolicy*>(&ranked)
+                            : policy == "random" ? static_cast<QuestionPolicy*>(&random)
+                                                 : nullptr;
+  std::vector<Interview> out;
+  for (std::size_t i = 0; i < cx.respondent->size(); ++i) {
+    SCREENER_ASSIGN_OR_RETURN(Interview iv, RunInterview(cx, policy, chooser, i));
+    out.push_back(std::move(iv));
+  }
+  return out;
+}
+
 }  // namespace screener

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -61,6 +62,11 @@ struct InterviewContext {
 // or encoder's failure, naming the person, question and turn.
 Result<Interview> RunInterview(const InterviewContext& cx, const std::string& policy,
                                QuestionPolicy* chooser, std::size_t i);
+
+// Every person of cx.respondent interviewed by `policy` ("dqn", "greedy",
+// "ranked", "random" seeded with `seed`, or "corpus"), in person order.
+Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
+                                                   const std::string& policy, std::uint64_t seed);
 
 // One split's interviews, per policy in test-person order.
 struct SplitOutput {

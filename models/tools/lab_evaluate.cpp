@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 
 #include "models/eval/agent_eval.h"
@@ -62,6 +64,21 @@ int RunTables(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalog
   return kExitOk;
 }
 
+// The ceiling of the yield check: a policy that asks exactly the five
+// highest-weight questions in turns 1-5, equally often.
+double OracleSpearman(const LiveRespondent& live, const QuestionCatalogue& cat) {
+  std::vector<double> weights;
+  for (std::size_t q = 0; q < cat.size(); ++q)
+    if (cat.question(q).category != Category::kGreetings && q != cat.goodbye_index())
+      weights.push_back(live.question_weights[q]);
+  std::vector<double> sorted = weights;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const double fifth = sorted[std::min<std::size_t>(4, sorted.size() - 1)];
+  std::vector<double> counts;
+  for (double w : weights) counts.push_back(w >= fifth ? 1.0 : 0.0);
+  return SpearmanCorrelation(counts, weights);
+}
+
 // Spearman of each policy's use of a question in turns 1-5 against its
 // generator weight (greeting and goodbye left out: every policy opens with
 // the one and never asks the other).
@@ -80,7 +97,29 @@ YieldCheck CheckYield(const ScreeningEvaluation& doc, const LiveRespondent& live
     }
     y.spearman.emplace_back(use.policy, SpearmanCorrelation(counts, weights));
   }
+  y.spearman.emplace_back("oracle_top5", OracleSpearman(live, cat));
   return y;
+}
+
+// --protocol: one name, a comma-separated list, or "all"; empty: live when
+// the corpus has generator truth, else restricted.
+Result<std::vector<EvalProtocol>> Protocols(const std::string& flag, bool has_truth) {
+  std::string names = flag.empty() ? (has_truth ? "live" : "restricted") : flag;
+  if (names == "all") names = "live,restricted,paper";
+  std::vector<EvalProtocol> out;
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    const std::size_t end = std::min(names.find(',', start), names.size());
+    const std::string name = names.substr(start, end - start);
+    const std::optional<EvalProtocol> p = ParseProtocol(name);
+    if (!p)
+      return Status::InvalidArgument(
+          "--protocol: expected live, restricted, paper, a comma-separated list or all; got '" +
+          name + "'");
+    out.push_back(*p);
+    start = end + 1;
+  }
+  return out;
 }
 
 Result<ScreeningEvalOptions> ScreeningOptions(const EvaluateArgs& a, const QuestionCatalogue& cat,
@@ -93,21 +132,39 @@ Result<ScreeningEvalOptions> ScreeningOptions(const EvaluateArgs& a, const Quest
   o.ks = ks;
   o.dqn = !a.no_dqn;
   const std::string truth = GeneratorTruthPath(a.corpus, a.truth);
-  const std::string name =
-      a.protocol.empty() ? (truth.empty() ? "restricted" : "live") : a.protocol;
-  const std::optional<EvalProtocol> protocol = ParseProtocol(name);
-  if (!protocol)
-    return Status::InvalidArgument("--protocol: expected live, restricted or paper, got '" + name +
-                                   "'");
-  o.protocol = *protocol;
-  o.respondent_name = name == "paper" ? "each participant's own simulator"
-                                      : "the participants' real answers (restricted)";
-  if (o.protocol == EvalProtocol::kLive) {
+  SCREENER_ASSIGN_OR_RETURN(o.protocols, Protocols(a.protocol, !truth.empty()));
+  if (std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kLive) != o.protocols.end()) {
     SCREENER_ASSIGN_OR_RETURN(*live, MakeLiveRespondent(truth, cat, a.live));
     o.live_respondent = (*live)->factory;
-    o.respondent_name = (*live)->description;
+    o.live_name = (*live)->description;
   }
   return o;
+}
+
+// `path` with ".<protocol>" before its extension when several protocols ran.
+std::string PathFor(const std::string& path, const std::string& protocol, bool several) {
+  if (!several || path.empty()) return path;
+  const std::size_t dot = path.rfind('.');
+  const std::size_t slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + "." + protocol;
+  return path.substr(0, dot) + "." + protocol + path.substr(dot);
+}
+
+Status WriteDocuments(const EvaluateArgs& a, std::vector<ScreeningEvaluation>* docs,
+                      const std::optional<LiveRespondent>& live, const QuestionCatalogue& cat) {
+  const bool several = docs->size() > 1;
+  for (ScreeningEvaluation& doc : *docs) {
+    if (live && doc.protocol == "live") doc.yield = CheckYield(doc, *live, cat);
+    const std::string out = PathFor(a.out, doc.protocol, several);
+    SCREENER_RETURN_IF_ERROR(WriteFileAtomically(out, doc.ToJson()));
+    if (!a.html.empty())
+      SCREENER_RETURN_IF_ERROR(
+          WriteFileAtomically(PathFor(a.html, doc.protocol, several), RenderScreeningHtml(doc)));
+    std::fprintf(stderr, "wrote %s\n", out.c_str());
+    if (!a.agent.quiet) std::cout << RenderScreeningMarkdown(doc);
+  }
+  return Status::Ok();
 }
 
 int RunScreening(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalogue& cat,
@@ -120,15 +177,12 @@ int RunScreening(const EvaluateArgs& a, const Corpus& corpus, const QuestionCata
     bars.Update(stage, done, total);
   };
   const auto t0 = std::chrono::steady_clock::now();
-  auto doc = RunScreeningEvaluation(corpus, cat, *o);
+  auto docs = RunScreeningEvaluation(corpus, cat, *o);
   bars.Clear();
-  if (!doc.ok()) return Fail(doc.status());
-  if (live) doc->yield = CheckYield(*doc, *live, cat);
-  Status st = WriteFileAtomically(a.out, doc->ToJson());
-  if (st.ok() && !a.html.empty()) st = WriteFileAtomically(a.html, RenderScreeningHtml(*doc));
+  if (!docs.ok()) return Fail(docs.status());
+  Status st = WriteDocuments(a, &*docs, live, cat);
   if (!st.ok()) return Fail(st);
-  std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  if (!a.agent.quiet) std::cout << RenderScreeningMarkdown(*doc);
+  std::fprintf(stderr, "evaluated in %.1f s\n", SecondsSince(t0));
   return kExitOk;
 }
 
@@ -156,7 +210,8 @@ LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue) {
   eva->add_option("--out", ev->out, "results JSON to write")->required();
   eva->add_option("--protocol", ev->protocol,
                   "live (the generator answers; default with truth.json), restricted (real "
-                  "answers; default otherwise) or paper (each person's own simulator)");
+                  "answers; default otherwise), paper (each person's own simulator), a "
+                  "comma-separated list or all; several write FILE.<protocol>.json");
   eva->add_option("--truth", ev->truth,
                   "live: the generator's truth.json (default: truth.json in the corpus directory)");
   eva->add_option("--html", ev->html, "also write the HTML report (reliability, curves)");

@@ -33,7 +33,7 @@ struct StopRuleFitOptions {
   std::vector<double> confidences = {0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.88, 0.9, 0.92, 0.94, 0.96};
   int min_stopped = 20;
   double tolerance = 0.0;
-  double min_agreement = 0.9;
+  double min_agreement = 0.95;
   double prior_margin = 0.05;
 };
 

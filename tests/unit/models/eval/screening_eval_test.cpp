@@ -90,7 +90,7 @@ class ScreeningEvalTest : public ::testing::Test {
     o.pipeline.dqn.episodes_per_participant = 2;
     o.pipeline.threads = threads;
     o.splits.splits = 2;
-    o.protocol = protocol;
+    o.protocols = {protocol};
     o.ks = {1, 3, 6};
     o.answer_model.calibration_folds = 3;
     return o;
@@ -109,8 +109,10 @@ Corpus* ScreeningEvalTest::corpus_ = nullptr;
 testing::TempDir* ScreeningEvalTest::dir_ = nullptr;
 
 TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
-  auto e = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kRestricted, 2));
-  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  auto docs = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kRestricted, 2));
+  ASSERT_TRUE(docs.ok()) << docs.status().ToString();
+  ASSERT_EQ(docs->size(), 1u);
+  const ScreeningEvaluation* e = &docs->front();
   EXPECT_EQ(e->protocol, "restricted");
   std::set<std::string> policies;
   for (const ScreeningRow& r : e->rows) {
@@ -127,11 +129,23 @@ TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
 }
 
 TEST_F(ScreeningEvalTest, SameSeedSameDocumentAcrossThreadCounts) {
-  auto a = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kPaper, 1));
-  auto b = RunScreeningEvaluation(*corpus_, *catalogue_, Options(EvalProtocol::kPaper, 2));
+  ScreeningEvalOptions one = Options(EvalProtocol::kPaper, 1);
+  one.protocols = {EvalProtocol::kPaper, EvalProtocol::kRestricted};
+  ScreeningEvalOptions two = one;
+  two.pipeline.threads = 2;
+  auto a = RunScreeningEvaluation(*corpus_, *catalogue_, one);
+  auto b = RunScreeningEvaluation(*corpus_, *catalogue_, two);
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(Stable(*a).dump(), Stable(*b).dump());
-  EXPECT_EQ(a->protocol, "paper");
+  ASSERT_EQ(a->size(), 2u);
+  EXPECT_EQ(Stable((*a)[0]).dump(), Stable((*b)[0]).dump());
+  EXPECT_EQ(Stable((*a)[1]).dump(), Stable((*b)[1]).dump());
+  EXPECT_EQ((*a)[0].protocol, "paper");
+  EXPECT_EQ((*a)[1].protocol, "restricted");
+  // The same models serve both protocols: the same stop rules.
+  EXPECT_EQ(Stable((*a)[0])["stop_rules"], Stable((*a)[1])["stop_rules"]);
+  one.protocols = {EvalProtocol::kPaper, EvalProtocol::kPaper};
+  EXPECT_EQ(RunScreeningEvaluation(*corpus_, *catalogue_, one).status().code(),
+            StatusCode::kInvalidArgument);
 }
 
 TEST_F(ScreeningEvalTest, SimulatorRespondentAnswersWithThePersonsOwnSimulator) {
@@ -184,8 +198,9 @@ TEST_F(ScreeningEvalTest, LiveUsesTheGivenRespondentAndRefusesToRunWithoutOne) {
     people.insert(people.end(), {"x1", "x2"});
     return std::unique_ptr<Respondent>(std::make_unique<ConstantRespondent>(people));
   };
-  auto e = RunScreeningEvaluation(*corpus_, *catalogue_, o);
-  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  auto docs = RunScreeningEvaluation(*corpus_, *catalogue_, o);
+  ASSERT_TRUE(docs.ok()) << docs.status().ToString();
+  const ScreeningEvaluation* e = &docs->front();
   for (const ScreeningRow& r : e->rows) {
     // Greedy and ranked ask everyone the same questions, who all answer
     // alike: nobody can be told apart.
