@@ -33,12 +33,27 @@ int Bundle::FindParticipant(const std::string& id) const {
 
 namespace {
 
+// The format version first, so that a bundle of another format is refused as
+// such rather than for the fields its format lacks.
+Status CheckFormatVersion(const json& manifest, const std::string& mpath) {
+  const auto it = manifest.find("format_version");
+  if (!manifest.is_object() || it == manifest.end() || !it->is_number_integer())
+    return Status::Corruption(mpath + ": no integer 'format_version'");
+  const long long version = it->get<long long>();
+  if (version == kBundleFormatVersion) return Status::Ok();
+  return Status::FailedPrecondition("bundle format " + std::to_string(version) + " in " + mpath +
+                                    "; this build reads format " +
+                                    std::to_string(kBundleFormatVersion) +
+                                    ": retrain it (scripts/serve does)");
+}
+
 // manifest.json of `dir`, as stored and typed.
 Status ReadManifest(const std::string& mpath, Bundle* b) {
   if (!fs::exists(mpath)) return Status::NotFound(mpath + ": no bundle manifest");
   SCREENER_ASSIGN_OR_RETURN(std::string mtext, ReadFile(mpath));
   b->manifest = json::parse(mtext, nullptr, /*allow_exceptions=*/false);
   if (b->manifest.is_discarded()) return Status::Corruption(mpath + ": not JSON");
+  SCREENER_RETURN_IF_ERROR(CheckFormatVersion(b->manifest, mpath));
   auto parsed = BundleManifest::FromJson(mtext);
   if (!parsed.ok()) return Status::Corruption(mpath + ": " + parsed.status().message());
   b->parsed_manifest = std::move(parsed).value();
@@ -48,10 +63,6 @@ Status ReadManifest(const std::string& mpath, Bundle* b) {
 
 Status CheckCompatible(const BundleManifest& m, const QuestionCatalogue& catalogue,
                        const std::string& mpath) {
-  if (m.format_version != kBundleFormatVersion)
-    return Status::FailedPrecondition(mpath + ": bundle format " +
-                                      std::to_string(m.format_version) + ", this build reads " +
-                                      std::to_string(kBundleFormatVersion));
   if (m.catalogue_sha256 != catalogue.content_hash())
     return Status::FailedPrecondition(
         mpath + ": bundle was trained with catalogue " + m.catalogue_sha256.substr(0, 12) +
@@ -146,6 +157,34 @@ Status LoadModels(const ComponentLoader& l, const BundleManifest& m,
   return Status::Ok();
 }
 
+// answer_model.bin (its width and questions against the scaler's and the
+// catalogue's) and the manifest's stop rule.
+Status LoadPredictionModels(const ComponentLoader& l, const BundleManifest& m,
+                            const QuestionCatalogue& catalogue, Bundle* b) {
+  SCREENER_ASSIGN_OR_RETURN(const std::string* am, l.Need("answer_model.bin"));
+  auto model = AnswerModel::Deserialize(*am);
+  if (!model.ok())
+    return Status::Corruption(l.dir() + "/answer_model.bin: " + model.status().message());
+  const auto mismatch = [&](const char* what, std::size_t got, const std::string& other,
+                            std::size_t want) {
+    return Status::Corruption(l.dir() + "/answer_model.bin: " + what + " is " +
+                              std::to_string(got) + ", " + other + " is " + std::to_string(want));
+  };
+  if (model->dim() != b->scaler.dim())
+    return mismatch("dimension", model->dim(), "scaler.bin's", b->scaler.dim());
+  if (model->num_questions() != catalogue.size())
+    return mismatch("question count", model->num_questions(), "the catalogue's",
+                    catalogue.size());
+  b->answer_model.emplace(std::move(model).value());
+  const StopRule& r = m.stop_rule.rule;
+  if (r.min_answers < 0 || !(r.confidence > 0.5 && r.confidence <= 1.0))
+    return Status::Corruption(l.mpath() + ": stop_rule needs min_answers >= 0 and confidence in " +
+                              "(0.5, 1], got " + std::to_string(r.min_answers) + " and " +
+                              std::to_string(r.confidence));
+  b->stop_rule = r;
+  return Status::Ok();
+}
+
 // One simulator per participant, and the mean of their state summaries.
 Status LoadParticipants(const ComponentLoader& l, const BundleManifest& m,
                         const QuestionCatalogue& catalogue, Bundle* b) {
@@ -190,6 +229,7 @@ Result<std::unique_ptr<Bundle>> LoadBundle(const std::string& dir,
   const ComponentLoader loader(dir, &bytes);
   SCREENER_RETURN_IF_ERROR(RebuildEncoder(loader, m, make_encoder, b.get()));
   SCREENER_RETURN_IF_ERROR(LoadModels(loader, m, catalogue, b.get()));
+  SCREENER_RETURN_IF_ERROR(LoadPredictionModels(loader, m, catalogue, b.get()));
   SCREENER_RETURN_IF_ERROR(LoadParticipants(loader, m, catalogue, b.get()));
   return b;
 }

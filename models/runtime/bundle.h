@@ -6,29 +6,38 @@
 // A bundle directory holds manifest.json and:
 //   encoder/            the encoder's own files (lexical: its category file)
 //   scaler.bin          the response scaler (ResponseScaler)
-//   scorer.bin          the MCI scorer (MciScorer)
+//   scorer.bin          the MCI scorer (MciScorer): the agent environment's
+//                       P(MCI), a feature of the Q-network's state
+//   answer_model.bin    the partial-interview answer model (AnswerModel,
+//                       format 2): the served, calibrated P(MCI)
 //   qnet.bin            the Q-network (QPolicy)
 //   simulators/NNNN.bin one user simulator per participant (UserSimulator)
-// The manifest lists every file with its SHA-256. LoadBundle checks the
-// format version, every file's presence and hash, the catalogue's hash, that
-// the encoder rebuilt from encoder/ has the recorded id, and that every
-// component's dimensions agree; any mismatch is refused with a message that
-// names the file and both values.
+// The manifest lists every file with its SHA-256 and (format 2) holds the
+// early-stop rule ("stop_rule"). LoadBundle checks the format version first
+// (any other than kBundleFormatVersion is refused, naming both), then every
+// file's presence and hash, the catalogue's hash, that the encoder rebuilt
+// from encoder/ has the recorded id, that every component's dimensions agree
+// (the answer model's with the scaler's and the catalogue's) and that the
+// stop rule is in range; any mismatch is refused with a message that names
+// the file and both values.
 //
 // Thread-safety: a loaded Bundle is immutable and safe to share.
 #pragma once
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/catalogue.h"
 #include "common/corpus.h"
 #include "common/status.h"
+#include "models/agent/answer_model.h"
 #include "models/agent/dialogue_env.h"
 #include "models/agent/mci_scorer.h"
 #include "models/agent/q_policy.h"
+#include "models/agent/stop_rule.h"
 #include "models/agent/user_simulator.h"
 #include "models/runtime/bundle_manifest.h"
 #include "models/text/encoder.h"
@@ -37,7 +46,8 @@
 
 namespace screener {
 
-inline constexpr int kBundleFormatVersion = 1;
+// 2: answer_model.bin and the manifest's stop_rule (format 1 had neither).
+inline constexpr int kBundleFormatVersion = 2;
 
 struct BundleParticipant {
   std::string id;
@@ -56,6 +66,10 @@ struct Bundle {
   std::unique_ptr<Encoder> encoder;
   ResponseScaler scaler;
   MciScorer scorer;
+  // The served P(MCI) after any number of answers; always set in a bundle
+  // LoadBundle returned (optional only because AnswerModel has no empty state).
+  std::optional<AnswerModel> answer_model;
+  StopRule stop_rule;  // the manifest's stop_rule.rule
   QPolicy policy;
   EnvironmentOptions environment;
   std::size_t greeting = 0;
@@ -69,9 +83,11 @@ struct Bundle {
 
 // Loads and validates `dir` against `catalogue` (see above). Errors:
 // kNotFound (a missing file), kCorruption (a hash or content mismatch),
-// kFailedPrecondition (format version, catalogue or encoder mismatch, or an
-// encoder kind `make_encoder` cannot build: the plain MakeEncoder builds every
-// kind but torchscript, which needs models/torchscript's MakeAnyEncoder).
+// kFailedPrecondition (format version: "bundle format 1 in DIR/manifest.json;
+// this build reads format 2: retrain it (scripts/serve does)"; catalogue or
+// encoder mismatch, or an encoder kind `make_encoder` cannot build: the plain
+// MakeEncoder builds every kind but torchscript, which needs
+// models/torchscript's MakeAnyEncoder).
 Result<std::unique_ptr<Bundle>> LoadBundle(const std::string& dir,
                                            const QuestionCatalogue& catalogue,
                                            const EncoderMaker& make_encoder = MakeEncoder);

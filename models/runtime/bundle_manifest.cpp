@@ -27,6 +27,16 @@ Json TrainingJson(const BundleTrainingSummary& t) {
           {"pretrain_transitions", t.pretrain_transitions}};
 }
 
+Json StopRuleJson(const BundleStopRule& s) {
+  return {{"min_answers", s.rule.min_answers},
+          {"confidence", s.rule.confidence},
+          {"paths", s.paths},
+          {"stopped", s.stopped},
+          {"accuracy_at_stop", s.accuracy_at_stop},
+          {"accuracy_at_budget", s.accuracy_at_budget},
+          {"answers_saved", s.answers_saved}};
+}
+
 EnvironmentOptions ReadEnvironment(const JsonNode& e) {
   EnvironmentOptions o;
   o.max_turns = static_cast<int>(e.At("max_turns").Integer());
@@ -51,6 +61,18 @@ BundleTrainingSummary ReadTraining(const JsonNode& t) {
   s.agent_final_mean_return = t.At("agent_final_mean_return").Number();
   s.agent_final_accuracy = t.At("agent_final_accuracy").Number();
   s.pretrain_transitions = t.At("pretrain_transitions").Unsigned();
+  return s;
+}
+
+BundleStopRule ReadStopRule(const JsonNode& r) {
+  BundleStopRule s;
+  s.rule.min_answers = static_cast<int>(r.At("min_answers").Integer());
+  s.rule.confidence = r.At("confidence").Number();
+  s.paths = static_cast<int>(r.At("paths").Integer());
+  s.stopped = static_cast<int>(r.At("stopped").Integer());
+  s.accuracy_at_stop = r.At("accuracy_at_stop").Number();
+  s.accuracy_at_budget = r.At("accuracy_at_budget").Number();
+  s.answers_saved = r.At("answers_saved").Number();
   return s;
 }
 
@@ -99,6 +121,7 @@ BundleManifest Read(const JsonNode& d) {
   m.options_json = d.At("options").ObjectText();
   m.summary_column = d.At("options").At("summary_column").String();
   m.training = ReadTraining(d.At("training"));
+  m.stop_rule = ReadStopRule(d.At("stop_rule"));
   m.versions_json = d.At("versions").ObjectText();
   ReadParticipantsAndFiles(d, &m);
   return m;
@@ -128,6 +151,7 @@ std::string BundleManifest::ToJson() const {
   m["environment"] = EnvironmentJson(environment);
   m["options"] = Json::parse(options_json);
   m["training"] = TrainingJson(training);
+  m["stop_rule"] = StopRuleJson(stop_rule);
   m["versions"] = Json::parse(versions_json);
   Json ps = Json::array();
   for (const BundleManifestParticipant& p : participants)

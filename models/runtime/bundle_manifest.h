@@ -14,6 +14,7 @@
 
 #include "common/status.h"
 #include "models/agent/dialogue_env.h"
+#include "models/agent/stop_rule.h"
 
 namespace screener {
 
@@ -31,6 +32,18 @@ struct BundleTrainingSummary {
   std::uint64_t agent_steps = 0, agent_updates = 0;
   double agent_seconds = 0, agent_final_mean_return = 0, agent_final_accuracy = 0;
   std::size_t pretrain_transitions = 0;
+};
+
+// The bundle's early-stop rule (models/agent/stop_rule.h) and the figures of
+// its choice on the training side (models/trainer/stop_rule_fit.h: held-out
+// training interviews, not test figures).
+struct BundleStopRule {
+  StopRule rule;
+  int paths = 0;                    // held-out interview paths replayed
+  int stopped = 0;                  // of them, stopped by the rule
+  double accuracy_at_stop = 0.0;    // of the stopped paths, at the stop
+  double accuracy_at_budget = 0.0;  // of the same paths, at the budget
+  double answers_saved = 0.0;       // mean over all paths
 };
 
 struct BundleManifest {
@@ -59,6 +72,9 @@ struct BundleManifest {
   std::string options_json = "{}";
   std::string summary_column = "greeting";  // "greeting" or "first"
   BundleTrainingSummary training;
+  // Format 2: the stop rule ("stop_rule"); the answer model is the file
+  // answer_model.bin.
+  BundleStopRule stop_rule;
   // The build's versions (models/learn/versions.h): a JSON object, written as is.
   std::string versions_json = "{}";
   std::vector<BundleManifestParticipant> participants;

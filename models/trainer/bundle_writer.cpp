@@ -13,6 +13,8 @@
 #include "models/learn/versions.h"
 #include "models/runtime/bundle.h"
 #include "models/text/lexical_encoder.h"
+#include "models/trainer/answer_model_fit.h"
+#include "models/trainer/stop_rule_fit.h"
 
 namespace screener {
 namespace fs = std::filesystem;
@@ -62,6 +64,8 @@ struct TrainedModels {
   EncodedCorpus corpus;
   std::vector<std::optional<UserSimulator>> sims;
   std::optional<MciScorer> scorer;
+  std::optional<AnswerModel> answer_model;
+  StopRuleFit stop_rule;
   std::optional<QPolicy> policy;
   std::size_t state_dim = 0;
   AgentTrainReport report;
@@ -104,7 +108,26 @@ Status TrainSimulatorsAndScorer(const Corpus& corpus_in, const QuestionCatalogue
   return Status::Ok();
 }
 
-// Stage 2: the agent on every participant.
+// Stage 2: the answer model on every participant (in the scaler's space) and
+// the stop rule chosen on its held-out paths, for sessions of the bundle's
+// budget: the greeting plus max_turns questions.
+Status FitPredictionModels(const QuestionCatalogue& catalogue, const AgentPipelineOptions& po,
+                           TrainedModels* t) {
+  const int budget = po.environment.max_turns + 1;
+  AnswerModelOptions ao;
+  ao.path_length = budget;
+  AnswerModelFitReport report;
+  SCREENER_ASSIGN_OR_RETURN(AnswerModel model,
+                            FitAnswerModel(t->corpus, AllParticipants(t->corpus), catalogue.size(),
+                                           ao, DeriveSeed(po.seed, 400), &report));
+  t->answer_model = std::move(model);
+  StopRuleFitOptions so;
+  so.budget = budget;
+  SCREENER_ASSIGN_OR_RETURN(t->stop_rule, FitStopRule(report.paths, so));
+  return Status::Ok();
+}
+
+// Stage 3: the agent on every participant.
 Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
                         std::size_t greeting, TrainedModels* t) {
   const AgentPipelineOptions& po = options.pipeline;
@@ -130,7 +153,7 @@ Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOpt
   return Status::Ok();
 }
 
-// Stage 3: every file into the staging directory; the manifest's participants.
+// Stage 4: every file into the staging directory; the manifest's participants.
 Status StageFiles(const TrainedModels& t,
                   const std::vector<std::pair<std::string, std::string>>& enc_files,
                   StagedFiles* staged, BundleManifest* m) {
@@ -145,6 +168,7 @@ Status StageFiles(const TrainedModels& t,
   }
   SCREENER_RETURN_IF_ERROR(staged->Write("scaler.bin", t.corpus.scaler.Serialize()));
   SCREENER_RETURN_IF_ERROR(staged->Write("scorer.bin", t.scorer->Serialize()));
+  SCREENER_RETURN_IF_ERROR(staged->Write("answer_model.bin", t.answer_model->Serialize()));
   SCREENER_RETURN_IF_ERROR(staged->Write("qnet.bin", t.policy->Serialize()));
   for (std::size_t p = 0; p < t.corpus.participants.size(); ++p) {
     char name[32];
@@ -177,7 +201,12 @@ BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
   return s;
 }
 
-// Stage 4: the manifest's remaining fields.
+BundleStopRule StopRuleSummary(const StopRuleFit& f) {
+  return {f.rule,           f.paths,          f.stopped, f.accuracy_at_stop, f.accuracy_at_budget,
+          f.answers_saved};
+}
+
+// Stage 5: the manifest's remaining fields.
 void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
                     const std::string& corpus_dir, const AgentPipelineOptions& po,
                     const TrainedModels& t, const StagedFiles& staged, BundleManifest* m) {
@@ -207,11 +236,12 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->options_json = PipelineOptionsJson(po);
   m->summary_column = po.summary == SummaryColumn::kFirst ? "first" : "greeting";
   m->training = TrainingSummary(t);
+  m->stop_rule = StopRuleSummary(t.stop_rule);
   m->versions_json = VersionsJson().dump();
   m->files = staged.hashes;
 }
 
-// Stage 5: the staged directory renamed into place (an old bundle moved aside
+// Stage 6: the staged directory renamed into place (an old bundle moved aside
 // first and removed after).
 Status MoveIntoPlace(const fs::path& stage, const std::string& out_dir) {
   std::error_code ec;
@@ -243,6 +273,7 @@ Result<BundleManifest> TrainBundle(const Corpus& corpus_in, const QuestionCatalo
   SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
   TrainedModels trained;
   SCREENER_RETURN_IF_ERROR(TrainSimulatorsAndScorer(corpus_in, catalogue, po, progress, &trained));
+  SCREENER_RETURN_IF_ERROR(FitPredictionModels(catalogue, po, &trained));
   SCREENER_RETURN_IF_ERROR(TrainBundleAgent(catalogue, options, greeting, &trained));
 
   const fs::path out(out_dir);

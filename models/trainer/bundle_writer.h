@@ -1,6 +1,11 @@
 // Writes a screening bundle (models/runtime/bundle.h): trains the user
-// simulators, the MCI scorer and the DQN agent on every labelled participant
-// of a corpus, then stages the files and renames them into place.
+// simulators, the MCI scorer, the answer model with its stop rule (format 2)
+// and the DQN agent on every labelled participant of a corpus, then stages
+// the files and renames them into place.
+//
+// Seeds: everything derives from options.pipeline.seed (DeriveSeed streams:
+// 200 the scorer, 300 the agent, 400 the answer model and its held-out paths,
+// which also choose the stop rule); the same seed gives the same files.
 //
 // Thread-safety: TrainBundle may run concurrently for different out_dirs.
 #pragma once
