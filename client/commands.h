@@ -40,9 +40,13 @@ struct SimulationResult {
   std::optional<int> label;  // 1 MCI, 0 NL (the bundle's training label); nullopt: none
   std::string session_id;
   int turns = 0;  // answered API turns, the greeting included
+  int answers = 0;  // answers the final prediction rests on
   std::optional<double> p_mci;
-  std::string predicted;  // "MCI" | "NL" (P(MCI) >= 0.5)
-  bool early_stop = false;
+  std::string predicted;    // "MCI" | "NL" (P(MCI) >= 0.5)
+  bool early_stop = false;  // the final prediction's stop advice
+  // The answers of the first prediction that advised stopping (the bundle's
+  // stop rule); nullopt: never advised.
+  std::optional<int> stop_advised_at;
   std::string end_reason;  // "goodbye" | "budget"
 };
 
@@ -63,7 +67,9 @@ SimulationSummary SummariseSimulations(const std::vector<SimulationResult>& resu
 // each pending turn without text (the server answers with the next
 // question) until done, then POST end (reason "goodbye" or "budget"). A
 // session that fails midway is ended with reason "client error" (best
-// effort) and the error returned. Prints a table and the summary, or with
+// effort) and the error returned. Prints a table (with the final prediction's
+// answers and the answer count at which stopping was first advised) and the
+// summary, or with
 // `json` {"bundle_id", "max_turns", "results": [...], "summary": {...}}.
 // kInvalidArgument: neither participants nor `all`, or an id that is not a
 // participant of the bundle.
@@ -85,7 +91,8 @@ struct InterviewOptions {
 
 // A live screening at the terminal: creates a live session, shows each
 // question, reads one answer line from `in` and posts it, shows the running
-// prediction (P(MCI), label, tau, the early-stop hint). Empty (blank) lines
+// prediction ("P(MCI) 0.412 -> NL from 3 answers (advice: continue)", tau, and
+// a note once the server advises stopping). Empty (blank) lines
 // are asked again, not sent; so are lines over 16 KiB or not UTF-8. Ends
 // when the server says done (reason "goodbye" or "budget") or at the end of
 // `in` (Ctrl-D; reason "eof") or on Ctrl-C (`interrupted`; reason

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "client/commands.h"
+#include "client/prediction_text.h"
 
 namespace screener::client {
 namespace {
@@ -23,15 +24,10 @@ std::string Trim(const std::string& s) {
 }
 
 std::string PredictionLine(const api::PredictionBody& p) {
-  char buf[256];
-  if (p.label.empty()) return "  no prediction yet";
-  std::snprintf(buf, sizeof buf, "  P(MCI) %.3f -> %s   tau %d   confident %d turn%s in a row",
-                p.p_mci, p.label.c_str(), p.tau, p.confident_streak,
-                p.confident_streak == 1 ? "" : "s");
-  std::string line = buf;
+  std::string line = "  " + PredictionSummary(p);
+  if (!p.label.empty()) line += "   tau " + std::to_string(p.tau);
   if (p.early_stop)
-    line += "\n  early stop suggested: confident for " + std::to_string(p.confident_streak) +
-            " turns in a row; you may end the interview (Ctrl-D)";
+    line += "\n  early stop suggested by the bundle's stop rule: you may end the interview (Ctrl-D)";
   return line;
 }
 
@@ -107,10 +103,7 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
   if (ended.prediction) prediction = ended.prediction;
   talk << "\nsession " << id << " ended (" << reason << ")";
   if (prediction && !prediction->label.empty()) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, ": P(MCI) %.3f -> %s after %d turn%s", prediction->p_mci,
-                  prediction->label.c_str(), prediction->turns, prediction->turns == 1 ? "" : "s");
-    talk << buf;
+    talk << ": " << PredictionSummary(*prediction);
   } else {
     talk << ": no answers, no prediction";
   }

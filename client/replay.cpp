@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "client/prediction_text.h"
 #include "models/runtime/screening.h"
 
 namespace screener::client {
@@ -118,6 +119,7 @@ ReplaySessionReport ReplaySession(const Bundle& bundle, const QuestionCatalogue&
       AddDifference(&r, t.turn, "p_mci", FormatNumber(t.p_mci), FormatNumber(p.p_mci));
     if (p.tau != t.tau)
       AddDifference(&r, t.turn, "tau", std::to_string(t.tau), std::to_string(p.tau));
+    r.prediction = ReplayPrediction{p.p_mci, p.label, p.answers, p.early_stop};
   }
   return r;
 }
@@ -174,6 +176,11 @@ std::string ReplayReportJson(const ReplayReport& report) {
     j["bundle_id"] = s.bundle_id;
     j["stored_turns"] = s.stored_turns;
     j["replayed_turns"] = s.replayed_turns;
+    j["prediction"] = s.prediction ? json{{"p_mci", s.prediction->p_mci},
+                                          {"label", s.prediction->label},
+                                          {"answers", s.prediction->answers},
+                                          {"early_stop", s.prediction->early_stop}}
+                                   : json(nullptr);
     j["differences"] = diffs;
     j["diverged_at"] = s.diverged_at ? json(*s.diverged_at) : json(nullptr);
     j["diverged_reason"] = s.diverged_reason;
@@ -211,11 +218,17 @@ std::string ReplayReportText(const ReplayReport& report) {
     }
     if (s.identical()) {
       o << "identical\n";
-      continue;
+    } else {
+      o << s.differences.size() << " difference" << (s.differences.size() == 1 ? "" : "s");
+      if (s.diverged_at) o << ", diverged at turn " << *s.diverged_at;
+      o << "\n";
     }
-    o << s.differences.size() << " difference" << (s.differences.size() == 1 ? "" : "s");
-    if (s.diverged_at) o << ", diverged at turn " << *s.diverged_at;
-    o << "\n";
+    if (s.prediction)
+      o << "      recomputed: "
+        << PredictionSummary(s.prediction->p_mci, s.prediction->label, s.prediction->answers,
+                             s.prediction->early_stop)
+        << "\n";
+    if (s.identical()) continue;
     for (const ReplayDifference& d : s.differences)
       o << "      turn " << d.turn << " " << d.what << ": stored " << d.stored << ", recomputed "
         << d.recomputed << "\n";

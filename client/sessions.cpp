@@ -7,6 +7,7 @@
 #include <string>
 
 #include "client/commands.h"
+#include "client/prediction_text.h"
 
 namespace screener::client {
 namespace {
@@ -25,14 +26,6 @@ std::string FormatTime(std::int64_t ms) {
 
 std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
 
-std::string PredictionText(const api::PredictionBody& p) {
-  if (p.label.empty()) return "none yet";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "P(MCI) %.3f -> %s after %d turn%s, tau %d%s", p.p_mci,
-                p.label.c_str(), p.turns, p.turns == 1 ? "" : "s", p.tau,
-                p.early_stop ? ", early stop suggested" : "");
-  return buf;
-}
 
 }  // namespace
 
@@ -70,11 +63,14 @@ Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool js
   if (!s.simulator.empty()) out << " (simulator " << s.simulator << ")";
   out << ", " << s.status << ", max_turns " << s.max_turns << ", bundle " << Short(s.bundle_id)
       << ", created " << FormatTime(s.created_ms) << "\n";
-  if (d.prediction) out << "  prediction: " << PredictionText(*d.prediction) << "\n";
+  if (d.prediction)
+    out << "  prediction: " << PredictionSummary(*d.prediction) << ", tau " << d.prediction->tau
+        << "\n";
   if (!d.stale.empty()) out << "  stale: " << d.stale << "\n";
   for (const api::TranscriptEntryBody& t : d.transcript) {
     char p[64];
-    std::snprintf(p, sizeof p, "P(MCI) %.3f, tau %d", t.p_mci, t.tau);
+    std::snprintf(p, sizeof p, "P(MCI) %.3f from %d answer%s, tau %d", t.p_mci, t.turn,
+                  t.turn == 1 ? "" : "s", t.tau);
     out << "  [" << t.turn << "] " << t.question_id << ": " << t.question_text << "\n";
     out << "      " << (t.response_text.empty() ? "(simulated answer)" : t.response_text) << "\n";
     out << "      " << p << "\n";

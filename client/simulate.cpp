@@ -47,6 +47,8 @@ Result<SimulationResult> SimulateOne(ScreeningApi& api,
     if (!turn.ok()) return abandon(turn.status());
     last_question = next.question.id;
     prediction = turn->prediction;
+    if (prediction->early_stop && !result.stop_advised_at)
+      result.stop_advised_at = prediction->answers;
     next = turn->next_question;
   }
   result.end_reason = DoneReason(last_question);
@@ -54,6 +56,7 @@ Result<SimulationResult> SimulateOne(ScreeningApi& api,
   if (ended.prediction) prediction = ended.prediction;
   if (prediction) {
     result.turns = prediction->turns;
+    result.answers = prediction->answers;
     if (!prediction->label.empty()) result.p_mci = prediction->p_mci;
     result.predicted = prediction->label;
     result.early_stop = prediction->early_stop;
@@ -137,11 +140,14 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
       j["label"] = r.label ? ordered_json(LabelName(r.label)) : ordered_json(nullptr);
       j["session_id"] = r.session_id;
       j["turns"] = r.turns;
+      j["answers"] = r.answers;
       j["p_mci"] = OptionalNumber(r.p_mci);
       j["predicted"] = r.predicted.empty() ? ordered_json(nullptr) : ordered_json(r.predicted);
       j["correct"] = r.label && r.p_mci ? ordered_json((*r.p_mci >= 0.5) == (*r.label == 1))
                                         : ordered_json(nullptr);
       j["early_stop"] = r.early_stop;
+      j["stop_advised_at"] =
+          r.stop_advised_at ? ordered_json(*r.stop_advised_at) : ordered_json(nullptr);
       j["end_reason"] = r.end_reason;
       rows.push_back(std::move(j));
     }
@@ -164,15 +170,16 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
     return std::string(b);
   };
   char line[512];
-  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %5s %-10s %s\n", "participant", "label",
-                "P(MCI)", "predicted", "turns", "early-stop", "session");
+  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7s %-8s %7s %s\n", "participant",
+                "label", "P(MCI)", "predicted", "answers", "advice", "stop-at", "session");
   out << line;
   for (const SimulationResult& r : results) {
     const std::string p = r.p_mci ? fmt(r.p_mci) : "-";
-    std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %5d %-10s %s\n", r.participant.c_str(),
-                  r.label ? LabelName(r.label).c_str() : "-", p.c_str(),
-                  r.predicted.empty() ? "-" : r.predicted.c_str(), r.turns,
-                  r.early_stop ? "yes" : "no", r.session_id.c_str());
+    const std::string stop_at = r.stop_advised_at ? std::to_string(*r.stop_advised_at) : "-";
+    std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7d %-8s %7s %s\n",
+                  r.participant.c_str(), r.label ? LabelName(r.label).c_str() : "-", p.c_str(),
+                  r.predicted.empty() ? "-" : r.predicted.c_str(), r.answers,
+                  r.early_stop ? "stop" : "continue", stop_at.c_str(), r.session_id.c_str());
     out << line;
   }
   std::snprintf(line, sizeof line,

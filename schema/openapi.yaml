@@ -316,16 +316,21 @@ components:
           items: {type: string}
     Prediction:
       type: object
-      required: [turns, label, p_mci, p_nl, tau, confident_streak, early_stop]
+      description: >-
+        P(MCI) is the bundle's calibrated answer model over every answer so far
+        (greeting included); early_stop is the bundle's stop rule (manifest
+        stop_rule: at least min_answers answers and max(P(MCI), P(NL)) >= confidence).
+      required: [turns, answers, label, p_mci, p_nl, tau, confident_streak, early_stop]
       additionalProperties: false
       properties:
-        turns: {type: integer, minimum: 0}
+        turns: {type: integer, minimum: 0, description: answered turns}
+        answers: {type: integer, minimum: 0, description: answers the prediction rests on (greeting included)}
         label: {enum: [MCI, NL, null]}
         p_mci: {type: [number, "null"], minimum: 0, maximum: 1}
         p_nl: {type: [number, "null"], minimum: 0, maximum: 1}
-        tau: {type: integer, minimum: 0}
-        confident_streak: {type: integer, minimum: 0}
-        early_stop: {type: boolean}
+        tau: {type: integer, minimum: 0, description: the agent environment's count of confident turns (part of its state)}
+        confident_streak: {type: integer, minimum: 0, description: consecutive latest turns with max(P(MCI), P(NL)) >= the stop rule's confidence (informational)}
+        early_stop: {type: boolean, description: the bundle's stop rule advises stopping now}
     SessionSummary:
       type: object
       required: [session_id, participant_ref, mode, max_turns, status, bundle_id, created_ms, turns]

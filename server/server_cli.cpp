@@ -47,7 +47,6 @@ struct ServeArgs {
   std::size_t body_limit = 64 * 1024;
   int max_connections = 512, read_timeout_ms = 10000;
   double rate = 200, burst = 400;
-  int early_stop_turns = 3;
   std::string sync = "full";
 };
 
@@ -116,7 +115,6 @@ Status OpenService(const ServeArgs& a, Service* svc) {
   ApiOptions ao;
   ao.rate_per_second = a.rate;
   ao.rate_burst = a.burst;
-  ao.early_stop_turns = a.early_stop_turns;
   auto api = Api::Create(svc->bundle.get(), svc->catalogue.get(), svc->store.get(), ao);
   if (!api.ok()) return api.status();
   svc->api = std::move(api).value();
@@ -235,9 +233,6 @@ void AddServeOptions(CLI::App& app, ServeArgs* a) {
                  "full (default): every acknowledged write is fsync'ed; normal: survives a "
                  "process crash only (throw-away simulations, benchmarks)")
       ->check(CLI::IsMember({"full", "normal"}));
-  app.add_option("--early-stop-turns", a->early_stop_turns,
-                 "consecutive confident turns before early stop is advised")
-      ->check(CLI::Range(1, 35));
 }
 
 // The "token" subcommand's arguments and its sub-subcommands.

@@ -30,6 +30,7 @@ json Next(const NextQuestionBody& n) {
 json Prediction(const PredictionBody& p) {
   json j;
   j["turns"] = p.turns;
+  j["answers"] = p.answers;
   if (p.label.empty()) {
     j["label"] = nullptr;
     j["p_mci"] = nullptr;

@@ -47,14 +47,19 @@ struct NextQuestionBody {
 };
 
 // GET /v1/sessions/{id}/prediction. p_mci/p_nl are null before any answer
-// (when `label` is empty).
+// (when `label` is empty). P(MCI) is the bundle's calibrated answer model
+// over every answer so far; `early_stop` is the bundle's stop rule
+// (docs/server.md, "Predictions").
 struct PredictionBody {
   int turns = 0;
+  int answers = 0;    // answers the prediction rests on (greeting included)
   std::string label;  // "MCI" | "NL" | "" (no answer yet: written as null)
   double p_mci = 0.5, p_nl = 0.5;
-  int tau = 0;
+  int tau = 0;  // the agent environment's confident-turn count (its state)
+  // Consecutive latest turns with max(P(MCI), P(NL)) >= the stop rule's
+  // confidence; informational (the advice is early_stop).
   int confident_streak = 0;
-  bool early_stop = false;
+  bool early_stop = false;  // the stop rule advises stopping now
 };
 
 // The fields every session body starts with.
@@ -185,9 +190,11 @@ struct ModelBody {
 // a required field is missing, a field has the wrong type. Optional, with
 // their defaults when absent: Question.category, the candidates and
 // masked_categories of NextQuestion, SessionSummary.simulator and .turns,
-// transcript question_text/response_text/tau, Prediction.confident_streak and
-// .early_stop, a SessionDetail's prediction/next_question/stale, a
-// SessionEnded's prediction, a manifest participant's label. Prediction's
+// transcript question_text/response_text/tau, Prediction.answers (default:
+// its turns, which is what a server before bundle format 2 based it on),
+// .confident_streak and .early_stop, a SessionDetail's
+// prediction/next_question/stale, a SessionEnded's prediction, a manifest
+// participant's label. Prediction's
 // p_mci and p_nl are required numbers when its label is not null.
 Result<NextQuestionBody> ParseNextQuestionBody(std::string_view json);
 Result<PredictionBody> ParsePredictionBody(std::string_view json);

@@ -136,6 +136,8 @@ Result<PredictionBody> ReadPrediction(const json& j) {
   SCREENER_RETURN_IF_ERROR(r.Check());
   PredictionBody p;
   SCREENER_RETURN_IF_ERROR(r.Integer("turns", true, &p.turns));
+  p.answers = p.turns;
+  SCREENER_RETURN_IF_ERROR(r.Integer("answers", false, &p.answers));
   SCREENER_RETURN_IF_ERROR(r.String("label", false, &p.label));
   if (!p.label.empty()) {
     SCREENER_RETURN_IF_ERROR(r.Number("p_mci", true, &p.p_mci));

@@ -18,7 +18,8 @@ Result<ScreeningSession> ScreeningSession::Start(const Bundle& bundle,
   if (options.simulator >= static_cast<int>(bundle.participants.size()) || options.simulator < -1)
     return Status::InvalidArgument("no simulator " + std::to_string(options.simulator) +
                                    " in the bundle");
-  if (options.early_stop_turns < 1) return Status::InvalidArgument("early_stop_turns must be >= 1");
+  if (!bundle.answer_model)
+    return Status::FailedPrecondition("bundle " + bundle.bundle_id + " has no answer model");
   ScreeningSession s;
   s.bundle_ = &bundle;
   s.catalogue_ = &catalogue;
@@ -108,10 +109,12 @@ Result<TurnPreview> ScreeningSession::Preview(std::size_t question,
   p.question_ = question;
   p.env_.emplace(*env_);
   p.env_->Observe(question, vector.data());
-  const double pm = p.env_->p_mci();
-  const bool confident = std::max(pm, 1.0 - pm) >= bundle_->environment.confidence_threshold;
+  const AnswerModel& model = *bundle_->answer_model;
+  p.evidence_ = model.Add(evidence_, question, model.Score(question, vector.data()));
+  const double pm = model.ProbabilityMci(p.evidence_);
+  const bool confident = std::max(pm, 1.0 - pm) >= bundle_->stop_rule.confidence;
   p.streak_ = confident ? streak_ + 1 : 0;
-  p.prediction_ = PredictionOf(*p.env_, answered_ + 1, p.streak_);
+  p.prediction_ = PredictionOf(*p.env_, p.evidence_, p.streak_);
   p.vector_ = std::move(vector);
   p.base_ = static_cast<std::uint64_t>(answered_);
   return p;
@@ -121,6 +124,7 @@ Status ScreeningSession::Commit(TurnPreview preview) {
   if (!preview.env_ || preview.base_ != static_cast<std::uint64_t>(answered_))
     return Status::FailedPrecondition("the session changed since this turn was previewed");
   env_ = std::move(preview.env_);
+  evidence_ = preview.evidence_;
   streak_ = preview.streak_;
   asked_.push_back(preview.question_);
   ++answered_;
@@ -134,20 +138,22 @@ Status ScreeningSession::Apply(std::size_t question, const std::vector<float>& v
 }
 
 ScreeningPrediction ScreeningSession::prediction() const {
-  return PredictionOf(*env_, answered_, streak_);
+  return PredictionOf(*env_, evidence_, streak_);
 }
 
-ScreeningPrediction ScreeningSession::PredictionOf(const DialogueEnvironment& env, int answered,
+ScreeningPrediction ScreeningSession::PredictionOf(const DialogueEnvironment& env,
+                                                   const AnswerModel::Evidence& evidence,
                                                    int streak) const {
   ScreeningPrediction p;
-  p.turns = answered;
-  if (answered == 0) return p;
-  p.p_mci = env.p_mci();
+  p.turns = evidence.answers;  // every answered turn is one answer
+  p.answers = evidence.answers;
+  if (evidence.answers == 0) return p;
+  p.p_mci = bundle_->answer_model->ProbabilityMci(evidence);
   p.p_nl = 1.0 - p.p_mci;
   p.label = p.p_mci >= 0.5 ? "MCI" : "NL";
   p.tau = env.tau();
   p.confident_streak = streak;
-  p.early_stop = streak >= options_.early_stop_turns;
+  p.early_stop = bundle_->stop_rule.ShouldStop(p.p_mci, p.answers);
   return p;
 }
 

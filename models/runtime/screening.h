@@ -11,6 +11,15 @@
 // has no simulator). Simulated sessions answer with a bundle participant's
 // simulator and use that participant's summary.
 //
+// The prediction (format-2 bundles): P(MCI) is the bundle's answer model's
+// calibrated ProbabilityMci over every answered turn, greeting included (the
+// live answer's scaled vector, or the simulator's output); `answers` is how
+// many answers it rests on; `early_stop` is the bundle's stop rule,
+// stop_rule.ShouldStop(p_mci, answers). The agent still chooses the questions
+// from its own environment (the MCI scorer on the running mean, and tau), as
+// it was trained; that P(MCI) is internal to the agent's state and is not
+// what the session reports.
+//
 // Next() is const and has no observable side effects: asking twice gives the
 // same question (the answer is computed once per state and cached).
 //
@@ -43,9 +52,8 @@ struct ScreeningOptions {
   int max_turns = 35;  // agent questions after the greeting (1..bundle T)
   // Index into bundle.participants for a simulated session; -1 for live.
   int simulator = -1;
-  // Consecutive confident turns (max P >= the bundle's threshold) after
-  // which the prediction recommends stopping early.
-  int early_stop_turns = 3;
+  // (Format 1's early_stop_turns, a streak of confident turns, is gone: the
+  // early-stop advice is the bundle's stop rule.)
 };
 
 struct NextQuestion {
@@ -59,12 +67,19 @@ struct NextQuestion {
 };
 
 struct ScreeningPrediction {
+  // The answer model's calibrated P(MCI) over every answered turn; 0.5 each
+  // before any answer.
   double p_mci = 0.5, p_nl = 0.5;
   std::string label;  // "MCI" or "NL" (P(MCI) >= 0.5), "" before any answer
   int turns = 0;      // answered API turns
-  int tau = 0;
+  int answers = 0;    // answers the prediction rests on (greeting included)
+  int tau = 0;        // the agent environment's tau (its state; not the prediction's)
+  // Consecutive answered turns, up to the last, whose P(MCI) is at least the
+  // stop rule's confidence away from undecided (max(P(MCI), P(NL)) >=
+  // stop_rule.confidence). Informational: the advice is `early_stop`.
   int confident_streak = 0;
-  bool early_stop = false;  // confident for early_stop_turns consecutive turns
+  // The bundle's stop rule: stop_rule.ShouldStop(p_mci, answers).
+  bool early_stop = false;
 };
 
 // The session's state after one more answer (ScreeningSession::Preview).
@@ -81,14 +96,16 @@ class TurnPreview {
   std::vector<float> vector_;
   ScreeningPrediction prediction_;
   std::optional<DialogueEnvironment> env_;
+  AnswerModel::Evidence evidence_;
   int streak_ = 0;
   std::uint64_t base_ = 0;  // the session's turn count it was made from
 };
 
 class ScreeningSession {
  public:
-  // Errors (kInvalidArgument): max_turns outside 1..bundle T, a simulator
-  // index outside the bundle, early_stop_turns < 1.
+  // Errors: kInvalidArgument: max_turns outside 1..bundle T, a simulator
+  // index outside the bundle; kFailedPrecondition: a bundle without an
+  // answer model (LoadBundle always sets one).
   static Result<ScreeningSession> Start(const Bundle& bundle, const QuestionCatalogue& catalogue,
                                         const ScreeningOptions& options);
   ScreeningSession(ScreeningSession&&) noexcept;
@@ -123,13 +140,15 @@ class ScreeningSession {
   const Bundle* bundle_ = nullptr;
   const QuestionCatalogue* catalogue_ = nullptr;
   ScreeningOptions options_;
-  ScreeningPrediction PredictionOf(const DialogueEnvironment& env, int answered, int streak) const;
+  ScreeningPrediction PredictionOf(const DialogueEnvironment& env,
+                                   const AnswerModel::Evidence& evidence, int streak) const;
   // The participant the environment points at: on the heap, so that moving
   // the session keeps the pointer valid.
   std::unique_ptr<EnvParticipant> participant_;
   std::optional<DialogueEnvironment> env_;
   std::vector<std::size_t> asked_;
   int answered_ = 0;
+  AnswerModel::Evidence evidence_;  // the answer model's, over every answer
   int streak_ = 0;
   // Next() of the current state (the Q-network forward runs once per turn).
   mutable std::optional<NextQuestion> next_cache_;

@@ -19,7 +19,8 @@ int RunLab(int argc, char** argv) {
       AddSummaryCommand(&app, &catalogue),   AddMappingEvalCommand(&app, &catalogue),
       AddBaselinesCommand(&app, &catalogue), AddFeaturesCommand(&app, &catalogue),
       AddReportCommand(&app, &catalogue),    AddEmbedCommand(&app, &catalogue),
-      AddEvaluateCommand(&app, &catalogue),  AddTrainCommand(&app, &catalogue)};
+      AddEvaluateCommand(&app, &catalogue),  AddTrainCommand(&app, &catalogue),
+      AddVersionCommand(&app, &catalogue)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -102,5 +102,6 @@ LabCommand AddReportCommand(CLI::App* app, const std::string* catalogue);
 LabCommand AddEmbedCommand(CLI::App* app, const std::string* catalogue);
 LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue);
 LabCommand AddTrainCommand(CLI::App* app, const std::string* catalogue);
+LabCommand AddVersionCommand(CLI::App* app, const std::string* catalogue);
 
 }  // namespace screener

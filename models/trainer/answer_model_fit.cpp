@@ -84,7 +84,7 @@ std::vector<double> Normalised(const EncodedCorpus& corpus, const Answer& a,
 
 // Stage 2: the discriminant direction on question-normalised answers.
 Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
-                    const std::string& kind, std::uint64_t seed, AnswerModel::Parameters* p) {
+                    const AnswerModelOptions& o, std::uint64_t seed, AnswerModel::Parameters* p) {
   const std::size_t d = corpus.dim;
   // Answer-level: every training answer is an example labelled with its
   // participant's label. Many more examples than participants (the
@@ -99,7 +99,10 @@ Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>&
   }
   Standardizer st;
   st.Fit(x);
-  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Classifier> clf, MakeClassifier(kind));
+  ClassifierOptions co;
+  co.linear = o.direction_options;
+  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Classifier> clf,
+                            MakeClassifier(o.direction_classifier, co));
   SCREENER_RETURN_IF_ERROR(clf->Fit(st.Transform(x), y, seed));
   SCREENER_ASSIGN_OR_RETURN(LinearExport lin, clf->ExportLinear());
   p->direction.assign(d, 0.0);
@@ -203,7 +206,7 @@ Result<AnswerModel::Parameters> FitUncalibrated(const EncodedCorpus& corpus,
   p.num_questions = num_questions;
   const std::vector<Answer> answers = AnswersOf(corpus, train);
   FitQuestionStats(corpus, answers, o.question_prior, &p);
-  SCREENER_RETURN_IF_ERROR(FitDirection(corpus, train, o.direction_classifier, seed, &p));
+  SCREENER_RETURN_IF_ERROR(FitDirection(corpus, train, o, seed, &p));
   const std::vector<double> s = ScoresWithUnitSd(corpus, answers, &p);
   FitClassMeans(corpus, answers, s, o.class_prior, &p);
   FitVariances(corpus, answers, s, o.class_prior, &p);

@@ -21,10 +21,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "common/status.h"
 #include "models/agent/answer_model.h"
+#include "models/learn/classifier.h"
 #include "models/learn/response_space.h"
 
 namespace screener {
@@ -41,6 +43,10 @@ struct AnswerModelOptions {
   int path_draws = 4;
   int path_length = 36;
   std::string direction_classifier = "lr_l1";  // a linear kind (docs/classifiers.md)
+  // Its options (default: the classifier's: 17 C values, 5 inner folds). The
+  // direction's cross-validation is most of the fit's time; small test
+  // fixtures use a shorter grid.
+  LinearClassifierOptions direction_options;
 };
 
 // One held-out partial interview of the calibration stage.

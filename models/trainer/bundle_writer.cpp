@@ -111,10 +111,11 @@ Status TrainSimulatorsAndScorer(const Corpus& corpus_in, const QuestionCatalogue
 // Stage 2: the answer model on every participant (in the scaler's space) and
 // the stop rule chosen on its held-out paths, for sessions of the bundle's
 // budget: the greeting plus max_turns questions.
-Status FitPredictionModels(const QuestionCatalogue& catalogue, const AgentPipelineOptions& po,
+Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
                            TrainedModels* t) {
+  const AgentPipelineOptions& po = options.pipeline;
   const int budget = po.environment.max_turns + 1;
-  AnswerModelOptions ao;
+  AnswerModelOptions ao = options.answer_model;
   ao.path_length = budget;
   AnswerModelFitReport report;
   SCREENER_ASSIGN_OR_RETURN(AnswerModel model,
@@ -273,7 +274,7 @@ Result<BundleManifest> TrainBundle(const Corpus& corpus_in, const QuestionCatalo
   SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
   TrainedModels trained;
   SCREENER_RETURN_IF_ERROR(TrainSimulatorsAndScorer(corpus_in, catalogue, po, progress, &trained));
-  SCREENER_RETURN_IF_ERROR(FitPredictionModels(catalogue, po, &trained));
+  SCREENER_RETURN_IF_ERROR(FitPredictionModels(catalogue, options, &trained));
   SCREENER_RETURN_IF_ERROR(TrainBundleAgent(catalogue, options, greeting, &trained));
 
   const fs::path out(out_dir);

@@ -18,12 +18,18 @@
 #include "common/status.h"
 #include "models/runtime/bundle_manifest.h"
 #include "models/trainer/agent_pipeline.h"
+#include "models/trainer/answer_model_fit.h"
 #include "models/trainer/dqn.h"
 
 namespace screener {
 
 struct BundleTrainOptions {
   AgentPipelineOptions pipeline;
+  // The answer model's fit (its path_length is set to the bundle's budget,
+  // the greeting plus pipeline.environment.max_turns). Not recorded in the
+  // manifest: screener-lab train always uses these defaults; tests shrink the
+  // direction's C grid.
+  AnswerModelOptions answer_model;
   bool overwrite = false;  // replace an existing bundle directory
   std::function<void(const std::string&, int, int)> progress;
   std::function<void(const TrainProgress&)> agent_progress;

@@ -67,6 +67,7 @@ api::PredictionBody PredictionBodyOf(const ScreeningPrediction& p) {
   b.label = p.label;
   b.p_mci = p.p_mci;
   b.p_nl = p.p_nl;
+  b.answers = p.answers;
   b.tau = p.tau;
   b.confident_streak = p.confident_streak;
   b.early_stop = p.early_stop;
@@ -124,7 +125,6 @@ struct ScreeningService::Impl {
   Result<ScreeningSession> StartEngine(const SessionRecord& r) const {
     ScreeningOptions o;
     o.max_turns = r.max_turns;
-    o.early_stop_turns = options.early_stop_turns;
     if (r.mode == "simulated") {
       o.simulator = bundle->FindParticipant(r.simulator);
       if (o.simulator < 0)

@@ -47,7 +47,6 @@ struct ServiceOptions {
   // `rate_per_second`. Over it, Admit() refuses with a retry time.
   double rate_per_second = 200.0;
   double rate_burst = 400.0;
-  int early_stop_turns = 3;  // consecutive confident turns before early stop is advised
   int page_default = 20;     // ListSessions without a limit
   int page_max = 100;        // largest ListSessions limit
   // How long a valid token is trusted without asking the store (a revocation

@@ -31,7 +31,8 @@ inline Result<Corpus> SmallCohort(const QuestionCatalogue& catalogue, const std:
 }
 
 // The quick profile shrunk further (16 hidden units, 2 episodes per
-// participant): a bundle in well under a second.
+// participant; the answer model's direction from 3 C values and 2 inner
+// folds, 3 calibration folds): a bundle in a few seconds.
 inline BundleTrainOptions TinyBundleOptions(std::uint64_t seed = 20190804) {
   BundleTrainOptions bo;
   bo.pipeline = *PipelineProfile("quick");
@@ -39,6 +40,9 @@ inline BundleTrainOptions TinyBundleOptions(std::uint64_t seed = 20190804) {
   bo.pipeline.dqn.hidden = 16;
   bo.pipeline.dqn.episodes_per_participant = 2;
   bo.pipeline.seed = seed;
+  bo.answer_model.direction_options.c_grid = {0.0625, 1.0, 16.0};
+  bo.answer_model.direction_options.inner_folds = 2;
+  bo.answer_model.calibration_folds = 3;
   return bo;
 }
 

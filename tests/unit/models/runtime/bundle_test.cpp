@@ -89,7 +89,82 @@ TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
 TEST_F(BundleTest, SameSeedGivesTheSameWeights) {
   auto again = TrainBundle(*corpus_, *catalogue_, "cohort", scratch_.File("again"), Options());
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(Manifest(scratch_.File("again"))["files"], Manifest(dir_->File("bundle"))["files"]);
+  const auto first = Manifest(dir_->File("bundle")), second = Manifest(scratch_.File("again"));
+  EXPECT_EQ(second["files"], first["files"]);
+  EXPECT_TRUE(first["files"].contains("answer_model.bin"));
+  EXPECT_EQ(second["stop_rule"], first["stop_rule"]);
+}
+
+TEST_F(BundleTest, AnswerModelAndStopRuleRoundTrip) {
+  auto b = LoadBundle(dir_->File("bundle"), *catalogue_);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  const Bundle& bundle = **b;
+  ASSERT_TRUE(bundle.answer_model.has_value());
+  EXPECT_EQ(bundle.answer_model->dim(), bundle.scaler.dim());
+  EXPECT_EQ(bundle.answer_model->num_questions(), catalogue_->size());
+  EXPECT_EQ(bundle.answer_model->Serialize(),
+            *ReadFile(dir_->File("bundle") + "/answer_model.bin"));
+  // The manifest's stop rule is the loaded one, with the fit's figures.
+  const auto rule = Manifest(dir_->File("bundle"))["stop_rule"];
+  EXPECT_EQ(bundle.stop_rule.min_answers, rule["min_answers"].get<int>());
+  EXPECT_EQ(bundle.stop_rule.confidence, rule["confidence"].get<double>());
+  EXPECT_EQ(bundle.parsed_manifest.stop_rule.rule.min_answers, bundle.stop_rule.min_answers);
+  // 10 participants, each held out once with AnswerModelOptions' 4 paths.
+  EXPECT_EQ(rule["paths"].get<int>(), 40);
+  EXPECT_GE(rule["paths"].get<int>(), rule["stopped"].get<int>());
+}
+
+TEST_F(BundleTest, RefusesFormatOneNamingBothVersions) {
+  // A format-1 manifest: no stop_rule and no answer_model.bin.
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["format_version"] = 1;
+  m.erase("stop_rule");
+  m["files"].erase("answer_model.bin");
+  Write(d + "/manifest.json", m.dump());
+  fs::remove(d + "/answer_model.bin");
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(b.status().message(), "bundle format 1 in " + d +
+                                      "/manifest.json; this build reads format 2: retrain it "
+                                      "(scripts/serve does)");
+}
+
+TEST_F(BundleTest, RefusesAnAnswerModelOfAnotherWidth) {
+  const std::string d = Copy();
+  auto loaded = LoadBundle(d, *catalogue_);
+  ASSERT_TRUE(loaded.ok());
+  AnswerModel::Parameters p = (*loaded)->answer_model->parameters();
+  const std::size_t wider = p.dim + 1;
+  p.dim = wider;
+  p.question_mean.assign(p.num_questions * wider, 0.0);
+  p.question_sd.assign(p.num_questions * wider, 1.0);
+  p.direction.assign(wider, 0.1);
+  auto model = AnswerModel::Create(p);
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  const std::string bytes = model->Serialize();
+  Write(d + "/answer_model.bin", bytes);
+  auto m = Manifest(d);
+  m["files"]["answer_model.bin"] = Sha256Hex(bytes);
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(),
+              HasSubstr("answer_model.bin: dimension is " + std::to_string(wider) +
+                        ", scaler.bin's is " + std::to_string(wider - 1)));
+}
+
+TEST_F(BundleTest, RefusesAStopRuleOutOfRange) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["stop_rule"]["confidence"] = 0.3;
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("stop_rule"));
+  m.erase("stop_rule");
+  Write(d + "/manifest.json", m.dump());
+  EXPECT_THAT(LoadBundle(d, *catalogue_).status().message(), HasSubstr("stop_rule"));
 }
 
 TEST_F(BundleTest, RefusesToReplaceAnExistingDirectoryUnlessAsked) {

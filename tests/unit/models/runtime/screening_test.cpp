@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <set>
+
 #include "models/trainer/bundle_writer.h"
 #include "tests/unit/tiny_bundle.h"
 
@@ -28,6 +32,45 @@ class ScreeningTest : public ::testing::Test {
     delete bundle_;
     delete catalogue_;
     delete dir_;
+  }
+  // The bundle's answer model's calibrated P(MCI) over `turns` (question,
+  // scaled vector), computed apart from the session.
+  static double AnswerModelP(const std::vector<std::pair<std::size_t, std::vector<float>>>& turns) {
+    const AnswerModel& m = *bundle_->answer_model;
+    AnswerModel::Evidence e;
+    for (const auto& [q, v] : turns) e = m.Add(e, q, m.Score(q, v.data()));
+    return m.ProbabilityMci(e);
+  }
+  // A session (live with `simulator` -1: the same few answers in turn) played
+  // to its end; its (question, vector) turns and the prediction after each.
+  struct Run {
+    std::vector<std::pair<std::size_t, std::vector<float>>> turns;
+    std::vector<ScreeningPrediction> predictions;
+  };
+  static Run PlayRun(int simulator) {
+    ScreeningOptions o;
+    o.simulator = simulator;
+    auto s = ScreeningSession::Start(*bundle_, *catalogue_, o);
+    EXPECT_TRUE(s.ok());
+    Run run;
+    const char* answers[] = {"i am fine thank you", "um I forget the the name of it",
+                             "we went to the lake with the grandchildren on sunday"};
+    for (std::size_t i = 0; s.ok() && !s->done(); ++i) {
+      const std::size_t q = s->Next().question;
+      auto v = s->ResponseVector(answers[i % 3]);
+      EXPECT_TRUE(v.ok());
+      run.turns.emplace_back(q, *v);
+      EXPECT_TRUE(s->Apply(q, *v).ok());
+      run.predictions.push_back(s->prediction());
+    }
+    return run;
+  }
+  // The live run and one simulated run per participant.
+  static std::vector<Run> AllRuns() {
+    std::vector<Run> runs = {PlayRun(-1)};
+    for (std::size_t p = 0; p < bundle_->participants.size(); ++p)
+      runs.push_back(PlayRun(static_cast<int>(p)));
+    return runs;
   }
   static QuestionCatalogue* catalogue_;
   static Bundle* bundle_;
@@ -162,7 +205,10 @@ TEST_F(ScreeningTest, SimulatedSessionMatchesTheGreedyEpisodeAndReplaysExactly) 
   ASSERT_EQ(turns.size(), tr.questions.size() + 1);
   for (std::size_t i = 0; i < tr.questions.size(); ++i)
     EXPECT_EQ(turns[i + 1].first, tr.questions[i]);
-  EXPECT_DOUBLE_EQ(s->prediction().p_mci, tr.p_mci.back());
+  // The prediction is the answer model's on the simulator's answers, not the
+  // agent environment's P(MCI).
+  EXPECT_DOUBLE_EQ(s->prediction().p_mci, AnswerModelP(turns));
+  EXPECT_EQ(s->prediction().answers, static_cast<int>(turns.size()));
 
   // Replaying the stored vectors into a fresh session reproduces it.
   auto r = ScreeningSession::Start(*bundle_, *catalogue_, o);
@@ -172,6 +218,62 @@ TEST_F(ScreeningTest, SimulatedSessionMatchesTheGreedyEpisodeAndReplaysExactly) 
     ASSERT_TRUE(r->Apply(q, v).ok());
   }
   EXPECT_DOUBLE_EQ(r->prediction().p_mci, s->prediction().p_mci);
+}
+
+TEST_F(ScreeningTest, PredictionIsTheAnswerModelsOverEveryAnsweredTurn) {
+  std::set<double> seen;
+  for (const Run& run : AllRuns()) {
+    ASSERT_FALSE(run.predictions.empty());
+    for (std::size_t i = 0; i < run.predictions.size(); ++i) {
+      const ScreeningPrediction& p = run.predictions[i];
+      EXPECT_EQ(p.answers, static_cast<int>(i + 1));
+      EXPECT_EQ(p.turns, p.answers);
+      const std::vector<std::pair<std::size_t, std::vector<float>>> so_far(
+          run.turns.begin(), run.turns.begin() + static_cast<std::ptrdiff_t>(i + 1));
+      EXPECT_DOUBLE_EQ(p.p_mci, AnswerModelP(so_far)) << "after " << i + 1 << " answers";
+      EXPECT_EQ(p.label, p.p_mci >= 0.5 ? "MCI" : "NL");
+      seen.insert(p.p_mci);
+    }
+  }
+  // Different answers move it: the prediction is not a constant.
+  EXPECT_GT(seen.size(), 2u);
+}
+
+TEST_F(ScreeningTest, EarlyStopFollowsTheBundlesStopRule) {
+  const StopRule saved = bundle_->stop_rule;
+  bundle_->stop_rule = {};
+  double least = 1.0, most = 0.5;
+  for (const Run& run : AllRuns())
+    for (const ScreeningPrediction& p : run.predictions) {
+      EXPECT_FALSE(p.early_stop);  // a rule that never stops
+      least = std::min(least, std::max(p.p_mci, p.p_nl));
+      most = std::max(most, std::max(p.p_mci, p.p_nl));
+    }
+  ASSERT_LT(least, most);
+  // Confidence between the least and most confident predictions: the rule
+  // says stop at some answers and continue at others.
+  const StopRule rules[] = {{1, (least + most) / 2}, {2, std::nextafter(0.5, 1.0)}};
+  int stopped = 0, continued = 0;
+  for (const StopRule& rule : rules) {
+    bundle_->stop_rule = rule;
+    for (const Run& run : AllRuns())
+      for (const ScreeningPrediction& p : run.predictions) {
+        EXPECT_EQ(p.early_stop, rule.ShouldStop(p.p_mci, p.answers))
+            << "rule {" << rule.min_answers << ", " << rule.confidence << "} at " << p.answers;
+        ++(p.early_stop ? stopped : continued);
+      }
+  }
+  bundle_->stop_rule = saved;
+  EXPECT_GT(stopped, 0);
+  EXPECT_GT(continued, 0);
+}
+
+TEST_F(ScreeningTest, ABundleWithoutAnAnswerModelIsRefused) {
+  Bundle empty;
+  empty.environment = bundle_->environment;
+  empty.participants.resize(1);
+  EXPECT_EQ(ScreeningSession::Start(empty, *catalogue_, {}).status().code(),
+            StatusCode::kFailedPrecondition);
 }
 
 }  // namespace
