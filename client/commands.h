@@ -39,7 +39,7 @@ struct SimulationResult {
   std::string participant;
   std::optional<int> label;  // 1 MCI, 0 NL (the bundle's training label); nullopt: none
   std::string session_id;
-  int turns = 0;  // answered API turns, the greeting included
+  int turns = 0;    // answered API turns, the greeting included
   int answers = 0;  // answers the final prediction rests on
   std::optional<double> p_mci;
   std::string predicted;    // "MCI" | "NL" (P(MCI) >= 0.5)

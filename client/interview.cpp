@@ -27,7 +27,8 @@ std::string PredictionLine(const api::PredictionBody& p) {
   std::string line = "  " + PredictionSummary(p);
   if (!p.label.empty()) line += "   tau " + std::to_string(p.tau);
   if (p.early_stop)
-    line += "\n  early stop suggested by the bundle's stop rule: you may end the interview (Ctrl-D)";
+    line +=
+        "\n  early stop suggested by the bundle's stop rule: you may end the interview (Ctrl-D)";
   return line;
 }
 

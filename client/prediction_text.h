@@ -15,8 +15,7 @@ namespace screener::client {
 
 // `label` "MCI" or "NL" (P(MCI) >= 0.5); `answers` the answers the
 // prediction rests on.
-std::string PredictionSummary(double p_mci, const std::string& label, int answers,
-                              bool early_stop);
+std::string PredictionSummary(double p_mci, const std::string& label, int answers, bool early_stop);
 // The same for a Prediction body; "no prediction yet" before any answer.
 std::string PredictionSummary(const api::PredictionBody& p);
 

@@ -57,9 +57,9 @@ struct ReplayDifference {
 // The replayed session's prediction after its last replayed turn.
 struct ReplayPrediction {
   double p_mci = 0.5;
-  std::string label;         // "MCI" | "NL"
-  int answers = 0;           // answers it rests on
-  bool early_stop = false;   // the bundle's stop rule advises stopping
+  std::string label;        // "MCI" | "NL"
+  int answers = 0;          // answers it rests on
+  bool early_stop = false;  // the bundle's stop rule advises stopping
 };
 
 struct ReplaySessionReport {
@@ -69,7 +69,7 @@ struct ReplaySessionReport {
   std::string end_reason;
   std::string bundle_id;  // the bundle that served the session
   int stored_turns = 0;
-  int replayed_turns = 0;  // turns re-run and compared
+  int replayed_turns = 0;                      // turns re-run and compared
   std::optional<ReplayPrediction> prediction;  // nullopt: no turn replayed
   std::vector<ReplayDifference> differences;
   // The turn at which the replay stopped because the engine refused the
@@ -112,10 +112,10 @@ Result<ReplayReport> ReplayStore(Store& store, const Bundle& bundle,
 // The report as a JSON document (pretty-printed, with a trailing newline):
 // {"bundle_id", "p_tolerance", "sessions": [{"session_id", "mode", "status",
 //  "end_reason", "bundle_id", "stored_turns", "replayed_turns", "prediction"
-//  ({"p_mci", "label", "answers", "early_stop"} or null), "differences": [{"turn", "what", "stored", "recomputed"}], "diverged_at"
-//  (int or null), "diverged_reason", "not_replayed"}], "summary":
-// {"sessions", "identical", "with_differences", "diverged", "not_replayed",
-//  "differences"}}.
+//  ({"p_mci", "label", "answers", "early_stop"} or null), "differences":
+//  [{"turn", "what", "stored", "recomputed"}], "diverged_at" (int or null),
+//  "diverged_reason", "not_replayed"}], "summary": {"sessions", "identical",
+//  "with_differences", "diverged", "not_replayed", "differences"}}.
 std::string ReplayReportJson(const ReplayReport& report);
 // The report as text for a terminal: one line per session, its recomputed
 // prediction ("P(MCI) 0.412 -> NL from 3 answers (advice: continue)") and

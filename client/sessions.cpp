@@ -26,7 +26,6 @@ std::string FormatTime(std::int64_t ms) {
 
 std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
 
-
 }  // namespace
 
 Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {

@@ -170,8 +170,8 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
     return std::string(b);
   };
   char line[512];
-  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7s %-8s %7s %s\n", "participant",
-                "label", "P(MCI)", "predicted", "answers", "advice", "stop-at", "session");
+  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7s %-8s %7s %s\n", "participant", "label",
+                "P(MCI)", "predicted", "answers", "advice", "stop-at", "session");
   out << line;
   for (const SimulationResult& r : results) {
     const std::string p = r.p_mci ? fmt(r.p_mci) : "-";

@@ -41,10 +41,9 @@ Status CheckFormatVersion(const json& manifest, const std::string& mpath) {
     return Status::Corruption(mpath + ": no integer 'format_version'");
   const long long version = it->get<long long>();
   if (version == kBundleFormatVersion) return Status::Ok();
-  return Status::FailedPrecondition("bundle format " + std::to_string(version) + " in " + mpath +
-                                    "; this build reads format " +
-                                    std::to_string(kBundleFormatVersion) +
-                                    ": retrain it (scripts/serve does)");
+  return Status::FailedPrecondition(
+      "bundle format " + std::to_string(version) + " in " + mpath + "; this build reads format " +
+      std::to_string(kBundleFormatVersion) + ": retrain it (scripts/serve does)");
 }
 
 // manifest.json of `dir`, as stored and typed.
@@ -173,8 +172,7 @@ Status LoadPredictionModels(const ComponentLoader& l, const BundleManifest& m,
   if (model->dim() != b->scaler.dim())
     return mismatch("dimension", model->dim(), "scaler.bin's", b->scaler.dim());
   if (model->num_questions() != catalogue.size())
-    return mismatch("question count", model->num_questions(), "the catalogue's",
-                    catalogue.size());
+    return mismatch("question count", model->num_questions(), "the catalogue's", catalogue.size());
   b->answer_model.emplace(std::move(model).value());
   const StopRule& r = m.stop_rule.rule;
   if (r.min_answers < 0 || !(r.confidence > 0.5 && r.confidence <= 1.0))

@@ -118,9 +118,9 @@ Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrain
   AnswerModelOptions ao = options.answer_model;
   ao.path_length = budget;
   AnswerModelFitReport report;
-  SCREENER_ASSIGN_OR_RETURN(AnswerModel model,
-                            FitAnswerModel(t->corpus, AllParticipants(t->corpus), catalogue.size(),
-                                           ao, DeriveSeed(po.seed, 400), &report));
+  SCREENER_ASSIGN_OR_RETURN(
+      AnswerModel model, FitAnswerModel(t->corpus, AllParticipants(t->corpus), catalogue.size(), ao,
+                                        DeriveSeed(po.seed, 400), &report));
   t->answer_model = std::move(model);
   StopRuleFitOptions so;
   so.budget = budget;
@@ -203,8 +203,7 @@ BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
 }
 
 BundleStopRule StopRuleSummary(const StopRuleFit& f) {
-  return {f.rule,           f.paths,          f.stopped, f.accuracy_at_stop, f.accuracy_at_budget,
-          f.answers_saved};
+  return {f.rule, f.paths, f.stopped, f.accuracy_at_stop, f.accuracy_at_budget, f.answers_saved};
 }
 
 // Stage 5: the manifest's remaining fields.

@@ -47,8 +47,8 @@ struct ServiceOptions {
   // `rate_per_second`. Over it, Admit() refuses with a retry time.
   double rate_per_second = 200.0;
   double rate_burst = 400.0;
-  int page_default = 20;     // ListSessions without a limit
-  int page_max = 100;        // largest ListSessions limit
+  int page_default = 20;  // ListSessions without a limit
+  int page_max = 100;     // largest ListSessions limit
   // How long a valid token is trusted without asking the store (a revocation
   // takes effect within this time). 0: ask the store every time.
   int token_cache_ms = 5000;

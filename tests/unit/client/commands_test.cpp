@@ -50,6 +50,7 @@ class FakeApi : public ScreeningApi {
   api::PredictionBody Prediction(const Session& s) const {
     api::PredictionBody p;
     p.turns = static_cast<int>(s.turns.size());
+    p.answers = p.turns;
     if (p.turns > 0) {
       p.p_mci = s.p;
       p.p_nl = 1 - s.p;
@@ -139,8 +140,12 @@ TEST(InterviewTest, AsksAgainOnEmptyLinesAndEndsWithEofAtTheEndOfInput) {
   EXPECT_EQ(s.summary.status, "ended");
   EXPECT_NE(out.str().find("text of q.a"), std::string::npos);
   EXPECT_NE(out.str().find("an empty answer is not sent"), std::string::npos);
-  EXPECT_NE(out.str().find("P(MCI) 0.200 -> NL"), std::string::npos);
-  EXPECT_NE(out.str().find("ended (eof)"), std::string::npos);
+  EXPECT_NE(out.str().find("P(MCI) 0.200 -> NL from 1 answer (advice: continue)"),
+            std::string::npos)
+      << out.str();
+  EXPECT_NE(out.str().find("ended (eof): P(MCI) 0.200 -> NL from 2 answers (advice: continue)"),
+            std::string::npos)
+      << out.str();
 }
 
 TEST(InterviewTest, EndsWithGoodbyeOrBudgetWhenTheServerIsDone) {
@@ -152,6 +157,9 @@ TEST(InterviewTest, EndsWithGoodbyeOrBudgetWhenTheServerIsDone) {
     EXPECT_EQ(api.sessions.at("s1").turns.size(), 4u);
     EXPECT_EQ(api.sessions.at("s1").end_reason, "goodbye");
     EXPECT_NE(out.str().find("early stop suggested"), std::string::npos);
+    // The fake advises stopping from the third answer.
+    EXPECT_NE(out.str().find("from 2 answers (advice: continue)"), std::string::npos);
+    EXPECT_NE(out.str().find("from 3 answers (advice: stop)"), std::string::npos);
   }
   {
     FakeApi api;
@@ -232,6 +240,25 @@ TEST(SimulateTest, AllRunsEveryParticipantWithoutTextAndReportsJson) {
   EXPECT_DOUBLE_EQ(j["summary"]["accuracy"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["summary"]["auc"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["summary"]["mean_turns"].get<double>(), 3.0);
+  // Greeting + 2 questions; the fake advises stopping from the third answer.
+  EXPECT_EQ(j["results"][0]["answers"], 3);
+  EXPECT_EQ(j["results"][0]["stop_advised_at"], 3);
+}
+
+TEST(SimulateTest, TheTableShowsAnswersAndTheStopAdvice) {
+  FakeApi api;
+  api.participants = {{"M1", "MCI"}, {"N1", "NL"}};
+  SimulateOptions o;
+  o.all = true;
+  std::ostringstream out, err;
+  o.max_turns = 1;  // two answers: never advised to stop
+  ASSERT_TRUE(RunSimulate(api, o, out, err).ok());
+  EXPECT_NE(out.str().find("answers advice   stop-at"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("      2 continue       -"), std::string::npos) << out.str();
+  out.str("");
+  o.max_turns = 3;  // greeting + 3 questions (goodbye is the fake's fourth)
+  ASSERT_TRUE(RunSimulate(api, o, out, err).ok());
+  EXPECT_NE(out.str().find("      4 stop           3"), std::string::npos) << out.str();
 }
 
 TEST(SimulateTest, AnUnknownParticipantIsRefusedBeforeAnySession) {

@@ -119,11 +119,22 @@ TEST_F(ReplayTest, TheSameBundleReplaysStoredSessionsIdentically) {
     EXPECT_TRUE(s.identical());
     EXPECT_EQ(s.replayed_turns, s.stored_turns);
     EXPECT_GE(s.stored_turns, 2);
+    // The recomputed prediction rests on every replayed answer and carries
+    // the stop rule's advice.
+    ASSERT_TRUE(s.prediction.has_value());
+    EXPECT_EQ(s.prediction->answers, s.replayed_turns);
+    EXPECT_EQ(s.prediction->p_mci, turns_[s.session_id].back().p_mci);
+    EXPECT_EQ(s.prediction->early_stop,
+              bundle_->stop_rule.ShouldStop(s.prediction->p_mci, s.prediction->answers));
   }
   const auto j = nlohmann::json::parse(ReplayReportJson(*report));
   EXPECT_EQ(j["summary"]["differences"], 0);
   EXPECT_EQ(j["summary"]["identical"], 2);
-  EXPECT_NE(ReplayReportText(*report).find("identical"), std::string::npos);
+  EXPECT_EQ(j["sessions"][0]["prediction"]["answers"], report->sessions[0].replayed_turns);
+  const std::string text = ReplayReportText(*report);
+  EXPECT_NE(text.find("identical"), std::string::npos);
+  EXPECT_NE(text.find("recomputed: P(MCI) "), std::string::npos) << text;
+  EXPECT_NE(text.find(" answers (advice: "), std::string::npos) << text;
 }
 
 TEST_F(ReplayTest, AChangedPredictionIsADifferenceAndReplayGoesOn) {

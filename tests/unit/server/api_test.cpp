@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "models/runtime/screening.h"
@@ -108,6 +109,42 @@ TEST_F(ApiTest, AFailedWriteIs503AndLeavesTheSessionAsItWas) {
   EXPECT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(Call(*api, "GET", "/readyz").status, 200);
   EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
+}
+
+TEST_F(ApiTest, PredictionCarriesItsAnswersAndTheStopRulesAdvice) {
+  const StopRule saved = bundle_->stop_rule;
+  auto api = MakeApi(bundle_);
+  const json created =
+      json::parse(Call(*api, "POST", "/v1/sessions", {{"participant_ref", "p"}}).body);
+  const std::string id = created["session_id"];
+  const std::string greeting = created["next_question"]["question"]["id"];
+  // A rule that stops from the second answer at any confidence.
+  bundle_->stop_rule = {2, std::nextafter(0.5, 1.0)};
+  HttpResponse r = Call(*api, "POST", "/v1/sessions/" + id + "/turns",
+                        {{"turn", 1}, {"question_id", greeting}, {"response_text", "fine"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json first = json::parse(r.body)["prediction"];
+  EXPECT_EQ(first["turns"], 1);
+  EXPECT_EQ(first["answers"], 1);
+  EXPECT_EQ(first["early_stop"], false);  // one answer: below min_answers
+  // P(MCI) is the answer model's on the stored (scaled) answer.
+  const TurnRecord stored = store_->GetTurns(id)->front();
+  const AnswerModel& m = *bundle_->answer_model;
+  const std::size_t q = *catalogue_->IndexOf(greeting);
+  const AnswerModel::Evidence e = m.Add({}, q, m.Score(q, stored.response_vector.data()));
+  EXPECT_DOUBLE_EQ(first["p_mci"].get<double>(), m.ProbabilityMci(e));
+  const json next = json::parse(r.body)["next_question"];
+  ASSERT_FALSE(next["done"].get<bool>());
+  r = Call(*api, "POST", "/v1/sessions/" + id + "/turns",
+           {{"turn", 2}, {"question_id", next["question"]["id"]}, {"response_text", "gardening"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json second = json::parse(Call(*api, "GET", "/v1/sessions/" + id + "/prediction").body);
+  EXPECT_EQ(second["answers"], 2);
+  EXPECT_EQ(second["early_stop"], true);
+  bundle_->stop_rule = {};  // never stops
+  EXPECT_EQ(json::parse(Call(*api, "GET", "/v1/sessions/" + id + "/prediction").body)["early_stop"],
+            false);
+  bundle_->stop_rule = saved;
 }
 
 TEST_F(ApiTest, RestartResumesOpenSessionsWhereTheyWere) {

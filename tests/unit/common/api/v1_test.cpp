@@ -20,6 +20,7 @@ NextQuestionBody PendingNext() {
 PredictionBody Scored() {
   PredictionBody p;
   p.turns = 3;
+  p.answers = 3;
   p.label = "MCI";
   p.p_mci = 0.7123456789012345;
   p.p_nl = 1 - p.p_mci;
@@ -62,6 +63,22 @@ TEST(ApiV1ReadTest, PredictionRoundTripsWithAndWithoutScores) {
   ASSERT_TRUE(n.ok()) << n.status().ToString();
   EXPECT_EQ(n->label, "");
   EXPECT_EQ(ToJson(*n), none);
+}
+
+TEST(ApiV1ReadTest, PredictionCarriesAnswersAndTheStopAdvice) {
+  const std::string scored = ToJson(Scored());
+  EXPECT_NE(scored.find(R"("turns":3,"answers":3,"label":"MCI")"), std::string::npos) << scored;
+  EXPECT_NE(scored.find(R"("early_stop":true)"), std::string::npos) << scored;
+  // A body of a server before bundle format 2 has no answers: its prediction
+  // rested on every turn.
+  auto old = ParsePredictionBody(
+      R"({"turns":4,"label":"NL","p_mci":0.2,"p_nl":0.8,"tau":1,"confident_streak":0,)"
+      R"("early_stop":false})");
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  EXPECT_EQ(old->answers, 4);
+  auto bad = ParsePredictionBody(R"({"turns":4,"answers":"four","label":null,"tau":0})");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("answers"), std::string::npos);
 }
 
 TEST(ApiV1ReadTest, SessionBodiesRoundTrip) {
