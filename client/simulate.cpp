@@ -73,6 +73,72 @@ std::string LabelName(const std::optional<int>& label) {
   return *label == 1 ? "MCI" : "NL";
 }
 
+// The --json document: {"bundle_id", "max_turns", "results", "summary"}.
+ordered_json SimulationJson(const std::string& bundle_id, const std::optional<int>& max_turns,
+                            const std::vector<SimulationResult>& results,
+                            const SimulationSummary& summary) {
+  ordered_json rows = ordered_json::array();
+  for (const SimulationResult& r : results) {
+    ordered_json j;
+    j["participant"] = r.participant;
+    j["label"] = r.label ? ordered_json(LabelName(r.label)) : ordered_json(nullptr);
+    j["session_id"] = r.session_id;
+    j["turns"] = r.turns;
+    j["answers"] = r.answers;
+    j["p_mci"] = OptionalNumber(r.p_mci);
+    j["predicted"] = r.predicted.empty() ? ordered_json(nullptr) : ordered_json(r.predicted);
+    j["correct"] = r.label && r.p_mci ? ordered_json((*r.p_mci >= 0.5) == (*r.label == 1))
+                                      : ordered_json(nullptr);
+    j["early_stop"] = r.early_stop;
+    j["stop_advised_at"] =
+        r.stop_advised_at ? ordered_json(*r.stop_advised_at) : ordered_json(nullptr);
+    j["end_reason"] = r.end_reason;
+    rows.push_back(std::move(j));
+  }
+  ordered_json doc;
+  doc["bundle_id"] = bundle_id;
+  doc["max_turns"] = max_turns ? ordered_json(*max_turns) : ordered_json(nullptr);
+  doc["results"] = rows;
+  doc["summary"] = {{"participants", summary.participants},
+                    {"labelled", summary.labelled},
+                    {"accuracy", OptionalNumber(summary.accuracy)},
+                    {"auc", OptionalNumber(summary.auc)},
+                    {"mean_turns", summary.mean_turns}};
+  return doc;
+}
+
+// The table and the summary line.
+std::string SimulationTable(const std::vector<SimulationResult>& results,
+                            const SimulationSummary& summary) {
+  std::string out;
+  auto fmt = [](const std::optional<double>& x) {
+    if (!x) return std::string("n/a");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", *x);
+    return std::string(b);
+  };
+  char line[512];
+  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7s %-8s %7s %s\n", "participant", "label",
+                "P(MCI)", "predicted", "answers", "advice", "stop-at", "session");
+  out += line;
+  for (const SimulationResult& r : results) {
+    const std::string p = r.p_mci ? fmt(r.p_mci) : "-";
+    const std::string stop_at = r.stop_advised_at ? std::to_string(*r.stop_advised_at) : "-";
+    std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7d %-8s %7s %s\n",
+                  r.participant.c_str(), r.label ? LabelName(r.label).c_str() : "-", p.c_str(),
+                  r.predicted.empty() ? "-" : r.predicted.c_str(), r.answers,
+                  r.early_stop ? "stop" : "continue", stop_at.c_str(), r.session_id.c_str());
+    out += line;
+  }
+  std::snprintf(line, sizeof line,
+                "summary: %d participants (%d labelled): accuracy %s, AUC %s, mean turns %.1f "
+                "(greeting included)\n",
+                summary.participants, summary.labelled, fmt(summary.accuracy).c_str(),
+                fmt(summary.auc).c_str(), summary.mean_turns);
+  out += line;
+  return out;
+}
+
 }  // namespace
 
 SimulationSummary SummariseSimulations(const std::vector<SimulationResult>& results) {
@@ -133,61 +199,10 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
   const SimulationSummary summary = SummariseSimulations(results);
 
   if (options.json) {
-    ordered_json rows = ordered_json::array();
-    for (const SimulationResult& r : results) {
-      ordered_json j;
-      j["participant"] = r.participant;
-      j["label"] = r.label ? ordered_json(LabelName(r.label)) : ordered_json(nullptr);
-      j["session_id"] = r.session_id;
-      j["turns"] = r.turns;
-      j["answers"] = r.answers;
-      j["p_mci"] = OptionalNumber(r.p_mci);
-      j["predicted"] = r.predicted.empty() ? ordered_json(nullptr) : ordered_json(r.predicted);
-      j["correct"] = r.label && r.p_mci ? ordered_json((*r.p_mci >= 0.5) == (*r.label == 1))
-                                        : ordered_json(nullptr);
-      j["early_stop"] = r.early_stop;
-      j["stop_advised_at"] =
-          r.stop_advised_at ? ordered_json(*r.stop_advised_at) : ordered_json(nullptr);
-      j["end_reason"] = r.end_reason;
-      rows.push_back(std::move(j));
-    }
-    ordered_json doc;
-    doc["bundle_id"] = model.bundle_id;
-    doc["max_turns"] = options.max_turns ? ordered_json(*options.max_turns) : ordered_json(nullptr);
-    doc["results"] = rows;
-    doc["summary"] = {{"participants", summary.participants},
-                      {"labelled", summary.labelled},
-                      {"accuracy", OptionalNumber(summary.accuracy)},
-                      {"auc", OptionalNumber(summary.auc)},
-                      {"mean_turns", summary.mean_turns}};
-    out << doc.dump(2) << "\n";
+    out << SimulationJson(model.bundle_id, options.max_turns, results, summary).dump(2) << "\n";
     return Status::Ok();
   }
-  auto fmt = [](const std::optional<double>& x) {
-    if (!x) return std::string("n/a");
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3f", *x);
-    return std::string(b);
-  };
-  char line[512];
-  std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7s %-8s %7s %s\n", "participant", "label",
-                "P(MCI)", "predicted", "answers", "advice", "stop-at", "session");
-  out << line;
-  for (const SimulationResult& r : results) {
-    const std::string p = r.p_mci ? fmt(r.p_mci) : "-";
-    const std::string stop_at = r.stop_advised_at ? std::to_string(*r.stop_advised_at) : "-";
-    std::snprintf(line, sizeof line, "%-16s %-5s %-7s %-9s %7d %-8s %7s %s\n",
-                  r.participant.c_str(), r.label ? LabelName(r.label).c_str() : "-", p.c_str(),
-                  r.predicted.empty() ? "-" : r.predicted.c_str(), r.answers,
-                  r.early_stop ? "stop" : "continue", stop_at.c_str(), r.session_id.c_str());
-    out << line;
-  }
-  std::snprintf(line, sizeof line,
-                "summary: %d participants (%d labelled): accuracy %s, AUC %s, mean turns %.1f "
-                "(greeting included)\n",
-                summary.participants, summary.labelled, fmt(summary.accuracy).c_str(),
-                fmt(summary.auc).c_str(), summary.mean_turns);
-  out << line;
+  out << SimulationTable(results, summary);
   if (!summary.auc && summary.labelled > 0) err << "note: AUC needs participants of both labels\n";
   return Status::Ok();
 }
