@@ -121,6 +121,7 @@ BundleManifest Read(const JsonNode& d) {
   m.options_json = d.At("options").ObjectText();
   m.summary_column = d.At("options").At("summary_column").String();
   m.training = ReadTraining(d.At("training"));
+  m.answer_model_json = d.At("answer_model").ObjectText();
   m.stop_rule = ReadStopRule(d.At("stop_rule"));
   m.versions_json = d.At("versions").ObjectText();
   ReadParticipantsAndFiles(d, &m);
@@ -151,6 +152,7 @@ std::string BundleManifest::ToJson() const {
   m["environment"] = EnvironmentJson(environment);
   m["options"] = Json::parse(options_json);
   m["training"] = TrainingJson(training);
+  m["answer_model"] = Json::parse(answer_model_json);
   m["stop_rule"] = StopRuleJson(stop_rule);
   m["versions"] = Json::parse(versions_json);
   Json ps = Json::array();

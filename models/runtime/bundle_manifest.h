@@ -72,8 +72,10 @@ struct BundleManifest {
   std::string options_json = "{}";
   std::string summary_column = "greeting";  // "greeting" or "first"
   BundleTrainingSummary training;
-  // Format 2: the stop rule ("stop_rule"); the answer model is the file
-  // answer_model.bin.
+  // Format 2: the answer model's fitting options as the trainer records them
+  // (AnswerModelOptionsJson; the model itself is answer_model.bin), a JSON
+  // object written as is, and the stop rule ("stop_rule").
+  std::string answer_model_json = "{}";
   BundleStopRule stop_rule;
   // The build's versions (models/learn/versions.h): a JSON object, written as is.
   std::string versions_json = "{}";

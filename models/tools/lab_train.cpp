@@ -24,6 +24,9 @@ int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   StageBars bars(a.agent.quiet);
   BundleTrainOptions o;
   o.pipeline = *po;
+  auto answer_model = AnswerModelProfile(po->profile);
+  if (!answer_model.ok()) return Fail(answer_model.status());
+  o.answer_model = *answer_model;
   o.overwrite = a.force;
   o.progress = [&](const std::string& stage, int done, int total) {
     bars.Update(stage, done, total);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "common/random.h"
 #include "models/learn/classifier.h"
@@ -304,6 +305,31 @@ Status ValidateOptions(const EncodedCorpus& corpus, const std::vector<std::size_
 }
 
 }  // namespace
+
+Result<AnswerModelOptions> AnswerModelProfile(std::string_view name) {
+  AnswerModelOptions o;
+  if (name == "default" || name == "paper") return o;
+  if (name == "quick") {
+    o.direction_options.c_grid = {0.0625, 1.0, 16.0};
+    o.direction_options.inner_folds = 2;
+    o.calibration_folds = 3;
+    return o;
+  }
+  return Status::InvalidArgument("unknown profile '" + std::string(name) +
+                                 "' (known: quick, default, paper)");
+}
+
+std::string AnswerModelOptionsJson(const AnswerModelOptions& o) {
+  nlohmann::ordered_json j;
+  j["direction_classifier"] = o.direction_classifier;
+  j["c_grid"] = o.direction_options.c_grid;
+  j["inner_folds"] = o.direction_options.inner_folds;
+  j["calibration_folds"] = o.calibration_folds;
+  j["calibration_draws"] = o.calibration_draws;
+  j["path_draws"] = o.path_draws;
+  j["path_length"] = o.path_length;
+  return j.dump();
+}
 
 Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
                                    const std::vector<std::size_t>& train, std::size_t num_questions,

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/status.h"
@@ -70,6 +71,17 @@ struct AnswerModelFitReport {
   std::vector<PartialInterview> held_out;  // the calibration's interviews
   std::vector<HeldOutPath> paths;          // for the stop rule (stop_rule_fit.h)
 };
+
+// The options of a pipeline profile (models/trainer/agent_pipeline.h):
+// "default" and "paper" are AnswerModelOptions{}; "quick" fits the direction
+// on 3 C values with 2 inner folds and calibrates on 3 folds (the direction's
+// cross-validation is most of the fit's time). kInvalidArgument otherwise.
+Result<AnswerModelOptions> AnswerModelProfile(std::string_view name);
+// The options as a JSON object (the bundle manifest's "answer_model"):
+// {"direction_classifier", "c_grid" ([] = the classifier's default grid),
+//  "inner_folds", "calibration_folds", "calibration_draws", "path_draws",
+//  "path_length"}.
+std::string AnswerModelOptionsJson(const AnswerModelOptions& options);
 
 // Fits on `train` (indices into corpus.participants; both labels present).
 // Errors (kInvalidArgument): fewer than 2 participants per label, options out

@@ -65,6 +65,7 @@ struct TrainedModels {
   std::vector<std::optional<UserSimulator>> sims;
   std::optional<MciScorer> scorer;
   std::optional<AnswerModel> answer_model;
+  AnswerModelOptions answer_options;  // as fitted
   StopRuleFit stop_rule;
   std::optional<QPolicy> policy;
   std::size_t state_dim = 0;
@@ -117,6 +118,7 @@ Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrain
   const int budget = po.environment.max_turns + 1;
   AnswerModelOptions ao = options.answer_model;
   ao.path_length = budget;
+  t->answer_options = ao;
   AnswerModelFitReport report;
   SCREENER_ASSIGN_OR_RETURN(
       AnswerModel model, FitAnswerModel(t->corpus, AllParticipants(t->corpus), catalogue.size(), ao,
@@ -236,6 +238,7 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->options_json = PipelineOptionsJson(po);
   m->summary_column = po.summary == SummaryColumn::kFirst ? "first" : "greeting";
   m->training = TrainingSummary(t);
+  m->answer_model_json = AnswerModelOptionsJson(t.answer_options);
   m->stop_rule = StopRuleSummary(t.stop_rule);
   m->versions_json = VersionsJson().dump();
   m->files = staged.hashes;

@@ -25,10 +25,10 @@ namespace screener {
 
 struct BundleTrainOptions {
   AgentPipelineOptions pipeline;
-  // The answer model's fit (its path_length is set to the bundle's budget,
-  // the greeting plus pipeline.environment.max_turns). Not recorded in the
-  // manifest: screener-lab train always uses these defaults; tests shrink the
-  // direction's C grid.
+  // The answer model's fit (screener-lab train: AnswerModelProfile of the
+  // pipeline's profile). Its path_length is set to the bundle's budget, the
+  // greeting plus pipeline.environment.max_turns; the options used are
+  // recorded in the manifest's "answer_model".
   AnswerModelOptions answer_model;
   bool overwrite = false;  // replace an existing bundle directory
   std::function<void(const std::string&, int, int)> progress;

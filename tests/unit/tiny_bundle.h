@@ -40,9 +40,7 @@ inline BundleTrainOptions TinyBundleOptions(std::uint64_t seed = 20190804) {
   bo.pipeline.dqn.hidden = 16;
   bo.pipeline.dqn.episodes_per_participant = 2;
   bo.pipeline.seed = seed;
-  bo.answer_model.direction_options.c_grid = {0.0625, 1.0, 16.0};
-  bo.answer_model.direction_options.inner_folds = 2;
-  bo.answer_model.calibration_folds = 3;
+  bo.answer_model = *AnswerModelProfile("quick");
   return bo;
 }
 
