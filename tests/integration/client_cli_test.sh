@@ -66,6 +66,8 @@ assert len(d['results']) == 1 and d['results'][0]['participant'] == '$P1'
 r = d['results'][0]
 assert r['label'] in ('MCI', 'NL') and 0 <= r['p_mci'] <= 1 and r['turns'] >= 2
 assert r['end_reason'] in ('goodbye', 'budget')
+assert r['answers'] == r['turns'] and isinstance(r['early_stop'], bool), r
+assert r['stop_advised_at'] is None or 1 <= r['stop_advised_at'] <= r['answers'], r
 assert set(d['summary']) == {'participants', 'labelled', 'accuracy', 'auc', 'mean_turns'}
 assert d['summary']['auc'] is None  # one participant: one class
 "
@@ -98,6 +100,7 @@ assert d['end_reason'] == 'eof' and d['status'] == 'ended', d
 assert d['prediction']['turns'] == 3 and d['prediction']['label'] in ('MCI', 'NL'), d
 "
 check "interview shows questions and predictions" grep -q "P(MCI)" "$TMP/iv.err"
+check "interview shows the answers and the advice" grep -q "from 3 answers (advice: \(stop\|continue\))" "$TMP/iv.err"
 check "interview re-asks an empty line" grep -q "an empty answer is not sent" "$TMP/iv.err"
 run 0 "interview with no answers" "$CLI" interview "${C[@]}" --participant-ref INT-0 --json </dev/null
 json_ok "no answers: ended at eof" "$TMP/out" "

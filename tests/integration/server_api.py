@@ -163,7 +163,10 @@ problem("bad token", s, b, 401, "token-invalid")
 s, b, _ = call(srv, "GET", "/v1/questions", token=A)
 check("questions 200", s == 200 and len(b["questions"]) == 107)
 s, b, _ = call(srv, "GET", "/v1/model", token=A)
-check("model is the manifest", s == 200 and b.get("format_version") == 1)
+manifest = json.load(open(f"{TMP}/bundle/manifest.json"))
+check("model is the manifest", s == 200 and b == manifest)
+check("bundle format 2: answer model and stop rule", b.get("format_version") == 2
+      and "answer_model.bin" in b["files"] and "min_answers" in b["stop_rule"])
 
 # ---------------------------------------------------------------- a live session
 s, b, r = call(srv, "POST", "/v1/sessions", token=A,
@@ -185,6 +188,12 @@ s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, body=turn1)
 check("turn 1 200", s == 200, str(b))
 schema_ok("turn", b, "TurnResult")
 check("prediction after turn 1", b["prediction"]["turns"] == 1 and b["prediction"]["label"] in ("MCI", "NL"))
+rule = manifest["stop_rule"]
+p1 = b["prediction"]
+check("prediction rests on 1 answer", p1["answers"] == 1, str(p1))
+check("early_stop is the bundle's stop rule", p1["early_stop"] == (
+    rule["min_answers"] > 0 and p1["answers"] >= rule["min_answers"]
+    and max(p1["p_mci"], p1["p_nl"]) >= rule["confidence"]), str((p1, rule)))
 nq = b["next_question"]
 check("agent question has candidates", 1 <= len(nq.get("candidates", [])) <= 3
       and nq["candidates"][0]["id"] == nq["question"]["id"])
