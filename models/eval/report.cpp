@@ -130,6 +130,10 @@ Result<RenderedReport> RenderResultsText(const std::string& results_json) {
   const nlohmann::json probe = nlohmann::json::parse(results_json, nullptr, false);
   const bool evaluation =
       probe.is_object() && probe.contains("format") && probe["format"] == "screener.evaluation/1";
+  if (probe.is_object() && probe.value("format", "") == "screener.screening-evaluation/1")
+    return Status::InvalidArgument(
+        "a screening evaluation is rendered when it is made: run screener-lab evaluate with "
+        "--html FILE (its Markdown is printed on stdout)");
   if (evaluation) {
     SCREENER_ASSIGN_OR_RETURN(EvaluationResult r, EvaluationResult::FromJson(results_json));
     return RenderedReport{RenderEvaluationHtml(r), RenderEvaluationMarkdown(r)};

@@ -33,7 +33,9 @@ struct RenderedReport {
 
 // Reads a results document's text: an evaluation document (format
 // "screener.evaluation/1") or else a baselines result, and renders both
-// forms. Errors: kInvalidArgument from FromJson (the message names the field).
+// forms. Errors: kInvalidArgument from FromJson (the message names the field),
+// or for a screening evaluation ("screener.screening-evaluation/1"), which
+// `evaluate --html` renders when it is made (the message says so).
 Result<RenderedReport> RenderResultsText(const std::string& results_json);
 
 }  // namespace screener

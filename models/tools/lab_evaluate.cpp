@@ -4,17 +4,20 @@
 #include <iostream>
 
 #include "models/eval/agent_eval.h"
+#include "models/eval/bundle_eval.h"
 #include "models/eval/report.h"
 #include "models/eval/report_screening.h"
 #include "models/eval/screening_eval.h"
 #include "models/tools/lab_flags.h"
 #include "models/tools/lab_live.h"
+#include "models/torchscript/any_encoder.h"
+#include "models/trainer/answer_model_fit.h"
 
 namespace screener {
 namespace {
 
 struct EvaluateArgs {
-  std::string corpus, out, html, ks, rl_budgets, protocol, truth;
+  std::string corpus, out, html, ks, rl_budgets, protocol, truth, bundle;
   bool tables = false, no_dqn = false;
   LiveRespondentOptions live;
   AgentArgs agent;
@@ -131,6 +134,7 @@ Result<ScreeningEvalOptions> ScreeningOptions(const EvaluateArgs& a, const Quest
   o.splits = a.splits;
   o.ks = ks;
   o.dqn = !a.no_dqn;
+  SCREENER_ASSIGN_OR_RETURN(o.answer_model, AnswerModelProfile(po.profile));
   const std::string truth = GeneratorTruthPath(a.corpus, a.truth);
   SCREENER_ASSIGN_OR_RETURN(o.protocols, Protocols(a.protocol, !truth.empty()));
   if (std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kLive) != o.protocols.end()) {
@@ -186,11 +190,33 @@ int RunScreening(const EvaluateArgs& a, const Corpus& corpus, const QuestionCata
   return kExitOk;
 }
 
+// --bundle: the frozen bundle on the corpus, restricted protocol.
+int RunBundle(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalogue& cat) {
+  if (!a.protocol.empty() && a.protocol != "restricted")
+    return Fail(Status::InvalidArgument(
+        "--bundle scores with the corpus's real answers: only --protocol restricted"));
+  auto bundle = LoadBundle(a.bundle, cat, MakeAnyEncoder);
+  if (!bundle.ok()) return Fail(bundle.status());
+  BundleEvalOptions o;
+  o.seed = a.splits.seed;
+  if (!a.ks.empty()) {
+    auto ks = ParseIntList(a.ks, "--ks");
+    if (!ks.ok()) return Fail(ks.status());
+    o.ks = *ks;
+  }
+  auto doc = RunBundleEvaluation(**bundle, corpus, cat, o);
+  if (!doc.ok()) return Fail(doc.status());
+  std::vector<ScreeningEvaluation> docs = {std::move(*doc)};
+  Status st = WriteDocuments(a, &docs, std::nullopt, cat);
+  return st.ok() ? kExitOk : Fail(st);
+}
+
 int RunEvaluateCommand(const EvaluateArgs& a, const std::string& catalogue) {
   auto cat = LoadCatalogue(catalogue);
   if (!cat.ok()) return Fail(cat.status());
   auto corpus = LoadLabelledCorpus(a.corpus, *cat);
   if (!corpus.ok()) return Fail(corpus.status());
+  if (!a.bundle.empty()) return RunBundle(a, *corpus, *cat);
   auto po = a.agent.Build(a.splits.seed);
   if (!po.ok()) return Fail(po.status());
   auto ks = Ks(a, *po);
@@ -212,6 +238,8 @@ LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue) {
                   "live (the generator answers; default with truth.json), restricted (real "
                   "answers; default otherwise), paper (each person's own simulator), a "
                   "comma-separated list or all; several write FILE.<protocol>.json");
+  eva->add_option("--bundle", ev->bundle,
+                  "score this frozen bundle on the corpus (restricted protocol; nothing refitted)");
   eva->add_option("--truth", ev->truth,
                   "live: the generator's truth.json (default: truth.json in the corpus directory)");
   eva->add_option("--html", ev->html, "also write the HTML report (reliability, curves)");

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "common/random.h"
 #include "models/learn/classifier.h"
@@ -114,13 +115,13 @@ Status FitLdaDirection(const EncodedCorpus& corpus, const std::vector<Answer>& a
 
 // Stage 2: the discriminant direction on question-normalised answers.
 Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
-                    const std::string& kind, std::uint64_t seed, AnswerModel::Parameters* p) {
+                    const AnswerModelOptions& o, std::uint64_t seed, AnswerModel::Parameters* p) {
   const std::size_t d = corpus.dim;
   // Answer-level: every training answer is an example labelled with its
   // participant's label. Many more examples than participants (the
   // direction generalises better to new people than one fitted on 41 means).
   const std::vector<Answer> answers = AnswersOf(corpus, train);
-  if (kind == "lda") return FitLdaDirection(corpus, answers, 0.1, p);
+  if (o.direction_classifier == "lda") return FitLdaDirection(corpus, answers, 0.1, p);
   Matrix x(answers.size(), d);
   std::vector<int> y;
   for (std::size_t i = 0; i < answers.size(); ++i) {
@@ -130,7 +131,10 @@ Status FitDirection(const EncodedCorpus& corpus, const std::vector<std::size_t>&
   }
   Standardizer st;
   st.Fit(x);
-  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Classifier> clf, MakeClassifier(kind));
+  ClassifierOptions co;
+  co.linear = o.direction_options;
+  SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Classifier> clf,
+                            MakeClassifier(o.direction_classifier, co));
   SCREENER_RETURN_IF_ERROR(clf->Fit(st.Transform(x), y, seed));
   SCREENER_ASSIGN_OR_RETURN(LinearExport lin, clf->ExportLinear());
   p->direction.assign(d, 0.0);
@@ -234,7 +238,7 @@ Result<AnswerModel::Parameters> FitUncalibrated(const EncodedCorpus& corpus,
   p.num_questions = num_questions;
   const std::vector<Answer> answers = AnswersOf(corpus, train);
   FitQuestionStats(corpus, answers, o.question_prior, &p);
-  SCREENER_RETURN_IF_ERROR(FitDirection(corpus, train, o.direction_classifier, seed, &p));
+  SCREENER_RETURN_IF_ERROR(FitDirection(corpus, train, o, seed, &p));
   const std::vector<double> s = ScoresWithUnitSd(corpus, answers, &p);
   FitClassMeans(corpus, answers, s, o.class_prior, &p);
   FitVariances(corpus, answers, s, o.class_prior, &p);
@@ -332,6 +336,31 @@ Status ValidateOptions(const EncodedCorpus& corpus, const std::vector<std::size_
 }
 
 }  // namespace
+
+Result<AnswerModelOptions> AnswerModelProfile(std::string_view name) {
+  AnswerModelOptions o;
+  if (name == "default" || name == "paper") return o;
+  if (name == "quick") {
+    o.direction_options.c_grid = {0.0625, 1.0, 16.0};
+    o.direction_options.inner_folds = 2;
+    o.calibration_folds = 3;
+    return o;
+  }
+  return Status::InvalidArgument("unknown profile '" + std::string(name) +
+                                 "' (known: quick, default, paper)");
+}
+
+std::string AnswerModelOptionsJson(const AnswerModelOptions& o) {
+  nlohmann::ordered_json j;
+  j["direction_classifier"] = o.direction_classifier;
+  j["c_grid"] = o.direction_options.c_grid;
+  j["inner_folds"] = o.direction_options.inner_folds;
+  j["calibration_folds"] = o.calibration_folds;
+  j["calibration_draws"] = o.calibration_draws;
+  j["path_draws"] = o.path_draws;
+  j["path_length"] = o.path_length;
+  return j.dump();
+}
 
 Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
                                    const std::vector<std::size_t>& train, std::size_t num_questions,

@@ -24,10 +24,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/status.h"
 #include "models/agent/answer_model.h"
+#include "models/learn/classifier.h"
 #include "models/learn/response_space.h"
 
 namespace screener {
@@ -44,6 +47,9 @@ struct AnswerModelOptions {
   int path_draws = 4;
   int path_length = 36;
   std::string direction_classifier = "lda";  // "lda" or a linear kind (docs/classifiers.md)
+  // A linear kind's options (default: the classifier's: 17 C values, 5 inner
+  // folds); its cross-validation is then most of the fit's time.
+  LinearClassifierOptions direction_options;
 };
 
 // One held-out partial interview of the calibration stage.
@@ -67,6 +73,17 @@ struct AnswerModelFitReport {
   std::vector<PartialInterview> held_out;  // the calibration's interviews
   std::vector<HeldOutPath> paths;          // for the stop rule (stop_rule_fit.h)
 };
+
+// The options of a pipeline profile (models/trainer/agent_pipeline.h):
+// "default" and "paper" are AnswerModelOptions{}; "quick" calibrates on 3
+// folds (and, for a linear direction kind, searches 3 C values with 2 inner
+// folds). kInvalidArgument otherwise.
+Result<AnswerModelOptions> AnswerModelProfile(std::string_view name);
+// The options as a JSON object (the bundle manifest's "answer_model"):
+// {"direction_classifier", "c_grid" ([] = the classifier's default grid),
+//  "inner_folds", "calibration_folds", "calibration_draws", "path_draws",
+//  "path_length"}.
+std::string AnswerModelOptionsJson(const AnswerModelOptions& options);
 
 // Fits on `train` (indices into corpus.participants; both labels present).
 // Errors (kInvalidArgument): fewer than 2 participants per label, options out

@@ -1,6 +1,11 @@
 // Writes a screening bundle (models/runtime/bundle.h): trains the user
-// simulators, the MCI scorer and the DQN agent on every labelled participant
-// of a corpus, then stages the files and renames them into place.
+// simulators, the MCI scorer, the answer model with its stop rule (format 2)
+// and the DQN agent on every labelled participant of a corpus, then stages
+// the files and renames them into place.
+//
+// Seeds: everything derives from options.pipeline.seed (DeriveSeed streams:
+// 200 the scorer, 300 the agent, 400 the answer model and its held-out paths,
+// which also choose the stop rule); the same seed gives the same files.
 //
 // Thread-safety: TrainBundle may run concurrently for different out_dirs.
 #pragma once
@@ -13,12 +18,18 @@
 #include "common/status.h"
 #include "models/runtime/bundle_manifest.h"
 #include "models/trainer/agent_pipeline.h"
+#include "models/trainer/answer_model_fit.h"
 #include "models/trainer/dqn.h"
 
 namespace screener {
 
 struct BundleTrainOptions {
   AgentPipelineOptions pipeline;
+  // The answer model's fit (screener-lab train: AnswerModelProfile of the
+  // pipeline's profile). Its path_length is set to the bundle's budget, the
+  // greeting plus pipeline.environment.max_turns; the options used are
+  // recorded in the manifest's "answer_model".
+  AnswerModelOptions answer_model;
   bool overwrite = false;  // replace an existing bundle directory
   std::function<void(const std::string&, int, int)> progress;
   std::function<void(const TrainProgress&)> agent_progress;
