@@ -80,6 +80,22 @@ check "existing bundle reported" err_has "exists"
 check "existing bundle kept" test -s "$TMP/bundle/manifest.json"
 run 0 "train again with --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2 --force
 check "forced manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$TMP/bundle/manifest.json"
+# A frozen bundle on a corpus it has never seen (another seed): restricted
+# protocol, every policy the bundle serves, nothing refitted.
+run 0 "synth another cohort" "$LAB" synth --participants 10 --mci-fraction 0.4 --seed 6 --out "$TMP/raw2"
+run 0 "import it" "$LAB" import "$TMP/raw2/transcripts.jsonl" --labels "$TMP/raw2/labels.csv" --out "$TMP/c2"
+run 0 "evaluate --bundle" "$LAB" evaluate --bundle "$TMP/bundle" --corpus "$TMP/c2" --out "$TMP/b.json" --quiet
+check "bundle evaluation matches schema" $V "$S" "$TMP/b.json"
+check "bundle evaluation scores every person with every policy" /usr/bin/python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['protocol'] == 'restricted' and d['participants'] == 10 and d['test_people_per_split'] == 10
+assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus'}
+assert 'bundle' in d['respondent']
+" "$TMP/b.json"
+run 1 "evaluate --bundle live" "$LAB" evaluate --bundle "$TMP/bundle" --corpus "$TMP/c2" --protocol live --out "$TMP/y.json" --quiet
+check "bundle protocol explained" err_has "only --protocol restricted"
+
 # Training never reads the generator's truth: the same bundle with truth.json
 # in the corpus directory.
 cp "$TMP/raw/truth.json" "$TMP/c/truth.json"
