@@ -46,8 +46,7 @@ std::vector<std::size_t> CorpusRespondent::CorpusOrder(std::size_t i) const {
   const auto& convs = corpus_->participants[people_[i]].conversations;
   std::vector<std::size_t> order;
   if (convs.empty()) return order;
-  for (std::size_t t = 0; t < convs.front().turns.size(); ++t)
-    order.push_back(convs.front().turns[t].question);
+  for (const EncodedTurn& t : convs.front().turns) order.push_back(t.question);
   return order;
 }
 

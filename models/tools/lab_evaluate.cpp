@@ -77,8 +77,8 @@ double OracleSpearman(const LiveRespondent& live, const QuestionCatalogue& cat) 
   std::vector<double> sorted = weights;
   std::sort(sorted.begin(), sorted.end(), std::greater<>());
   const double fifth = sorted[std::min<std::size_t>(4, sorted.size() - 1)];
-  std::vector<double> counts;
-  for (double w : weights) counts.push_back(w >= fifth ? 1.0 : 0.0);
+  std::vector<double> counts(weights.size());
+  for (std::size_t i = 0; i < weights.size(); ++i) counts[i] = weights[i] >= fifth ? 1.0 : 0.0;
   return SpearmanCorrelation(counts, weights);
 }
 
