@@ -88,6 +88,17 @@ std::string Line(double x1, double y1, double x2, double y2, const std::string& 
          "\" " + style + "/>\n";
 }
 
+// from, from + step, ... while at most `to` (+1e-9), accumulated step by step.
+std::vector<double> Ticks(double from, double to, double step) {
+  std::vector<double> out;
+  double v = from;
+  while (v <= to + 1e-9) {
+    out.push_back(v);
+    v += step;
+  }
+  return out;
+}
+
 // Round step of about range/target.
 double NiceStep(double range, int target) {
   const double raw = range / std::max(1, target);
@@ -97,131 +108,144 @@ double NiceStep(double range, int target) {
   return 10 * mag;
 }
 
-// Mean AUC against k, one line per policy with an sd band, and corpus_all as a
-// dashed reference line.
-std::string AucChart(const EvaluationResult& e) {
-  struct Series {
-    const ChartPolicy* policy;
-    std::vector<const EvaluationRow*> points;
-  };
-  std::vector<Series> series;
-  const EvaluationRow* corpus_all = nullptr;
-  std::vector<int> ks;
+// One policy's rows, by k.
+struct AucSeries {
+  const ChartPolicy* policy;
+  std::vector<const EvaluationRow*> points;
+};
+
+// The charted policies' rows and every k they have (sorted, unique).
+std::vector<AucSeries> CollectSeries(const EvaluationResult& e, std::vector<int>* ks) {
+  std::vector<AucSeries> series;
   for (const ChartPolicy& cp : kChartPolicies) {
-    Series s{&cp, {}};
+    AucSeries s{&cp, {}};
     for (const EvaluationRow& r : e.rows)
       if (r.policy == cp.name) {
         s.points.push_back(&r);
-        ks.push_back(r.k);
+        ks->push_back(r.k);
       }
     std::stable_sort(s.points.begin(), s.points.end(),
                      [](const EvaluationRow* a, const EvaluationRow* b) { return a->k < b->k; });
     if (!s.points.empty()) series.push_back(std::move(s));
   }
-  for (const EvaluationRow& r : e.rows)
-    if (r.policy == "corpus_all") corpus_all = &r;
-  if (series.empty() && !corpus_all) return "<p class=\"note\">No rows to plot.</p>\n";
-  std::sort(ks.begin(), ks.end());
-  ks.erase(std::unique(ks.begin(), ks.end()), ks.end());
+  std::sort(ks->begin(), ks->end());
+  ks->erase(std::unique(ks->begin(), ks->end()), ks->end());
+  return series;
+}
 
-  // Scales.
-  double kmin = ks.empty() ? 0 : static_cast<double>(ks.front());
-  double kmax = ks.empty() ? 1 : static_cast<double>(ks.back());
-  if (kmax <= kmin) kmin -= 1, kmax += 1;
-  double lo = 1, hi = 0;
+// The AUC chart's plot area and scales.
+struct AucFrame {
+  double kmin = 0, kmax = 1, lo = 1, hi = 0, y_step = 0.1;
+  static constexpr double left = 60, top = 20, pw = 520, ph = 300, legend_w = 240;
+  double width() const { return left + pw + 20 + legend_w; }
+  double height() const { return top + ph + 50; }
+  double X(double k) const { return left + 10 + (k - kmin) / (kmax - kmin) * (pw - 20); }
+  double Y(double v) const { return top + (hi - std::clamp(v, 0.0, 1.0)) / (hi - lo) * ph; }
+};
+
+// k from the first to the last k; AUC from the lowest mean - sd to the
+// highest mean + sd (corpus_all included), rounded to tenths, at least 0.2.
+AucFrame FrameFor(const std::vector<AucSeries>& series, const EvaluationRow* corpus_all,
+                  const std::vector<int>& ks) {
+  AucFrame f;
+  f.kmin = ks.empty() ? 0 : static_cast<double>(ks.front());
+  f.kmax = ks.empty() ? 1 : static_cast<double>(ks.back());
+  if (f.kmax <= f.kmin) f.kmin -= 1, f.kmax += 1;
   auto extend = [&](double v) {
     v = std::clamp(v, 0.0, 1.0);
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
+    f.lo = std::min(f.lo, v);
+    f.hi = std::max(f.hi, v);
   };
-  for (const Series& s : series)
+  for (const AucSeries& s : series)
     for (const EvaluationRow* r : s.points) {
       extend(r->auc.mean - r->auc.sd);
       extend(r->auc.mean + r->auc.sd);
     }
   if (corpus_all) extend(corpus_all->auc.mean);
-  lo = std::max(0.0, std::floor(lo * 10 - 1e-9) / 10);
-  hi = std::min(1.0, std::ceil(hi * 10 + 1e-9) / 10);
-  if (hi - lo < 0.2) {
-    hi = std::min(1.0, lo + 0.2);
-    lo = hi - 0.2;
+  f.lo = std::max(0.0, std::floor(f.lo * 10 - 1e-9) / 10);
+  f.hi = std::min(1.0, std::ceil(f.hi * 10 + 1e-9) / 10);
+  if (f.hi - f.lo < 0.2) {
+    f.hi = std::min(1.0, f.lo + 0.2);
+    f.lo = f.hi - 0.2;
   }
-  const double y_step = hi - lo > 0.35 ? 0.1 : 0.05;
+  f.y_step = f.hi - f.lo > 0.35 ? 0.1 : 0.05;
+  return f;
+}
 
-  const double left = 60, top = 20, pw = 520, ph = 300, legend_w = 240;
-  const double width = left + pw + 20 + legend_w, height = top + ph + 50;
-  auto x_of = [&](double k) { return left + 10 + (k - kmin) / (kmax - kmin) * (pw - 20); };
-  auto y_of = [&](double v) { return top + (hi - std::clamp(v, 0.0, 1.0)) / (hi - lo) * ph; };
-
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"auc-chart\" width=\"" +
-                    N(width) + "\" height=\"" + N(height) + "\" viewBox=\"0 0 " + N(width) + " " +
-                    N(height) +
-                    "\" role=\"img\" aria-label=\"AUC vs number of questions k\">\n"
-                    "<title>AUC vs number of questions k</title>\n";
-  // Grid and y ticks.
-  for (double v = lo; v <= hi + 1e-9; v += y_step) {
-    svg += Line(left, y_of(v), left + pw, y_of(v), "stroke=\"#e4e4e4\"");
-    svg += Text(left - 6, y_of(v) + 4, Fmt(y_step < 0.1 ? "%.2f" : "%.1f", v), "end");
+// Grid, ticks (every k when few, else round steps), axes and their labels.
+std::string AucAxes(const AucFrame& f, const std::vector<int>& ks) {
+  const double left = f.left, top = f.top, pw = f.pw, ph = f.ph;
+  std::string svg;
+  for (double v : Ticks(f.lo, f.hi, f.y_step)) {
+    svg += Line(left, f.Y(v), left + pw, f.Y(v), "stroke=\"#e4e4e4\"");
+    svg += Text(left - 6, f.Y(v) + 4, Fmt(f.y_step < 0.1 ? "%.2f" : "%.1f", v), "end");
   }
-  // x ticks: every k when few, else round steps.
   std::vector<double> xticks;
   if (ks.size() <= 12) {
     for (int k : ks) xticks.push_back(static_cast<double>(k));
   } else {
-    const double step = std::max(1.0, NiceStep(kmax - kmin, 8));
-    for (double k = std::ceil(kmin / step) * step; k <= kmax + 1e-9; k += step) xticks.push_back(k);
+    const double step = std::max(1.0, NiceStep(f.kmax - f.kmin, 8));
+    xticks = Ticks(std::ceil(f.kmin / step) * step, f.kmax, step);
   }
   for (double k : xticks) {
-    svg += Line(x_of(k), top + ph, x_of(k), top + ph + 5, "stroke=\"#444\"");
-    svg += Text(x_of(k), top + ph + 18, Fmt("%.0f", k), "middle");
+    svg += Line(f.X(k), top + ph, f.X(k), top + ph + 5, "stroke=\"#444\"");
+    svg += Text(f.X(k), top + ph + 18, Fmt("%.0f", k), "middle");
   }
   svg += Line(left, top, left, top + ph, "stroke=\"#444\"");
   svg += Line(left, top + ph, left + pw, top + ph, "stroke=\"#444\"");
   svg += Text(left + pw / 2, top + ph + 38, "number of questions k", "middle", 12);
   svg += Text(16, top + ph / 2, "AUC (mean over splits, band = ±sd)", "middle", 12,
               " transform=\"rotate(-90 16 " + N(top + ph / 2) + ")\"");
+  return svg;
+}
 
-  // corpus_all reference.
-  if (corpus_all) {
-    const double y = y_of(corpus_all->auc.mean);
-    svg += "<line class=\"reference\" x1=\"" + N(left) + "\" y1=\"" + N(y) + "\" x2=\"" +
-           N(left + pw) + "\" y2=\"" + N(y) +
-           "\" stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"><title>" +
-           HtmlEscape("corpus, all turns: AUC " +
-                      Fmt("%.3f ± %.3f", corpus_all->auc.mean, corpus_all->auc.sd)) +
-           "</title></line>\n";
+// The dashed corpus_all line.
+std::string AucReference(const AucFrame& f, const EvaluationRow& corpus_all) {
+  const double y = f.Y(corpus_all.auc.mean);
+  return "<line class=\"reference\" x1=\"" + N(f.left) + "\" y1=\"" + N(y) + "\" x2=\"" +
+         N(f.left + f.pw) + "\" y2=\"" + N(y) +
+         "\" stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"><title>" +
+         HtmlEscape("corpus, all turns: AUC " +
+                    Fmt("%.3f ± %.3f", corpus_all.auc.mean, corpus_all.auc.sd)) +
+         "</title></line>\n";
+}
+
+// The mean ± sd band of one policy.
+std::string AucBand(const AucFrame& f, const AucSeries& s) {
+  std::string pts;
+  for (const EvaluationRow* r : s.points)
+    pts += N(f.X(static_cast<double>(r->k))) + "," + N(f.Y(r->auc.mean + r->auc.sd)) + " ";
+  for (std::size_t i = s.points.size(); i-- > 0;) {
+    const EvaluationRow* r = s.points[i];
+    pts += N(f.X(static_cast<double>(r->k))) + "," + N(f.Y(r->auc.mean - r->auc.sd)) + " ";
   }
-  // Bands first, then lines and points on top.
-  for (const Series& s : series) {
-    std::string pts;
-    for (const EvaluationRow* r : s.points)
-      pts += N(x_of(static_cast<double>(r->k))) + "," + N(y_of(r->auc.mean + r->auc.sd)) + " ";
-    for (auto it = s.points.rbegin(); it != s.points.rend(); ++it)
-      pts += N(x_of(static_cast<double>((*it)->k))) + "," +
-             N(y_of((*it)->auc.mean - (*it)->auc.sd)) + " ";
-    pts.pop_back();
-    svg += "<polygon class=\"band\" data-policy=\"" + HtmlEscape(s.policy->name) + "\" points=\"" +
-           pts + "\" fill=\"" + s.policy->colour + "\" fill-opacity=\"0.15\" stroke=\"none\"/>\n";
+  pts.pop_back();
+  return "<polygon class=\"band\" data-policy=\"" + HtmlEscape(s.policy->name) + "\" points=\"" +
+         pts + "\" fill=\"" + s.policy->colour + "\" fill-opacity=\"0.15\" stroke=\"none\"/>\n";
+}
+
+// The mean line of one policy and a dot per k with its figure.
+std::string AucLine(const AucFrame& f, const AucSeries& s) {
+  std::string pts, dots;
+  for (const EvaluationRow* r : s.points) {
+    const double x = f.X(static_cast<double>(r->k)), y = f.Y(r->auc.mean);
+    pts += (pts.empty() ? "" : " ") + N(x) + "," + N(y);
+    dots += "<circle cx=\"" + N(x) + "\" cy=\"" + N(y) + "\" r=\"3\" fill=\"" + s.policy->colour +
+            "\"><title>" +
+            HtmlEscape(std::string(s.policy->label) + ", k=" + std::to_string(r->k) + ": AUC " +
+                       Fmt("%.3f ± %.3f", r->auc.mean, r->auc.sd)) +
+            "</title></circle>\n";
   }
-  for (const Series& s : series) {
-    std::string pts, dots;
-    for (const EvaluationRow* r : s.points) {
-      const double x = x_of(static_cast<double>(r->k)), y = y_of(r->auc.mean);
-      pts += (pts.empty() ? "" : " ") + N(x) + "," + N(y);
-      dots += "<circle cx=\"" + N(x) + "\" cy=\"" + N(y) + "\" r=\"3\" fill=\"" + s.policy->colour +
-              "\"><title>" +
-              HtmlEscape(std::string(s.policy->label) + ", k=" + std::to_string(r->k) + ": AUC " +
-                         Fmt("%.3f ± %.3f", r->auc.mean, r->auc.sd)) +
-              "</title></circle>\n";
-    }
-    svg += "<polyline class=\"auc-line\" data-policy=\"" + HtmlEscape(s.policy->name) +
-           "\" points=\"" + pts + "\" fill=\"none\" stroke=\"" + s.policy->colour +
-           "\" stroke-width=\"2\"/>\n" + dots;
-  }
-  // Legend.
-  double ly = top + 10;
-  const double lx = left + pw + 24;
-  for (const Series& s : series) {
+  return "<polyline class=\"auc-line\" data-policy=\"" + HtmlEscape(s.policy->name) +
+         "\" points=\"" + pts + "\" fill=\"none\" stroke=\"" + s.policy->colour +
+         "\" stroke-width=\"2\"/>\n" + dots;
+}
+
+std::string AucLegend(const AucFrame& f, const std::vector<AucSeries>& series, bool corpus_all) {
+  std::string svg;
+  double ly = f.top + 10;
+  const double lx = f.left + f.pw + 24;
+  for (const AucSeries& s : series) {
     svg += "<rect x=\"" + N(lx) + "\" y=\"" + N(ly - 6) + "\" width=\"22\" height=\"12\" fill=\"" +
            s.policy->colour + "\" fill-opacity=\"0.15\"/>";
     svg += Line(lx, ly, lx + 22, ly,
@@ -234,63 +258,92 @@ std::string AucChart(const EvaluationResult& e) {
         Line(lx, ly, lx + 22, ly, "stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"");
     svg += Text(lx + 28, ly + 4, "corpus, all turns", "start", 12);
   }
-  return svg + "</svg>\n";
+  return svg;
 }
 
-// Histogram of per-participant simulator MSE with the mean (and the baseline's
-// mean) marked.
-std::string MseHistogram(const EvaluationResult& e) {
-  std::vector<double> v;
-  for (const SimulatorEvalParticipant& p : e.simulator_evaluation.per_participant)
-    v.push_back(p.mse);
-  const MeanSdStat& mse = e.simulator_evaluation.mse;
-  if (v.empty()) return "<p class=\"note\">No participant evaluated: no histogram.</p>\n";
-  constexpr int kBins = 10;
-  double lo = *std::min_element(v.begin(), v.end());
-  double hi = *std::max_element(v.begin(), v.end());
-  lo = std::min(lo, mse.mean);
-  hi = std::max(hi, mse.mean);
-  if (hi - lo < 1e-12) {
-    const double pad = std::max(0.05, std::fabs(lo) * 0.1);
-    lo -= pad;
-    hi += pad;
-  }
-  lo = std::max(0.0, lo);
-  const double bw = (hi - lo) / kBins;
-  std::vector<int> counts(kBins, 0);
-  for (double x : v) {
-    int b = static_cast<int>((x - lo) / bw);
-    counts[static_cast<std::size_t>(std::clamp(b, 0, kBins - 1))]++;
-  }
-  const int cmax = *std::max_element(counts.begin(), counts.end());
-  const double ystep = std::max(1.0, std::ceil(cmax / 5.0));
-  const double ytop = std::max(1.0, std::ceil(cmax / ystep) * ystep);
+// Mean AUC against k, one line per policy with an sd band, and corpus_all as a
+// dashed reference line.
+std::string AucChart(const EvaluationResult& e) {
+  std::vector<int> ks;
+  const std::vector<AucSeries> series = CollectSeries(e, &ks);
+  const EvaluationRow* corpus_all = nullptr;
+  for (const EvaluationRow& r : e.rows)
+    if (r.policy == "corpus_all") corpus_all = &r;
+  if (series.empty() && !corpus_all) return "<p class=\"note\">No rows to plot.</p>\n";
+  const AucFrame f = FrameFor(series, corpus_all, ks);
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"auc-chart\" width=\"" +
+                    N(f.width()) + "\" height=\"" + N(f.height()) + "\" viewBox=\"0 0 " +
+                    N(f.width()) + " " + N(f.height()) +
+                    "\" role=\"img\" aria-label=\"AUC vs number of questions k\">\n"
+                    "<title>AUC vs number of questions k</title>\n";
+  svg += AucAxes(f, ks);
+  if (corpus_all) svg += AucReference(f, *corpus_all);
+  for (const AucSeries& s : series) svg += AucBand(f, s);  // bands first, lines on top
+  for (const AucSeries& s : series) svg += AucLine(f, s);
+  return svg + AucLegend(f, series, corpus_all != nullptr) + "</svg>\n";
+}
 
-  const double left = 50, top = 24, pw = 500, ph = 220;
-  const double width = left + pw + 30, height = top + ph + 50;
-  auto x_of = [&](double x) { return left + (x - lo) / (hi - lo) * pw; };
-  auto y_of = [&](double c) { return top + ph - c / ytop * ph; };
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"mse-histogram\" width=\"" +
-                    N(width) + "\" height=\"" + N(height) + "\" viewBox=\"0 0 " + N(width) + " " +
-                    N(height) +
-                    "\" role=\"img\" aria-label=\"Histogram of per-participant simulator MSE\">\n"
-                    "<title>Histogram of per-participant simulator MSE</title>\n";
-  for (double c = 0; c <= ytop + 1e-9; c += ystep) {
-    svg += Line(left, y_of(c), left + pw, y_of(c), "stroke=\"#e4e4e4\"");
-    svg += Text(left - 6, y_of(c) + 4, Fmt("%.0f", c), "end");
+// The histogram's bins over [lo, hi] (the values and the mean inside) and
+// its count scale.
+struct MseBins {
+  static constexpr int kBins = 10;
+  double lo = 0, hi = 0, bw = 0, ystep = 1, ytop = 1;
+  std::vector<int> counts;
+  static constexpr double left = 50, top = 24, pw = 500, ph = 220;
+  double width() const { return left + pw + 30; }
+  double height() const { return top + ph + 50; }
+  double X(double x) const { return left + (x - lo) / (hi - lo) * pw; }
+  double Y(double c) const { return top + ph - c / ytop * ph; }
+};
+
+MseBins BinMse(const std::vector<double>& v, double mean) {
+  MseBins h;
+  h.lo = std::min(*std::min_element(v.begin(), v.end()), mean);
+  h.hi = std::max(*std::max_element(v.begin(), v.end()), mean);
+  if (h.hi - h.lo < 1e-12) {
+    const double pad = std::max(0.05, std::fabs(h.lo) * 0.1);
+    h.lo -= pad;
+    h.hi += pad;
   }
-  for (int b = 0; b < kBins; ++b) {
-    const double x0 = lo + b * bw, x1 = x0 + bw;
-    const int c = counts[static_cast<std::size_t>(b)];
-    svg += "<rect class=\"bin\" x=\"" + N(x_of(x0) + 1) + "\" y=\"" + N(y_of(c)) + "\" width=\"" +
-           N(std::max(0.0, x_of(x1) - x_of(x0) - 2)) + "\" height=\"" + N(y_of(0) - y_of(c)) +
+  h.lo = std::max(0.0, h.lo);
+  h.bw = (h.hi - h.lo) / MseBins::kBins;
+  h.counts.assign(MseBins::kBins, 0);
+  for (double x : v) {
+    const int b = static_cast<int>((x - h.lo) / h.bw);
+    h.counts[static_cast<std::size_t>(std::clamp(b, 0, MseBins::kBins - 1))]++;
+  }
+  const int cmax = *std::max_element(h.counts.begin(), h.counts.end());
+  h.ystep = std::max(1.0, std::ceil(cmax / 5.0));
+  h.ytop = std::max(1.0, std::ceil(cmax / h.ystep) * h.ystep);
+  return h;
+}
+
+// Count grid lines and one bar per bin with its range and count.
+std::string MseBars(const MseBins& h) {
+  std::string svg;
+  for (double c : Ticks(0, h.ytop, h.ystep)) {
+    svg += Line(h.left, h.Y(c), h.left + h.pw, h.Y(c), "stroke=\"#e4e4e4\"");
+    svg += Text(h.left - 6, h.Y(c) + 4, Fmt("%.0f", c), "end");
+  }
+  for (int b = 0; b < MseBins::kBins; ++b) {
+    const double x0 = h.lo + b * h.bw, x1 = x0 + h.bw;
+    const int c = h.counts[static_cast<std::size_t>(b)];
+    svg += "<rect class=\"bin\" x=\"" + N(h.X(x0) + 1) + "\" y=\"" + N(h.Y(c)) + "\" width=\"" +
+           N(std::max(0.0, h.X(x1) - h.X(x0) - 2)) + "\" height=\"" + N(h.Y(0) - h.Y(c)) +
            "\" fill=\"#4e79a7\"><title>" + Fmt("MSE %.4f–", x0) + Fmt("%.4f: ", x1) +
            std::to_string(c) + " participant" + (c == 1 ? "" : "s") + "</title></rect>\n";
   }
-  for (int b = 0; b <= kBins; b += 2) {
-    const double x = lo + b * bw;
-    svg += Line(x_of(x), top + ph, x_of(x), top + ph + 5, "stroke=\"#444\"");
-    svg += Text(x_of(x), top + ph + 18, Fmt("%.3g", x), "middle");
+  return svg;
+}
+
+// MSE ticks, axes and labels, and the mean as a dashed line.
+std::string MseAxes(const MseBins& h, double mean) {
+  const double left = h.left, top = h.top, pw = h.pw, ph = h.ph;
+  std::string svg;
+  for (int b = 0; b <= MseBins::kBins; b += 2) {
+    const double x = h.lo + b * h.bw;
+    svg += Line(h.X(x), top + ph, h.X(x), top + ph + 5, "stroke=\"#444\"");
+    svg += Text(h.X(x), top + ph + 18, Fmt("%.3g", x), "middle");
   }
   svg += Line(left, top, left, top + ph, "stroke=\"#444\"");
   svg += Line(left, top + ph, left + pw, top + ph, "stroke=\"#444\"");
@@ -298,13 +351,29 @@ std::string MseHistogram(const EvaluationResult& e) {
       Text(left + pw / 2, top + ph + 38, "per-turn MSE of the held-out conversation", "middle", 12);
   svg += Text(14, top + ph / 2, "participants", "middle", 12,
               " transform=\"rotate(-90 14 " + N(top + ph / 2) + ")\"");
-  const double xm = x_of(mse.mean);
+  const double xm = h.X(mean);
   svg += "<line class=\"mean\" x1=\"" + N(xm) + "\" y1=\"" + N(top - 4) + "\" x2=\"" + N(xm) +
          "\" y2=\"" + N(top + ph) +
          "\" stroke=\"#e15759\" stroke-width=\"2\" stroke-dasharray=\"5 3\"><title>" +
-         Fmt("mean MSE %.4f", mse.mean) + "</title></line>\n";
-  svg += Text(xm + 4, top + 6, Fmt("mean %.3f", mse.mean), "start", 11, " fill=\"#e15759\"");
-  return svg + "</svg>\n";
+         Fmt("mean MSE %.4f", mean) + "</title></line>\n";
+  svg += Text(xm + 4, top + 6, Fmt("mean %.3f", mean), "start", 11, " fill=\"#e15759\"");
+  return svg;
+}
+
+// Histogram of per-participant simulator MSE with the mean marked.
+std::string MseHistogram(const EvaluationResult& e) {
+  std::vector<double> v;
+  for (const SimulatorEvalParticipant& p : e.simulator_evaluation.per_participant)
+    v.push_back(p.mse);
+  const MeanSdStat& mse = e.simulator_evaluation.mse;
+  if (v.empty()) return "<p class=\"note\">No participant evaluated: no histogram.</p>\n";
+  const MseBins h = BinMse(v, mse.mean);
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"mse-histogram\" width=\"" +
+                    N(h.width()) + "\" height=\"" + N(h.height()) + "\" viewBox=\"0 0 " +
+                    N(h.width()) + " " + N(h.height()) +
+                    "\" role=\"img\" aria-label=\"Histogram of per-participant simulator MSE\">\n"
+                    "<title>Histogram of per-participant simulator MSE</title>\n";
+  return svg + MseBars(h) + MseAxes(h, mse.mean) + "</svg>\n";
 }
 
 std::string Pm(const MeanSdStat& s) { return Fmt("%.3f &plusmn; %.3f", s.mean, s.sd); }
