@@ -117,6 +117,112 @@ int RunReplay(const ReplayArgs& a) {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;  // set by the interview's SIGINT handler
+
+// Every command's options, and the subcommands to tell which one was chosen.
+struct ClientArgs {
+  ConnectionFlags conn;
+  bool json = false, quiet = false;
+  SimulateOptions so;
+  std::optional<int> sim_turns, iv_turns;
+  InterviewOptions io;
+  std::string show_id;
+  ExportOptions eo;
+  ReplayArgs ra;
+  CLI::App *sim = nullptr, *iv = nullptr, *list = nullptr, *show = nullptr, *exp = nullptr,
+           *rep = nullptr;
+};
+
+void AddSimulate(CLI::App* app, ClientArgs* a) {
+  a->sim = app->add_subcommand("simulate", "simulated screenings of bundle participants");
+  a->conn.Add(a->sim);
+  auto* part = a->sim->add_option("--participant", a->so.participants,
+                                  "a participant id of the bundle (repeatable)");
+  auto* all =
+      a->sim->add_flag("--all", a->so.all, "every participant of the bundle (GET /v1/model)");
+  all->excludes(part);
+  a->sim
+      ->add_option("--turns", a->sim_turns,
+                   "questions after the greeting (default: the bundle's T)")
+      ->check(CLI::Range(1, 35));
+  a->sim->add_flag("--json", a->json, "print JSON");
+  a->sim->add_flag("--quiet", a->quiet, "no progress bar");
+}
+
+void AddInterview(CLI::App* app, ClientArgs* a) {
+  a->iv = app->add_subcommand("interview", "a live screening at the terminal");
+  a->conn.Add(a->iv);
+  a->iv->add_option("--participant-ref", a->io.participant_ref,
+                    "pseudonymous reference stored with the session (default 'interview')");
+  a->iv
+      ->add_option("--turns", a->iv_turns, "questions after the greeting (default: the bundle's T)")
+      ->check(CLI::Range(1, 35));
+  a->iv->add_flag("--json", a->json, "conversation on stderr, the result as JSON on stdout");
+}
+
+void AddSessions(CLI::App* app, ClientArgs* a) {
+  auto* ses = app->add_subcommand("sessions", "sessions stored on the server");
+  ses->require_subcommand(1);
+  a->list = ses->add_subcommand("list", "every session visible to the token");
+  a->conn.Add(a->list);
+  a->list->add_flag("--json", a->json, "print JSON");
+  a->show = ses->add_subcommand("show", "one session: transcript and state");
+  a->conn.Add(a->show);
+  a->show->add_option("id", a->show_id, "session id")->required();
+  a->show->add_flag("--json", a->json, "print the server's JSON");
+  a->exp = ses->add_subcommand("export", "live sessions as JSONL for screener-lab import");
+  a->conn.Add(a->exp);
+  auto* ids = a->exp->add_option("ids", a->eo.session_ids, "session ids");
+  auto* all = a->exp->add_flag("--all", a->eo.all, "every session visible to the token");
+  all->excludes(ids);
+  a->exp->add_option("--out", a->eo.out_path, "JSONL file to write")->required();
+  a->exp->add_flag("--json", a->json, "print the export summary as JSON");
+}
+
+void AddReplay(CLI::App* app, ClientArgs* a) {
+  ReplayArgs& ra = a->ra;
+  a->rep = app->add_subcommand("replay", "re-run stored sessions offline through a bundle");
+  a->rep->add_option("--db", ra.db, "the server's SQLite session store (only read)")->required();
+  a->rep->add_option("--bundle", ra.bundle, "bundle directory (screener-lab train)")->required();
+  a->rep->add_option("--catalogue", ra.catalogue,
+                     "question catalogue (default schema/questions.json)");
+  auto* session = a->rep->add_option("--session", ra.session, "one session id");
+  auto* all = a->rep->add_flag("--all", ra.all, "every session of the store");
+  all->excludes(session);
+  a->rep->add_flag("--json", ra.json, "print JSON");
+  a->rep->add_flag("--quiet", ra.quiet, "no progress bar");
+}
+
+// The interview at the terminal. Ctrl-C ends the session cleanly instead of
+// killing the client: the handler only sets a flag, and without SA_RESTART a
+// blocked read of the next answer returns (EINTR), so RunInterview sees the
+// flag at once.
+Status Interview(HttpScreeningApi& api, ClientArgs* a) {
+  a->io.max_turns = a->iv_turns;
+  a->io.json = a->json;
+  a->io.prompt = isatty(STDIN_FILENO) == 1;
+  struct sigaction sa {};
+  sa.sa_handler = [](int) { g_interrupted = 1; };
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  a->io.interrupted = &g_interrupted;
+  return RunInterview(api, a->io, std::cin, std::cout, std::cerr);
+}
+
+// The chosen command that talks to the server.
+Status RunServerCommand(HttpScreeningApi& api, ClientArgs* a) {
+  if (*a->sim) {
+    a->so.max_turns = a->sim_turns;
+    a->so.json = a->json;
+    a->so.quiet = a->quiet;
+    return RunSimulate(api, a->so, std::cout, std::cerr);
+  }
+  if (*a->iv) return Interview(api, a);
+  if (*a->list) return RunSessionsList(api, a->json, std::cout);
+  if (*a->show) return RunSessionsShow(api, a->show_id, a->json, std::cout);
+  a->eo.json = a->json;
+  return RunSessionsExport(api, a->eo, std::cout, std::cerr);
+}
+
 }  // namespace
 
 int ExitCodeFor(const Status& status) {
@@ -130,112 +236,29 @@ int RunClient(int argc, char** argv) {
   CLI::App app{"screener: command-line client of the Screener MCI screening service"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("screener ") + SCREENER_VERSION);
-
-  ConnectionFlags conn;
-  bool json = false, quiet = false;
-
-  SimulateOptions so;
-  std::optional<int> sim_turns;
-  auto* sim = app.add_subcommand("simulate", "simulated screenings of bundle participants");
-  conn.Add(sim);
-  auto* sim_part = sim->add_option("--participant", so.participants,
-                                   "a participant id of the bundle (repeatable)");
-  auto* sim_all = sim->add_flag("--all", so.all, "every participant of the bundle (GET /v1/model)");
-  sim_all->excludes(sim_part);
-  sim->add_option("--turns", sim_turns, "questions after the greeting (default: the bundle's T)")
-      ->check(CLI::Range(1, 35));
-  sim->add_flag("--json", json, "print JSON");
-  sim->add_flag("--quiet", quiet, "no progress bar");
-
-  InterviewOptions io;
-  std::optional<int> iv_turns;
-  auto* iv = app.add_subcommand("interview", "a live screening at the terminal");
-  conn.Add(iv);
-  iv->add_option("--participant-ref", io.participant_ref,
-                 "pseudonymous reference stored with the session (default 'interview')");
-  iv->add_option("--turns", iv_turns, "questions after the greeting (default: the bundle's T)")
-      ->check(CLI::Range(1, 35));
-  iv->add_flag("--json", json, "conversation on stderr, the result as JSON on stdout");
-
-  auto* ses = app.add_subcommand("sessions", "sessions stored on the server");
-  ses->require_subcommand(1);
-  auto* list = ses->add_subcommand("list", "every session visible to the token");
-  conn.Add(list);
-  list->add_flag("--json", json, "print JSON");
-  std::string show_id;
-  auto* show = ses->add_subcommand("show", "one session: transcript and state");
-  conn.Add(show);
-  show->add_option("id", show_id, "session id")->required();
-  show->add_flag("--json", json, "print the server's JSON");
-  ExportOptions eo;
-  auto* exp = ses->add_subcommand("export", "live sessions as JSONL for screener-lab import");
-  conn.Add(exp);
-  auto* exp_ids = exp->add_option("ids", eo.session_ids, "session ids");
-  auto* exp_all = exp->add_flag("--all", eo.all, "every session visible to the token");
-  exp_all->excludes(exp_ids);
-  exp->add_option("--out", eo.out_path, "JSONL file to write")->required();
-  exp->add_flag("--json", json, "print the export summary as JSON");
-
-  ReplayArgs ra;
-  auto* rep = app.add_subcommand("replay", "re-run stored sessions offline through a bundle");
-  rep->add_option("--db", ra.db, "the server's SQLite session store (only read)")->required();
-  rep->add_option("--bundle", ra.bundle, "bundle directory (screener-lab train)")->required();
-  rep->add_option("--catalogue", ra.catalogue,
-                  "question catalogue (default schema/questions.json)");
-  auto* rep_session = rep->add_option("--session", ra.session, "one session id");
-  auto* rep_all = rep->add_flag("--all", ra.all, "every session of the store");
-  rep_all->excludes(rep_session);
-  rep->add_flag("--json", ra.json, "print JSON");
-  rep->add_flag("--quiet", ra.quiet, "no progress bar");
-
+  ClientArgs a;
+  AddSimulate(&app, &a);
+  AddInterview(&app, &a);
+  AddSessions(&app, &a);
+  AddReplay(&app, &a);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
-
-  if (*rep) {
-    if (!ra.all && ra.session.empty()) return Usage("replay: give --session ID or --all");
-    return RunReplay(ra);
+  if (*a.rep) {
+    if (!a.ra.all && a.ra.session.empty()) return Usage("replay: give --session ID or --all");
+    return RunReplay(a.ra);
   }
-  if (*sim && !so.all && so.participants.empty())
+  if (*a.sim && !a.so.all && a.so.participants.empty())
     return Usage("simulate: give --participant ID or --all");
-  if (*exp && !eo.all && eo.session_ids.empty())
+  if (*a.exp && !a.eo.all && a.eo.session_ids.empty())
     return Usage("sessions export: give session IDs or --all");
-
-  auto connected = Connect(conn);
+  if (!*a.sim && !*a.iv && !*a.list && !*a.show && !*a.exp) return kExitUsage;
+  auto connected = Connect(a.conn);
   if (std::holds_alternative<int>(connected)) return std::get<int>(connected);
-  HttpScreeningApi& api = *std::get<0>(connected);
-  Status s;
-  if (*sim) {
-    so.max_turns = sim_turns;
-    so.json = json;
-    so.quiet = quiet;
-    s = RunSimulate(api, so, std::cout, std::cerr);
-  } else if (*iv) {
-    io.max_turns = iv_turns;
-    io.json = json;
-    io.prompt = isatty(STDIN_FILENO) == 1;
-    // Ctrl-C ends the session cleanly instead of killing the client: the
-    // handler only sets a flag, and without SA_RESTART a blocked read of the
-    // next answer returns (EINTR), so RunInterview sees the flag at once.
-    struct sigaction sa {};
-    sa.sa_handler = [](int) { g_interrupted = 1; };
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    io.interrupted = &g_interrupted;
-    s = RunInterview(api, io, std::cin, std::cout, std::cerr);
-  } else if (*list) {
-    s = RunSessionsList(api, json, std::cout);
-  } else if (*show) {
-    s = RunSessionsShow(api, show_id, json, std::cout);
-  } else if (*exp) {
-    eo.json = json;
-    s = RunSessionsExport(api, eo, std::cout, std::cerr);
-  } else {
-    return kExitUsage;
-  }
+  const Status s = RunServerCommand(*std::get<0>(connected), &a);
   std::cout.flush();
   if (!s.ok()) return Fail(s);
   return kExitOk;
