@@ -274,86 +274,100 @@ Status CheckFolds(std::string_view field, int folds) {
 }
 
 // Fills empty grids with the defaults, sorts them and checks every value.
-Result<ClassifierOptions> Normalize(ClassifierOptions o) {
-  auto& lin = o.linear;
-  if (lin.c_grid.empty()) {
-    lin.c_grid = DefaultCGrid();
+// The linear kinds' options: the default C grid when empty, sorted and
+// unique; positive values, tolerance and valid fold counts.
+Status NormalizeLinear(LinearClassifierOptions* lin) {
+  if (lin->c_grid.empty()) {
+    lin->c_grid = DefaultCGrid();
   }
-  for (double c : lin.c_grid) {
+  for (double c : lin->c_grid) {
     if (!std::isfinite(c) || c <= 0) {
       return Status::InvalidArgument("classifier options: C grid value " +
                                      classifier_internal::JsonNumber(c) + " must be positive");
     }
   }
-  std::sort(lin.c_grid.begin(), lin.c_grid.end());
-  lin.c_grid.erase(std::unique(lin.c_grid.begin(), lin.c_grid.end()), lin.c_grid.end());
-  SCREENER_RETURN_IF_ERROR(CheckFolds("linear.inner_folds", lin.inner_folds));
-  SCREENER_RETURN_IF_ERROR(CheckFolds("linear.platt_folds", lin.platt_folds));
-  if (!std::isfinite(lin.tolerance) || lin.tolerance <= 0) {
+  std::sort(lin->c_grid.begin(), lin->c_grid.end());
+  lin->c_grid.erase(std::unique(lin->c_grid.begin(), lin->c_grid.end()), lin->c_grid.end());
+  SCREENER_RETURN_IF_ERROR(CheckFolds("linear.inner_folds", lin->inner_folds));
+  SCREENER_RETURN_IF_ERROR(CheckFolds("linear.platt_folds", lin->platt_folds));
+  if (!std::isfinite(lin->tolerance) || lin->tolerance <= 0) {
     return Status::InvalidArgument("classifier options: linear.tolerance must be positive");
   }
+  return Status::Ok();
+}
 
-  auto& rf = o.forest;
-  if (rf.trees_grid.empty()) {
-    rf.trees_grid = {100, 300};
+// The forest's grids (defaults when empty; depth 0 = unlimited sorts last,
+// so ties go to the simpler forest) and limits.
+Status NormalizeForest(RandomForestOptions* rf) {
+  if (rf->trees_grid.empty()) {
+    rf->trees_grid = {100, 300};
   }
-  if (rf.max_depth_grid.empty()) {
-    rf.max_depth_grid = {0, 5};
+  if (rf->max_depth_grid.empty()) {
+    rf->max_depth_grid = {0, 5};
   }
-  for (int t : rf.trees_grid) {
+  for (int t : rf->trees_grid) {
     if (t <= 0) {
       return Status::InvalidArgument("classifier options: forest trees must be > 0");
     }
   }
-  for (int d : rf.max_depth_grid) {
+  for (int d : rf->max_depth_grid) {
     if (d < 0) {
       return Status::InvalidArgument("classifier options: forest max_depth must be >= 0");
     }
   }
-  std::sort(rf.trees_grid.begin(), rf.trees_grid.end());
-  rf.trees_grid.erase(std::unique(rf.trees_grid.begin(), rf.trees_grid.end()), rf.trees_grid.end());
-  // Shallow first, unlimited (0) last, so ties go to the simpler forest.
+  std::sort(rf->trees_grid.begin(), rf->trees_grid.end());
+  rf->trees_grid.erase(std::unique(rf->trees_grid.begin(), rf->trees_grid.end()),
+                       rf->trees_grid.end());
   const auto depth_key = [](int d) { return d == 0 ? std::numeric_limits<int>::max() : d; };
-  std::sort(rf.max_depth_grid.begin(), rf.max_depth_grid.end(),
+  std::sort(rf->max_depth_grid.begin(), rf->max_depth_grid.end(),
             [&](int a, int b) { return depth_key(a) < depth_key(b); });
-  rf.max_depth_grid.erase(std::unique(rf.max_depth_grid.begin(), rf.max_depth_grid.end()),
-                          rf.max_depth_grid.end());
-  if (rf.min_samples_leaf < 1) {
+  rf->max_depth_grid.erase(std::unique(rf->max_depth_grid.begin(), rf->max_depth_grid.end()),
+                           rf->max_depth_grid.end());
+  if (rf->min_samples_leaf < 1) {
     return Status::InvalidArgument("classifier options: forest min_samples_leaf must be >= 1");
   }
-  if (rf.features_per_split < 0) {
+  if (rf->features_per_split < 0) {
     return Status::InvalidArgument("classifier options: forest features_per_split must be >= 0");
   }
-  SCREENER_RETURN_IF_ERROR(CheckFolds("forest.inner_folds", rf.inner_folds));
+  return CheckFolds("forest.inner_folds", rf->inner_folds);
+}
 
-  auto& mlp = o.mlp;
-  if (mlp.hidden_grid.empty()) {
-    mlp.hidden_grid = {16, 64};
+// The MLP's hidden-size grid (default when empty, sorted, unique) and its
+// training options.
+Status NormalizeMlp(MlpOptions* mlp) {
+  if (mlp->hidden_grid.empty()) {
+    mlp->hidden_grid = {16, 64};
   }
-  for (int h : mlp.hidden_grid) {
+  for (int h : mlp->hidden_grid) {
     if (h <= 0) {
       return Status::InvalidArgument("classifier options: mlp hidden sizes must be > 0");
     }
   }
-  std::sort(mlp.hidden_grid.begin(), mlp.hidden_grid.end());
-  mlp.hidden_grid.erase(std::unique(mlp.hidden_grid.begin(), mlp.hidden_grid.end()),
-                        mlp.hidden_grid.end());
-  if (mlp.epochs < 1) {
+  std::sort(mlp->hidden_grid.begin(), mlp->hidden_grid.end());
+  mlp->hidden_grid.erase(std::unique(mlp->hidden_grid.begin(), mlp->hidden_grid.end()),
+                         mlp->hidden_grid.end());
+  if (mlp->epochs < 1) {
     return Status::InvalidArgument("classifier options: mlp epochs must be >= 1");
   }
-  if (!std::isfinite(mlp.learning_rate) || mlp.learning_rate <= 0) {
+  if (!std::isfinite(mlp->learning_rate) || mlp->learning_rate <= 0) {
     return Status::InvalidArgument("classifier options: mlp learning_rate must be positive");
   }
-  if (!std::isfinite(mlp.weight_decay) || mlp.weight_decay < 0) {
+  if (!std::isfinite(mlp->weight_decay) || mlp->weight_decay < 0) {
     return Status::InvalidArgument("classifier options: mlp weight_decay must be >= 0");
   }
-  if (!(mlp.dropout >= 0 && mlp.dropout < 1)) {
+  if (!(mlp->dropout >= 0 && mlp->dropout < 1)) {
     return Status::InvalidArgument("classifier options: mlp dropout must be in [0, 1)");
   }
-  if (mlp.num_threads < 0) {
+  if (mlp->num_threads < 0) {
     return Status::InvalidArgument("classifier options: mlp num_threads must be >= 0");
   }
-  SCREENER_RETURN_IF_ERROR(CheckFolds("mlp.inner_folds", mlp.inner_folds));
+  return CheckFolds("mlp.inner_folds", mlp->inner_folds);
+}
+
+Result<ClassifierOptions> Normalize(ClassifierOptions o) {
+  SCREENER_RETURN_IF_ERROR(NormalizeLinear(&o.linear));
+  SCREENER_RETURN_IF_ERROR(NormalizeForest(&o.forest));
+  SCREENER_RETURN_IF_ERROR(NormalizeMlp(&o.mlp));
   return o;
 }
 
