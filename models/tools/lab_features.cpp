@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "common/hash.h"
@@ -11,6 +12,86 @@
 namespace screener {
 namespace {
 
+// The texts a fitting encoder kind is fitted on: every labelled
+// participant's (a feature export), or with fit_split K the training side of
+// split K only, which reproduces what `baselines` feeds its classifiers on
+// that split. Errors: kInvalidArgument for a split index out of range.
+Result<std::vector<std::string>> FitTexts(const ParticipantTexts& data, const SplitOptions& splits,
+                                          int fit_split) {
+  std::vector<std::string> texts;
+  if (fit_split < 0) {
+    for (const auto& t : data.texts) texts.insert(texts.end(), t.begin(), t.end());
+    return texts;
+  }
+  SCREENER_ASSIGN_OR_RETURN(std::vector<Split> sp, StratifiedShuffleSplits(data.labels, splits));
+  if (fit_split >= static_cast<int>(sp.size()))
+    return Status::InvalidArgument("--fit-split " + std::to_string(fit_split) +
+                                   " out of range (0.." + std::to_string(sp.size() - 1) + ")");
+  for (std::size_t p : sp[static_cast<std::size_t>(fit_split)].train)
+    texts.insert(texts.end(), data.texts[p].begin(), data.texts[p].end());
+  return texts;
+}
+
+// The encoder fitted (when its kind fits) in a temporary work directory that
+// is removed afterwards, and every participant's mean vector.
+Result<Matrix> EncodeMeans(const ParticipantTexts& data, EncoderSpec spec,
+                           const std::vector<std::string>& fit_texts, std::uint64_t fit_seed,
+                           std::unique_ptr<Encoder>* encoder) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "screener-features-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) return Status::IOError("cannot create a temporary directory");
+  spec.work_dir = tmpl;
+  auto enc = MakeAnyEncoder(spec, fit_texts, fit_seed);
+  std::error_code ec;
+  if (!enc.ok()) {
+    std::filesystem::remove_all(tmpl, ec);
+    return enc.status();
+  }
+  std::vector<std::size_t> all(data.ids.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto m = ParticipantMeans(data, **enc, all);
+  std::filesystem::remove_all(tmpl, ec);
+  *encoder = std::move(*enc);
+  return m;
+}
+
+// participant,label,<dimension names> and one row per participant (%.9g).
+std::string FeaturesCsv(const ParticipantTexts& data, const Encoder& encoder, const Matrix& m) {
+  std::string csv = "participant,label";
+  for (const std::string& n : encoder.dimension_names()) csv += "," + n;
+  csv += "\n";
+  char buf[32];
+  for (std::size_t p = 0; p < data.ids.size(); ++p) {
+    csv += data.ids[p] + (data.labels[p] ? ",MCI" : ",NL");
+    for (std::size_t d = 0; d < m.cols; ++d) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", m.at(p, d));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  return csv;
+}
+
+// The split indices as participant ids (format screener-splits, version 1).
+std::string SplitsJson(const ParticipantTexts& data, const SplitOptions& splits,
+                       const std::vector<Split>& sp) {
+  nlohmann::ordered_json j;
+  j["format"] = "screener-splits";
+  j["version"] = 1;
+  j["seed"] = splits.seed;
+  j["test_fraction"] = splits.test_fraction;
+  j["participants"] = data.ids;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Split& s : sp) {
+    nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
+                           te = nlohmann::ordered_json::array();
+    for (std::size_t i : s.train) tr.push_back(data.ids[i]);
+    for (std::size_t i : s.test) te.push_back(data.ids[i]);
+    list.push_back({{"train", tr}, {"test", te}});
+  }
+  j["splits"] = list;
+  return j.dump(2) + "\n";
+}
+
 int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
                 const EncoderFlags& files, const std::string& out, const std::string& splits_out,
                 const SplitOptions& splits, int fit_split, const std::string& catalogue) {
@@ -20,80 +101,26 @@ int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
   if (!corpus.ok()) return Fail(corpus.status());
   auto data = CollectParticipantTexts(*corpus);
   if (!data.ok()) return Fail(data.status());
-  EncoderSpec spec = files.Spec(encoder);
-  // Kinds that fit are fitted on every labelled participant (a feature
-  // export), or with --fit-split K on the training side of split K only, which
-  // reproduces what `baselines` feeds its classifiers on that split.
-  std::vector<std::string> all_texts;
-  if (fit_split < 0) {
-    for (const auto& t : data->texts) all_texts.insert(all_texts.end(), t.begin(), t.end());
-  } else {
-    auto sp = StratifiedShuffleSplits(data->labels, splits);
-    if (!sp.ok()) return Fail(sp.status());
-    if (fit_split >= static_cast<int>(sp->size()))
-      return Fail(Status::InvalidArgument("--fit-split " + std::to_string(fit_split) +
-                                          " out of range (0.." + std::to_string(sp->size() - 1) +
-                                          ")"));
-    for (std::size_t p : (*sp)[static_cast<std::size_t>(fit_split)].train)
-      all_texts.insert(all_texts.end(), data->texts[p].begin(), data->texts[p].end());
-  }
-  std::string tmpl = (std::filesystem::temp_directory_path() / "screener-features-XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) return Fail(Status::IOError("cannot create a temporary directory"));
-  spec.work_dir = tmpl;
+  auto fit_texts = FitTexts(*data, splits, fit_split);
+  if (!fit_texts.ok()) return Fail(fit_texts.status());
   // The fitting seed `baselines` derives for this encoder kind on split K.
   const std::uint64_t fit_seed =
       fit_split < 0 ? splits.seed
                     : DeriveSeed(DeriveSeed(splits.seed, static_cast<std::uint64_t>(fit_split)),
                                  Fnv1a64(encoder));
-  auto enc = MakeAnyEncoder(spec, all_texts, fit_seed);
-  std::error_code ec;
-  if (!enc.ok()) {
-    std::filesystem::remove_all(tmpl, ec);
-    return Fail(enc.status());
-  }
-  std::vector<std::size_t> all(data->ids.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  auto m = ParticipantMeans(*data, **enc, all);
-  std::filesystem::remove_all(tmpl, ec);
+  std::unique_ptr<Encoder> enc;
+  auto m = EncodeMeans(*data, files.Spec(encoder), *fit_texts, fit_seed, &enc);
   if (!m.ok()) return Fail(m.status());
-  std::string csv = "participant,label";
-  for (const std::string& n : (*enc)->dimension_names()) csv += "," + n;
-  csv += "\n";
-  char buf[32];
-  for (std::size_t p = 0; p < all.size(); ++p) {
-    csv += data->ids[p] + (data->labels[p] ? ",MCI" : ",NL");
-    for (std::size_t d = 0; d < m->cols; ++d) {
-      std::snprintf(buf, sizeof(buf), ",%.9g", m->at(p, d));
-      csv += buf;
-    }
-    csv += "\n";
-  }
-  Status st = WriteFileAtomically(out, csv);
+  Status st = WriteFileAtomically(out, FeaturesCsv(*data, *enc, *m));
   if (!st.ok()) return Fail(st);
-  std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), all.size(),
-              m->cols, (*enc)->id().c_str());
-  if (!splits_out.empty()) {
-    auto sp = StratifiedShuffleSplits(data->labels, splits);
-    if (!sp.ok()) return Fail(sp.status());
-    nlohmann::ordered_json j;
-    j["format"] = "screener-splits";
-    j["version"] = 1;
-    j["seed"] = splits.seed;
-    j["test_fraction"] = splits.test_fraction;
-    j["participants"] = data->ids;
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Split& s : *sp) {
-      nlohmann::ordered_json tr = nlohmann::ordered_json::array(),
-                             te = nlohmann::ordered_json::array();
-      for (std::size_t i : s.train) tr.push_back(data->ids[i]);
-      for (std::size_t i : s.test) te.push_back(data->ids[i]);
-      list.push_back({{"train", tr}, {"test", te}});
-    }
-    j["splits"] = list;
-    st = WriteFileAtomically(splits_out, j.dump(2) + "\n");
-    if (!st.ok()) return Fail(st);
-    std::printf("wrote %s: %zu splits\n", splits_out.c_str(), sp->size());
-  }
+  std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), data->ids.size(),
+              m->cols, enc->id().c_str());
+  if (splits_out.empty()) return kExitOk;
+  auto sp = StratifiedShuffleSplits(data->labels, splits);
+  if (!sp.ok()) return Fail(sp.status());
+  st = WriteFileAtomically(splits_out, SplitsJson(*data, splits, *sp));
+  if (!st.ok()) return Fail(st);
+  std::printf("wrote %s: %zu splits\n", splits_out.c_str(), sp->size());
   return kExitOk;
 }
 
