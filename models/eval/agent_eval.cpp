@@ -9,9 +9,9 @@
 
 #include "common/random.h"
 #include "common/stats.h"
+#include "models/eval/eval_common.h"
 #include "models/eval/parallel_splits.h"
 #include "models/learn/classifier.h"
-#include "models/learn/versions.h"
 
 namespace screener {
 namespace {
@@ -335,12 +335,7 @@ Status ValidateEvaluationOptions(const EvaluationOptions& options) {
     if (k < 1 || k > 1000)
       return Status::InvalidArgument("evaluate: k out of range: " + std::to_string(k));
   SCREENER_RETURN_IF_ERROR(ValidateDqnOptions(po.dqn));
-  if (po.classifier != "lr_l1" && po.classifier != "svm_l1" && po.classifier != "svm_l2")
-    return Status::InvalidArgument(
-        "evaluate: the agent's classifier must be linear (lr_l1, svm_l1, "
-        "svm_l2), got '" +
-        po.classifier + "'");
-  return Status::Ok();
+  return RequireLinearClassifier(po.classifier);
 }
 
 using ProgressFn = std::function<void(const std::string&, int, int)>;
@@ -612,21 +607,9 @@ void AddRankingAndTraining(const std::vector<SplitOutput>& outputs,
 EvaluationResult Provenance(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
                             const EncodedCorpus& corpus, const EvaluationOptions& options,
                             std::size_t split_count) {
-  const AgentPipelineOptions& po = options.pipeline;
   EvaluationResult r;
-  r.versions_json = VersionsJson().dump();
-  r.corpus_sha256 = corpus_in.transcripts_sha256;
-  r.catalogue_sha256 = catalogue.content_hash();
-  r.encoder_id = corpus.encoder_id;
-  r.options = {PipelineOptionsJson(po), po.profile, po.classifier,
-               std::string(MaskingName(po.dqn.masking))};
-  r.split_count = split_count;
-  r.test_fraction = options.splits.test_fraction;
-  r.seed = options.splits.seed;
-  r.ks = options.ks;
-  const std::vector<int> labels = AllLabels(corpus);
-  r.participants = corpus.participants.size();
-  r.mci = std::count(labels.begin(), labels.end(), 1);
+  FillProvenance(corpus_in, catalogue, corpus, options.pipeline, options.splits, split_count,
+                 options.ks, &r);
   r.unlabelled_skipped = corpus.unlabelled_skipped;
   return r;
 }

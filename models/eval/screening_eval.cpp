@@ -5,11 +5,11 @@
 #include <map>
 
 #include "common/random.h"
+#include "models/eval/eval_common.h"
 #include "models/eval/parallel_splits.h"
 #include "models/eval/screening_interview.h"
 #include "models/eval/screening_summary.h"
 #include "models/learn/classifier.h"
-#include "models/learn/versions.h"
 
 namespace screener {
 
@@ -195,12 +195,7 @@ Status Validate(const ScreeningEvalOptions& o) {
   for (int k : o.ks)
     if (k < 1 || k > 1000)
       return Status::InvalidArgument("evaluate: k out of range: " + std::to_string(k));
-  if (o.pipeline.classifier != "lr_l1" && o.pipeline.classifier != "svm_l1" &&
-      o.pipeline.classifier != "svm_l2")
-    return Status::InvalidArgument(
-        "evaluate: the classifier must be linear (lr_l1, svm_l1, "
-        "svm_l2), got '" +
-        o.pipeline.classifier + "'");
+  SCREENER_RETURN_IF_ERROR(RequireLinearClassifier(o.pipeline.classifier));
   if (o.protocols.empty()) return Status::InvalidArgument("evaluate: no protocol");
   for (std::size_t i = 0; i < o.protocols.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
@@ -235,25 +230,13 @@ Status AddSimulators(const ProgressFn& progress, Shared* sh) {
 ScreeningEvaluation Provenance(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
                                const EncodedCorpus& corpus, const ScreeningEvalOptions& o,
                                const Shared& sh, std::size_t split_count, EvalProtocol protocol) {
-  const AgentPipelineOptions& po = o.pipeline;
   ScreeningEvaluation r;
-  r.versions_json = VersionsJson().dump();
+  FillProvenance(corpus_in, catalogue, corpus, o.pipeline, o.splits, split_count, o.ks, &r);
   r.protocol = std::string(ProtocolName(protocol));
   r.respondent = protocol == EvalProtocol::kLive    ? o.live_name
                  : protocol == EvalProtocol::kPaper ? "each participant's own simulator"
                                                     : "the participants' real answers (restricted)";
-  r.corpus_sha256 = corpus_in.transcripts_sha256;
-  r.catalogue_sha256 = catalogue.content_hash();
-  r.encoder_id = corpus.encoder_id;
-  r.options = {PipelineOptionsJson(po), po.profile, po.classifier,
-               std::string(MaskingName(po.dqn.masking))};
-  r.split_count = split_count;
-  r.test_fraction = o.splits.test_fraction;
-  r.seed = o.splits.seed;
-  r.ks = o.ks;
   r.budget = sh.budget;
-  r.participants = corpus.participants.size();
-  for (const auto& p : corpus.participants) r.mci += p.label;
   r.policies = Policies(o, protocol);
   return r;
 }

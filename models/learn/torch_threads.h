@@ -1,8 +1,6 @@
-// Scoped libtorch intra-op thread count. Internal to screener_models.
+// Scoped libtorch intra-op thread count (no libtorch header here: callers
+// that only run work in such a scope need not include libtorch).
 #pragma once
-
-#include <dlfcn.h>
-#include <torch/torch.h>
 
 namespace screener {
 
@@ -13,25 +11,8 @@ namespace screener {
 // their first libtorch call meanwhile start from this count.
 class TorchThreadsScope {
  public:
-  explicit TorchThreadsScope(int threads) {
-    if (threads <= 0) return;
-    previous_ = torch::get_num_threads();
-    torch::set_num_threads(threads);
-    // libtorch computes matrix products in whatever BLAS libblas.so.3 is;
-    // OpenBLAS's pthread build keeps its own pool (one thread per core by
-    // default) that torch::set_num_threads does not reach. Single-threaded
-    // scopes run side by side on worker threads, so they ask OpenBLAS for one
-    // thread too (process-wide; not restored, since concurrent scopes would
-    // race). Other BLAS builds lack the symbol and are left alone.
-    if (threads == 1) {
-      using SetThreads = void (*)(int);
-      if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-        set(1);
-    }
-  }
-  ~TorchThreadsScope() {
-    if (previous_ > 0) torch::set_num_threads(previous_);
-  }
+  explicit TorchThreadsScope(int threads);
+  ~TorchThreadsScope();
   TorchThreadsScope(const TorchThreadsScope&) = delete;
   TorchThreadsScope& operator=(const TorchThreadsScope&) = delete;
 
