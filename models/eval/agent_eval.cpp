@@ -98,8 +98,8 @@ struct SplitContext {
   void RecordAtEveryK(const std::string& policy,
                       const std::vector<std::vector<double>>& histories) const {
     for (int k : sh->options->ks) {
-      std::vector<double> ps;
-      for (const auto& h : histories) ps.push_back(AtTurn(h, k));
+      std::vector<double> ps(histories.size());
+      for (std::size_t i = 0; i < histories.size(); ++i) ps[i] = AtTurn(histories[i], k);
       Record(policy, k, ps);
     }
   }
