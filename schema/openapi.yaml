@@ -294,11 +294,11 @@ components:
         response_text: {type: string, maxLength: 16384, description: required (non-empty) in live mode; ignored in simulated mode}
     Candidate:
       type: object
-      required: [id, q_value]
+      required: [id, value]
       additionalProperties: false
       properties:
         id: {type: string}
-        q_value: {type: number}
+        value: {type: number, description: "the served policy's value for this question (its kind: NextQuestion.value_kind)"}
     NextQuestion:
       type: object
       required: [done]
@@ -307,6 +307,8 @@ components:
         done: {type: boolean}
         turn: {type: integer, minimum: 1}
         question: {$ref: "#/components/schemas/Question"}
+        policy: {type: string, enum: [dqn, greedy, ranked], description: the bundle's served question policy}
+        value_kind: {type: string, enum: [q_value, expected_information], description: "what candidates' values are: the agent's Q-value (expected return in log-score units) or the expected information of the answer (nats)"}
         candidates:
           type: array
           maxItems: 3

@@ -19,9 +19,10 @@ json Next(const NextQuestionBody& n) {
   if (n.done) return j;
   j["turn"] = n.turn;
   j["question"] = Question(n.question);
+  j["policy"] = n.policy;
+  j["value_kind"] = n.value_kind;
   json cands = json::array();
-  for (const CandidateBody& c : n.candidates)
-    cands.push_back({{"id", c.id}, {"q_value", c.q_value}});
+  for (const CandidateBody& c : n.candidates) cands.push_back({{"id", c.id}, {"value", c.value}});
   j["candidates"] = cands;
   j["masked_categories"] = n.masked_categories;
   return j;
@@ -197,8 +198,8 @@ Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
   SCREENER_ASSIGN_OR_RETURN(
       json j, ParseObject(body, content_type, {"participant_ref", "mode", "simulator", "max_turns"},
                           false));
-  for (Status st : {ExpectString(j, "participant_ref"), ExpectString(j, "mode"),
-                    ExpectString(j, "simulator"), ExpectInteger(j, "max_turns")})
+  for (const Status& st : {ExpectString(j, "participant_ref"), ExpectString(j, "mode"),
+                           ExpectString(j, "simulator"), ExpectInteger(j, "max_turns")})
     SCREENER_RETURN_IF_ERROR(st);
   if (!j.contains("participant_ref"))
     return Status::InvalidArgument("field 'participant_ref' is required");
@@ -213,7 +214,7 @@ Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
 Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type) {
   SCREENER_ASSIGN_OR_RETURN(
       json j, ParseObject(body, content_type, {"turn", "question_id", "response_text"}, false));
-  for (Status st :
+  for (const Status& st :
        {ExpectInteger(j, "turn"), ExpectString(j, "question_id"), ExpectString(j, "response_text")})
     SCREENER_RETURN_IF_ERROR(st);
   if (!j.contains("turn") || !j.contains("question_id"))

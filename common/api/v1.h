@@ -32,9 +32,11 @@ struct QuestionBody {
   std::string id, text, category;
 };
 
+// A candidate next question with the served policy's value for it (what
+// the value is: NextQuestionBody::value_kind).
 struct CandidateBody {
   std::string id;
-  float q_value = 0;  // the agent's Q-value (reward units)
+  double value = 0;
 };
 
 // GET /v1/sessions/{id}/next-question. When `done`, only {"done": true}.
@@ -42,6 +44,10 @@ struct NextQuestionBody {
   bool done = false;
   int turn = 0;
   QuestionBody question;
+  // The bundle's served policy ("dqn", "greedy", "ranked") and what its
+  // candidates' values are: "q_value" (dqn: expected return, log-score
+  // units) or "expected_information" (greedy, ranked: nats).
+  std::string policy, value_kind;
   std::vector<CandidateBody> candidates;
   std::vector<std::string> masked_categories;
 };

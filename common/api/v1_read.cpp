@@ -106,7 +106,7 @@ Status ReadCandidates(const FieldReader& r, NextQuestionBody* n) {
     SCREENER_RETURN_IF_ERROR(cr.Check());
     CandidateBody body;
     SCREENER_RETURN_IF_ERROR(cr.String("id", true, &body.id));
-    SCREENER_RETURN_IF_ERROR(cr.Number("q_value", true, &body.q_value));
+    SCREENER_RETURN_IF_ERROR(cr.Number("value", true, &body.value));
     n->candidates.push_back(std::move(body));
   }
   SCREENER_ASSIGN_OR_RETURN(const json* masked, r.Array("masked_categories", false));
@@ -127,6 +127,8 @@ Result<NextQuestionBody> ReadNext(const json& j) {
   const json* q = r.Find("question");
   if (q == nullptr || !q->is_object()) return r.Error("question", "an object");
   SCREENER_ASSIGN_OR_RETURN(n.question, ReadQuestion(*q));
+  SCREENER_RETURN_IF_ERROR(r.String("policy", false, &n.policy));
+  SCREENER_RETURN_IF_ERROR(r.String("value_kind", false, &n.value_kind));
   SCREENER_RETURN_IF_ERROR(ReadCandidates(r, &n));
   return n;
 }

@@ -26,8 +26,7 @@ void Rescale(const ResponseScaler& target, EncodedCorpus* corpus) {
 }
 
 SplitModels BundleModels(const Bundle& bundle) {
-  SplitModels m{*bundle.answer_model, StopRuleFit{},       bundle.scorer,
-                bundle.policy,        bundle.mean_summary, 0.0};
+  SplitModels m{*bundle.answer_model, StopRuleFit{}, bundle.policy, 0.0, bundle.agent_horizon};
   m.stop.rule = bundle.stop_rule;
   int mci = 0;
   for (const BundleParticipant& p : bundle.participants) mci += p.label;
@@ -73,7 +72,7 @@ ScreeningEvaluation Provenance(const Bundle& bundle, const Corpus& corpus_in,
   r.budget = *std::max_element(ks.begin(), ks.end());
   r.participants = corpus.participants.size();
   for (const EncodedParticipant& p : corpus.participants) r.mci += p.label;
-  r.policies = {"dqn", "greedy", "ranked", "random", "corpus"};
+  r.policies = {"dqn", "greedy", "ranked", "random", "corpus", "served"};
   return r;
 }
 
@@ -91,25 +90,21 @@ Result<ScreeningEvaluation> RunBundleEvaluation(const Bundle& bundle, const Corp
   Rescale(bundle.scaler, &corpus);
   const SplitModels models = BundleModels(bundle);
   ScreeningEvaluation r = Provenance(bundle, corpus_in, catalogue, corpus, ks, options.seed);
-  EnvironmentOptions eo = bundle.environment;
-  eo.max_turns = r.budget;
-  SCREENER_ASSIGN_OR_RETURN(
-      DialogueEnvironment env,
-      DialogueEnvironment::Create(catalogue, bundle.scorer, corpus.dim, bundle.mean_summary.size(),
-                                  bundle.greeting, eo));
   std::vector<std::size_t> everyone(corpus.participants.size());
   for (std::size_t i = 0; i < everyone.size(); ++i) everyone[i] = i;
   const CorpusRespondent respondent(&corpus, everyone, catalogue.size());
-  const InterviewContext cx{&catalogue, bundle.encoder.get(), &corpus.scaler, &respondent, &models,
-                            &env,       bundle.greeting,      r.budget};
+  const InterviewContext cx{&catalogue, bundle.encoder.get(), &corpus.scaler, &respondent,
+                            &models,    bundle.greeting,      r.budget};
   SplitOutput out;
   out.base_rate = models.base_rate;
   out.rule = models.stop;
   out.labels = corpus.Labels(everyone);
   for (std::size_t p = 0; p < r.policies.size(); ++p) {
+    if (r.policies[p] == "served") continue;
     SCREENER_ASSIGN_OR_RETURN(out.interviews[r.policies[p]],
                               RunPolicyInterviews(cx, r.policies[p], DeriveSeed(options.seed, p)));
   }
+  out.interviews["served"] = out.interviews.at(bundle.served_policy);
   ScreeningEvalOptions so;
   so.ece_bins = options.ece_bins;
   SummariseScreening({out}, catalogue, so, &r);

@@ -4,7 +4,8 @@
 // first. The restricted protocol: every person of the corpus is interviewed
 // with their real answers by every policy the bundle can serve (dqn: its
 // agent; greedy, ranked and random: its answer model; corpus: the real
-// order), scored by the bundle's answer model, stopped by its stop rule.
+// order; served: a copy of the rows of the policy the bundle serves), scored
+// by the bundle's answer model, stopped by its stop rule.
 // Nothing is refitted: the corpus is encoded with the bundle's encoder and
 // scaled with the bundle's scaler. The document has one "split" holding
 // every person, so sd over splits is 0 and there are no paired differences

@@ -86,7 +86,7 @@ std::string StopTable(const ScreeningEvaluation& e) {
                     Fmt("%.1f", s.mean_questions), Fmt("%.1f", s.questions_saved),
                     F3(s.advised_accuracy_at_stop) + " / " + F3(s.advised_accuracy_at_budget),
                     F3(s.accuracy_with_stops) + " / " + F3(s.accuracy_at_budget),
-                    F3(s.auc_with_stops)});
+                    F3(s.auc_with_stops), F3(s.ranked_auc_at_mean_questions)});
   std::string rules;
   for (const SplitStopRule& r : e.stop_rules)
     rules += (rules.empty() ? "" : ", ") +
@@ -95,10 +95,27 @@ std::string StopTable(const ScreeningEvaluation& e) {
   return "## Early stops (rule fitted per split on the training side)\n\nRules per split "
          "(confidence@min answers): " +
          rules + ".\n\n" +
-         Table({"policy", "advised", "≥5 early", "questions", "saved",
-                "advised: acc at stop / at T", "all: acc with stops / at T", "AUC with stops"},
-               rows) +
+         Table(
+             {"policy", "advised", "≥5 early", "questions", "saved", "advised: acc at stop / at T",
+              "all: acc with stops / at T", "AUC with stops", "ranked AUC at as many questions"},
+             rows) +
          "\n";
+}
+
+std::string SelectionSection(const ScreeningEvaluation& e) {
+  if (e.selections.empty()) return "";
+  std::vector<std::vector<std::string>> rows;
+  for (const SplitSelection& s : e.selections) {
+    std::string scores;
+    for (const PolicyScore& p : s.selection.scores)
+      scores += (scores.empty() ? "" : ", ") + p.policy + " " + F3(p.auc);
+    rows.push_back({std::to_string(s.split), s.selection.policy, scores});
+  }
+  return "## The served policy per split\n\nChosen on the split's training people only (" +
+         e.selections.front().selection.protocol + " protocol, " +
+         std::to_string(e.selections.front().selection.folds) + " folds, AUC after " +
+         std::to_string(e.selections.front().selection.k) + " questions):\n\n" +
+         Table({"split", "served", "training-side AUC"}, rows) + "\n";
 }
 
 std::string YieldSection(const ScreeningEvaluation& e) {
@@ -117,7 +134,7 @@ std::string RenderScreeningMarkdown(const ScreeningEvaluation& e) {
   return Heading(e) + MetricTable(e, "AUC (mean ± sd over splits)", AucCell) +
          MetricTable(e, "Brier score / Brier skill vs the base rate (pooled)", SkillCell) +
          MetricTable(e, "Expected calibration error (pooled, 10 bins)", EceCell) + PairedTable(e) +
-         StopTable(e) + YieldSection(e);
+         StopTable(e) + SelectionSection(e) + YieldSection(e);
 }
 
 }  // namespace screener

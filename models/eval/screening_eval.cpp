@@ -7,9 +7,11 @@
 #include "common/random.h"
 #include "models/eval/eval_common.h"
 #include "models/eval/parallel_splits.h"
+#include "models/eval/policy_selection.h"
 #include "models/eval/screening_interview.h"
 #include "models/eval/screening_summary.h"
 #include "models/learn/classifier.h"
+#include "models/trainer/evidence_agent.h"
 
 namespace screener {
 
@@ -43,8 +45,7 @@ struct Shared {
   const ScreeningEvalOptions* options = nullptr;
   std::size_t greeting = 0;
   int budget = 0;
-  std::vector<std::optional<UserSimulator>> simulators;  // empty unless needed
-  std::vector<std::vector<float>> summaries;             // per participant, with simulators
+  std::vector<std::optional<UserSimulator>> simulators;  // the paper protocol's, else empty
 };
 
 std::vector<std::string> Policies(const ScreeningEvalOptions& o, EvalProtocol protocol) {
@@ -52,50 +53,38 @@ std::vector<std::string> Policies(const ScreeningEvalOptions& o, EvalProtocol pr
   if (o.dqn) p.push_back("dqn");
   p.insert(p.end(), {"greedy", "ranked", "random"});
   if (protocol == EvalProtocol::kRestricted) p.push_back("corpus");
+  if (protocol == EvalProtocol::kLive && !o.oracle_weights.empty()) p.push_back("oracle");
+  if (o.select) p.push_back("served");
   return p;
 }
 
-// Classifier seed as in the baselines harness (DeriveSeed(split, 200 + c)).
-std::uint64_t ScorerSeed(const std::string& classifier, std::uint64_t split_seed) {
-  const auto& names = ClassifierNames();
-  const auto c =
-      static_cast<std::uint64_t>(std::find(names.begin(), names.end(), classifier) - names.begin());
-  return DeriveSeed(split_seed, 200 + c);
-}
-
-std::vector<float> MeanSummary(const Shared& sh, const std::vector<std::size_t>& train) {
-  std::vector<float> mean(static_cast<std::size_t>(sh.options->pipeline.simulator.hidden), 0.0f);
-  if (sh.summaries.empty()) return mean;
-  for (std::size_t p : train)
-    for (std::size_t j = 0; j < mean.size(); ++j) mean[j] += sh.summaries[p][j];
-  for (float& v : mean) v /= static_cast<float>(train.size());
-  return mean;
-}
-
-Result<DialogueEnvironment> MakeEnvironment(const Shared& sh, const MciScorer& scorer) {
-  const AgentPipelineOptions& po = sh.options->pipeline;
-  EnvironmentOptions eo = po.environment;
-  eo.max_turns = sh.budget;
-  return DialogueEnvironment::Create(*sh.catalogue, scorer, sh.corpus->dim,
-                                     static_cast<std::size_t>(po.simulator.hidden), sh.greeting,
-                                     eo);
-}
-
-// The agent with budget T, trained in the training people's simulators.
-Result<QPolicy> TrainSplitAgent(const Shared& sh, const Split& split, DialogueEnvironment* env,
+// The agent on the serving-time state, trained against virtual participants
+// of bootstrap refits of the split's answer model (evidence_agent.h).
+Result<QPolicy> TrainSplitAgent(const Shared& sh, const Split& split, const SplitModels& m,
                                 std::uint64_t split_seed) {
-  std::vector<AgentParticipant> train;
-  for (std::size_t p : split.train) {
-    AgentParticipant ap;
-    ap.env.simulator = &*sh.simulators[p];
-    ap.env.summary = sh.summaries[p];
-    ap.env.label = sh.corpus->participants[p].label;
-    ap.corpus_questions = CorpusQuestionSequences(sh.corpus->participants[p], *sh.catalogue);
-    train.push_back(std::move(ap));
-  }
-  return TrainAgent(env, train, sh.options->pipeline.dqn,
-                    DeriveSeed(split_seed, 300 + static_cast<std::uint64_t>(sh.budget)), nullptr,
-                    nullptr);
+  const ScreeningEvalOptions& o = *sh.options;
+  SCREENER_ASSIGN_OR_RETURN(std::vector<AnswerModel::Parameters> respondents,
+                            BootstrapScoreModels(*sh.corpus, split.train, m.model, o.answer_model,
+                                                 o.agent_respondents, DeriveSeed(split_seed, 600)));
+  EvidenceAgentOptions ao = o.agent;
+  ao.budget = sh.budget;
+  return TrainEvidenceAgent(m.model, respondents, *sh.catalogue, sh.greeting, m.base_rate, ao,
+                            DeriveSeed(split_seed, 300 + static_cast<std::uint64_t>(sh.budget)),
+                            nullptr);
+}
+
+PolicySelectionOptions SelectionOptions(const Shared& sh) {
+  const ScreeningEvalOptions& o = *sh.options;
+  PolicySelectionOptions so;
+  so.candidates = o.dqn ? std::vector<std::string>{"dqn", "greedy", "ranked"}
+                        : std::vector<std::string>{"greedy", "ranked"};
+  so.folds = o.select_folds;
+  so.k = o.select_k;
+  so.answer_model = o.answer_model;
+  so.agent = o.agent;
+  so.agent.budget = sh.budget;
+  so.agent_respondents = o.agent_respondents;
+  return so;
 }
 
 Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::uint64_t seed) {
@@ -107,17 +96,17 @@ Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::ui
   StopRuleFitOptions so = o.stop_rule;
   so.budget = sh.budget + 1;
   SCREENER_ASSIGN_OR_RETURN(StopRuleFit stop, FitStopRule(report.paths, so));
-  SCREENER_ASSIGN_OR_RETURN(MciScorer scorer,
-                            FitScorer(*sh.corpus, split.train, o.pipeline.classifier,
-                                      ScorerSeed(o.pipeline.classifier, seed)));
-  SplitModels m{std::move(model), stop, std::move(scorer), std::nullopt, {}, 0.0};
-  m.mean_summary = MeanSummary(sh, split.train);
+  SplitModels m{std::move(model), stop, std::nullopt, 0.0, sh.budget};
   const std::vector<int> y = sh.corpus->Labels(split.train);
   m.base_rate = static_cast<double>(std::count(y.begin(), y.end(), 1)) / y.size();
   if (o.dqn) {
-    SCREENER_ASSIGN_OR_RETURN(DialogueEnvironment env, MakeEnvironment(sh, m.scorer));
-    SCREENER_ASSIGN_OR_RETURN(QPolicy agent, TrainSplitAgent(sh, split, &env, seed));
+    SCREENER_ASSIGN_OR_RETURN(QPolicy agent, TrainSplitAgent(sh, split, m, seed));
     m.agent = std::move(agent);
+  }
+  if (o.select) {
+    SCREENER_ASSIGN_OR_RETURN(
+        m.selection, SelectPolicy(*sh.corpus, split.train, *sh.catalogue, *sh.encoder, sh.greeting,
+                                  SelectionOptions(sh), DeriveSeed(seed, 700)));
   }
   return m;
 }
@@ -146,19 +135,22 @@ Result<SplitOutput> RunProtocol(const Shared& sh, const Split& split, std::size_
   const std::uint64_t seed = DeriveSeed(sh.options->splits.seed, index);
   SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<Respondent> respondent,
                             SplitRespondent(sh, split, index, protocol));
-  SCREENER_ASSIGN_OR_RETURN(DialogueEnvironment env, MakeEnvironment(sh, models.scorer));
-  const InterviewContext cx{sh.catalogue, sh.encoder, &sh.corpus->scaler, respondent.get(),
-                            &models,      &env,       sh.greeting,        sh.budget};
+  const InterviewContext cx{
+      sh.catalogue, sh.encoder,  &sh.corpus->scaler, respondent.get(),
+      &models,      sh.greeting, sh.budget,          &sh.options->oracle_weights};
   SplitOutput out;
   out.split = index;
   out.base_rate = models.base_rate;
   out.rule = models.stop;
+  out.selection = models.selection;
   for (std::size_t i = 0; i < respondent->size(); ++i) out.labels.push_back(respondent->label(i));
   const std::vector<std::string> policies = Policies(*sh.options, protocol);
   for (std::size_t p = 0; p < policies.size(); ++p) {
+    if (policies[p] == "served") continue;  // a copy of the chosen policy's, below
     SCREENER_ASSIGN_OR_RETURN(out.interviews[policies[p]],
                               RunPolicyInterviews(cx, policies[p], DeriveSeed(seed, 400 + p)));
   }
+  if (models.selection) out.interviews["served"] = out.interviews.at(models.selection->policy);
   return out;
 }
 
@@ -207,23 +199,23 @@ Status Validate(const ScreeningEvalOptions& o) {
   if (live && !o.live_respondent)
     return Status::InvalidArgument(
         "evaluate: the live protocol needs a generator (the corpus has no truth.json)");
+  if (o.select && (o.select_folds < 2 || o.select_k < 1))
+    return Status::InvalidArgument("evaluate: selection needs at least 2 folds and k >= 1");
   if (o.ece_bins < 1) return Status::InvalidArgument("evaluate: ece bins must be at least 1");
   return ValidateDqnOptions(o.pipeline.dqn);
 }
 
-// Simulators (and summaries) on every conversation, when dqn or paper needs them.
+// Simulators on every conversation, when the paper protocol needs them.
 Status AddSimulators(const ProgressFn& progress, Shared* sh) {
   const ScreeningEvalOptions& o = *sh->options;
   const bool paper =
       std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kPaper) != o.protocols.end();
-  if (!o.dqn && !paper) return Status::Ok();
+  if (!paper) return Status::Ok();
   SCREENER_ASSIGN_OR_RETURN(sh->simulators,
                             TrainSimulators(*sh->corpus, sh->catalogue->size(), o.pipeline, nullptr,
                                             [&](int d, int t) { progress("simulators", d, t); }));
-  for (const auto& sim : sh->simulators) {
+  for (const auto& sim : sh->simulators)
     if (!sim) return Status::FailedPrecondition("evaluate: a participant without a simulator");
-    sh->summaries.push_back(SimulatorSummary(*sim, o.pipeline, sh->greeting));
-  }
   return Status::Ok();
 }
 
@@ -248,6 +240,10 @@ Result<std::vector<ScreeningEvaluation>> RunScreeningEvaluation(
     const ScreeningEvalOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   SCREENER_RETURN_IF_ERROR(Validate(options));
+  if (!options.oracle_weights.empty() && options.oracle_weights.size() != catalogue.size())
+    return Status::InvalidArgument("evaluate: oracle weights for " +
+                                   std::to_string(options.oracle_weights.size()) +
+                                   " questions, catalogue has " + std::to_string(catalogue.size()));
   const ProgressFn progress = [&](const std::string& stage, int d, int t) {
     if (options.progress) options.progress(stage, d, t);
   };

@@ -5,16 +5,20 @@
 //
 // Per stratified shuffle split (models/learn/splits.h), on training people
 // only: the partial-interview answer model and its stop rule
-// (models/trainer/answer_model_fit.h, stop_rule_fit.h), and, for dqn, the
-// MCI scorer and an agent with budget T = max k trained in simulators of
-// the training people (as `screener-lab train` does). Then every test person
+// (models/trainer/answer_model_fit.h, stop_rule_fit.h), and, for dqn, an
+// agent with budget T = max k on the serving-time state, trained against
+// virtual participants of bootstrap refits of that answer model
+// (models/trainer/evidence_agent.h). Then every test person
 // of the split's respondent (respondent.h) is interviewed by every policy
 // up to T questions after the opening (the greeting):
 //   dqn     the agent (goodbye masked: stopping is the stop rule's job);
 //   greedy  the largest expected information given the answers so far;
 //   ranked  the training side's order of expected information before any answer;
 //   random  uniformly random allowed questions (seeded per split);
-//   corpus  the interviewer's real order (restricted protocol only).
+//   corpus  the interviewer's real order (restricted protocol only);
+//   oracle  the caller's reference ranking (live only, options.oracle_weights);
+//   served  the policy chosen on the split's training people by
+//           policy_selection.h (restricted protocol, held-out folds).
 // Every policy asks only allowed questions: the method's policy mask, no
 // repeats, nothing the respondent cannot answer. P(MCI) after k questions
 // is the answer model's for every policy, so rows differ only by the
@@ -41,6 +45,7 @@
 #include "models/learn/splits.h"
 #include "models/trainer/agent_pipeline.h"
 #include "models/trainer/answer_model_fit.h"
+#include "models/trainer/evidence_agent.h"
 #include "models/trainer/stop_rule_fit.h"
 
 namespace screener {
@@ -59,8 +64,23 @@ struct ScreeningEvalOptions {
   // paper build their own from the corpus). `live_name` describes it.
   RespondentFactory live_respondent;
   std::string live_name;
+  // A reference ranking for the live protocol only, reported as policy
+  // `oracle` (catalogue order, larger first: the generator's own diagnostic
+  // weights, handed in by screener-lab). A ceiling to read the other rows
+  // against, never a candidate: nothing is fitted or chosen from it. Empty:
+  // no oracle row.
+  std::vector<double> oracle_weights;
   std::vector<int> ks = {1, 3, 5, 7, 10, 15, 20, 25, 30, 35};
-  bool dqn = true;  // train and run the agent
+  bool dqn = true;             // train and run the agent
+  EvidenceAgentOptions agent;  // its training (budget is set to T)
+  int agent_respondents = 16;  // bootstrap score models it is trained against
+  // Choose the served policy inside each split's training people as
+  // `screener-lab train` does (policy_selection.h) and report it as policy
+  // `served` (its interviews are the chosen policy's). Candidates: dqn (when
+  // `dqn`), greedy, ranked.
+  bool select = true;
+  int select_folds = 3;
+  int select_k = 5;
   AnswerModelOptions answer_model;
   StopRuleFitOptions stop_rule;     // budget is set to T + 1 answers
   std::vector<int> reliability_ks;  // default {1, 5, T}

@@ -9,11 +9,8 @@ namespace {
 // The state of one interview in progress.
 class InterviewRun {
  public:
-  InterviewRun(const InterviewContext& cx, std::size_t person)
-      : cx_(cx), person_(person), occurrences_(cx.catalogue->size(), 0) {
-    participant_.summary = cx.models->mean_summary;
-    cx_.env->Begin(&participant_);
-  }
+  InterviewRun(const InterviewContext& cx, std::size_t person, EvidenceState state)
+      : cx_(cx), person_(person), occurrences_(cx.catalogue->size(), 0), state_(std::move(state)) {}
 
   bool Askable(std::size_t q) const { return cx_.respondent->Askable(person_, q, occurrences_[q]); }
   // The greeting, else the person's real opening, else (nothing answerable)
@@ -21,12 +18,13 @@ class InterviewRun {
   Status Open();
   // Asks `q`; records P(MCI) after it.
   Status Ask(std::size_t q);
-  // Questions allowed now: the environment's mask, no goodbye, askable.
+  // Questions allowed now: the agent state's mask (policy mask, no
+  // repeats, no goodbye), askable.
   std::vector<unsigned char> Allowed() const;
   Interview Finish();
 
-  const AnswerModel::Evidence& evidence() const { return evidence_; }
-  const DialogueEnvironment& env() const { return *cx_.env; }
+  const AnswerModel::Evidence& evidence() const { return state_.evidence(); }
+  const EvidenceState& state() const { return state_; }
   std::size_t person() const { return person_; }
   int asked() const { return static_cast<int>(trace_.questions.size()); }
 
@@ -36,9 +34,8 @@ class InterviewRun {
 
   const InterviewContext& cx_;
   std::size_t person_;
-  EnvParticipant participant_;
   std::vector<int> occurrences_;
-  AnswerModel::Evidence evidence_;
+  EvidenceState state_;
   Interview trace_;
 };
 
@@ -60,12 +57,10 @@ Result<std::vector<float>> InterviewRun::AnswerVector(std::size_t q, int turn) {
 }
 
 void InterviewRun::Record(std::size_t q, const std::vector<float>& v) {
-  const AnswerModel& m = cx_.models->model;
-  evidence_ = m.Add(evidence_, q, m.Score(q, v.data()));
+  state_.Record(q, cx_.models->model.Score(q, v.data()));
   ++occurrences_[q];
-  cx_.env->Observe(q, v.data());
-  trace_.p_mci.push_back(m.ProbabilityMci(evidence_));
-  trace_.answers.push_back(evidence_.answers);
+  trace_.p_mci.push_back(state_.p_mci());
+  trace_.answers.push_back(state_.evidence().answers);
 }
 
 Status InterviewRun::Open() {
@@ -73,9 +68,8 @@ Status InterviewRun::Open() {
   if (!Askable(q)) {
     const std::vector<std::size_t> order = cx_.respondent->CorpusOrder(person_);
     if (order.empty() || !Askable(order.front())) {
-      const std::vector<float> zero(cx_.scaler->dim(), 0.0f);
-      cx_.env->Observe(cx_.greeting, zero.data());
-      trace_.p_mci.push_back(cx_.models->model.ProbabilityMci(evidence_));
+      state_.MarkAsked(cx_.greeting);
+      trace_.p_mci.push_back(state_.p_mci());
       trace_.answers.push_back(0);
       return Status::Ok();
     }
@@ -94,8 +88,7 @@ Status InterviewRun::Ask(std::size_t q) {
 }
 
 std::vector<unsigned char> InterviewRun::Allowed() const {
-  std::vector<unsigned char> mask = cx_.env->mask();
-  mask[cx_.env->goodbye()] = 0;
+  std::vector<unsigned char> mask = state_.Mask();
   for (std::size_t q = 0; q < mask.size(); ++q)
     if (mask[q] && !Askable(q)) mask[q] = 0;
   return mask;
@@ -116,13 +109,13 @@ std::optional<std::size_t> Choose(const InterviewRun& run, const std::string& po
     const std::vector<std::size_t> order = cx.respondent->CorpusOrder(run.person());
     while (++*corpus_pos < order.size()) {
       const std::size_t q = order[*corpus_pos];
-      if (q != cx.env->goodbye() && run.Askable(q)) return q;
+      if (q != cx.catalogue->goodbye_index() && run.Askable(q)) return q;
     }
     return std::nullopt;
   }
   const std::vector<unsigned char> mask = run.Allowed();
   if (std::find(mask.begin(), mask.end(), 1) == mask.end()) return std::nullopt;
-  if (policy == "dqn") return cx.models->agent->Greedy(run.env().state().data(), mask.data());
+  if (policy == "dqn") return cx.models->agent->Greedy(run.state().Features().data(), mask.data());
   const std::vector<PolicyCandidate> c = chooser->Choose(run.evidence(), mask, 1);
   if (c.empty()) return std::nullopt;
   return c.front().question;
@@ -132,7 +125,10 @@ std::optional<std::size_t> Choose(const InterviewRun& run, const std::string& po
 
 Result<Interview> RunInterview(const InterviewContext& cx, const std::string& policy,
                                QuestionPolicy* chooser, std::size_t i) {
-  InterviewRun run(cx, i);
+  SCREENER_ASSIGN_OR_RETURN(
+      EvidenceState state,
+      EvidenceState::Create(*cx.catalogue, &cx.models->model, cx.models->horizon));
+  InterviewRun run(cx, i, std::move(state));
   SCREENER_RETURN_IF_ERROR(run.Open());
   std::size_t corpus_pos = 0;
   while (run.asked() < cx.budget) {
@@ -143,13 +139,33 @@ Result<Interview> RunInterview(const InterviewContext& cx, const std::string& po
   return run.Finish();
 }
 
+namespace {
+
+// The reference ranking (larger weight first) as a fixed order.
+Result<RankedPolicy> OraclePolicy(const std::vector<double>& weights) {
+  std::vector<PolicyCandidate> order;
+  for (std::size_t q = 0; q < weights.size(); ++q) order.push_back({q, weights[q]});
+  std::stable_sort(
+      order.begin(), order.end(),
+      [](const PolicyCandidate& a, const PolicyCandidate& b) { return a.value > b.value; });
+  return RankedPolicy::FromOrder(std::move(order));
+}
+
+}  // namespace
+
 Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
                                                    const std::string& policy, std::uint64_t seed) {
   GreedyPolicy greedy(&cx.models->model);
   RankedPolicy ranked = RankedPolicy::FromModel(cx.models->model);
   RandomPolicy random(seed);
-  QuestionPolicy* chooser = policy == "greedy"   ? static_cast<QuestionPolicy*>(&greedy)
-                            : policy == "ranked" ? static_cast<QuestionPolicy*>(&ranked)
+  if (policy == "oracle") {
+    if (cx.oracle_weights == nullptr)
+      return Status::InvalidArgument("oracle: no reference weights");
+    SCREENER_ASSIGN_OR_RETURN(ranked, OraclePolicy(*cx.oracle_weights));
+  }
+  QuestionPolicy* chooser = policy == "greedy" ? static_cast<QuestionPolicy*>(&greedy)
+                            : policy == "ranked" || policy == "oracle"
+                                ? static_cast<QuestionPolicy*>(&ranked)
                             : policy == "random" ? static_cast<QuestionPolicy*>(&random)
                                                  : nullptr;
   std::vector<Interview> out;

@@ -2,8 +2,8 @@
 // fitted models, one interview of one person by one policy, and what a split
 // hands to the summary (screening_summary.h).
 //
-// Thread-safety: an InterviewContext and its environment belong to one
-// split's worker; the models and respondent are read-only.
+// Thread-safety: an InterviewContext belongs to one split's worker; the
+// models and respondent are read-only.
 #pragma once
 
 #include <cstddef>
@@ -16,11 +16,12 @@
 #include "common/catalogue.h"
 #include "common/status.h"
 #include "models/agent/answer_model.h"
-#include "models/agent/dialogue_env.h"
+#include "models/agent/evidence_state.h"
 #include "models/agent/mci_scorer.h"
 #include "models/agent/q_policy.h"
 #include "models/agent/question_policy.h"
 #include "models/eval/respondent.h"
+#include "models/runtime/bundle_manifest.h"
 #include "models/text/encoder.h"
 #include "models/text/response_scaler.h"
 #include "models/trainer/stop_rule_fit.h"
@@ -31,10 +32,12 @@ namespace screener {
 struct SplitModels {
   AnswerModel model;
   StopRuleFit stop;
-  MciScorer scorer;              // the agent's state
-  std::optional<QPolicy> agent;  // dqn
-  std::vector<float> mean_summary;
-  double base_rate = 0;  // MCI share of the training people
+  std::optional<QPolicy> agent;  // dqn, on the serving-time state (evidence_state.h)
+  double base_rate = 0;          // MCI share of the training people
+  int horizon = 35;              // the agent's training budget (its state's scale)
+  // The served policy chosen on this split's training people
+  // (policy_selection.h); unset when the evaluation does not select.
+  std::optional<PolicySelection> selection;
 };
 
 // One interview: after k = 0..budget questions (k = 0: the opening alone),
@@ -52,9 +55,9 @@ struct InterviewContext {
   const ResponseScaler* scaler;
   const Respondent* respondent;
   const SplitModels* models;
-  DialogueEnvironment* env;  // reused: Begin() per interview
   std::size_t greeting;
   int budget;
+  const std::vector<double>* oracle_weights = nullptr;  // policy "oracle"'s ranking
 };
 
 // Interviews person `i` with `policy` ("dqn", "corpus", or the name of
@@ -64,7 +67,8 @@ Result<Interview> RunInterview(const InterviewContext& cx, const std::string& po
                                QuestionPolicy* chooser, std::size_t i);
 
 // Every person of cx.respondent interviewed by `policy` ("dqn", "greedy",
-// "ranked", "random" seeded with `seed`, or "corpus"), in person order.
+// "ranked", "random" seeded with `seed`, "corpus", or "oracle"), in person
+// order.
 Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
                                                    const std::string& policy, std::uint64_t seed);
 
@@ -73,6 +77,7 @@ struct SplitOutput {
   std::size_t split = 0;
   double base_rate = 0;
   StopRuleFit rule;
+  std::optional<PolicySelection> selection;
   std::vector<int> labels;
   std::map<std::string, std::vector<Interview>> interviews;
 };

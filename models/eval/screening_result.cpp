@@ -58,7 +58,8 @@ Json StopJson(const StopOutcome& s) {
               {"advised_accuracy_at_budget", s.advised_accuracy_at_budget},
               {"accuracy_with_stops", s.accuracy_with_stops},
               {"accuracy_at_budget", s.accuracy_at_budget},
-              {"auc_with_stops", s.auc_with_stops}};
+              {"auc_with_stops", s.auc_with_stops},
+              {"ranked_auc_at_mean_questions", s.ranked_auc_at_mean_questions}};
 }
 
 Json RuleJson(const SplitStopRule& r) {
@@ -85,6 +86,16 @@ Json Array(const std::vector<T>& v, F f) {
   Json a = Json::array();
   for (const T& x : v) a.push_back(f(x));
   return a;
+}
+
+Json SelectionJson(const SplitSelection& s) {
+  Json scores = Json::array();
+  for (const PolicyScore& p : s.selection.scores)
+    scores.push_back({{"policy", p.policy}, {"auc", p.auc}, {"brier", p.brier}});
+  return Json{
+      {"split", s.split},   {"served", s.selection.policy}, {"protocol", s.selection.protocol},
+      {"k", s.selection.k}, {"folds", s.selection.folds},   {"people", s.selection.people},
+      {"scores", scores}};
 }
 
 Json YieldJson(const YieldCheck& y) {
@@ -117,6 +128,7 @@ std::string ScreeningEvaluation::ToJson() const {
   d["reliability"] = Array(reliability, ReliabilityJson);
   d["stops"] = Array(stops, StopJson);
   d["stop_rules"] = Array(stop_rules, RuleJson);
+  if (!selections.empty()) d["selections"] = Array(selections, SelectionJson);
   d["question_use"] = Array(question_use, UseJson);
   if (!yield.yield_profile.empty()) d["yield"] = YieldJson(yield);
   d["seconds"] = seconds;

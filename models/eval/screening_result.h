@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "models/eval/evaluation_result.h"
+#include "models/runtime/bundle_manifest.h"
 
 namespace screener {
 
@@ -64,6 +65,9 @@ struct StopOutcome {
   double advised_accuracy_at_stop = 0, advised_accuracy_at_budget = 0;
   double accuracy_with_stops = 0, accuracy_at_budget = 0;  // all sessions
   double auc_with_stops = 0;
+  // Ranked's pooled AUC after round(mean_questions) questions: the same
+  // number of questions without stops, to read auc_with_stops against.
+  double ranked_auc_at_mean_questions = 0;
 };
 
 // One split's stop rule and its training-side figures.
@@ -90,6 +94,13 @@ struct YieldCheck {
   std::vector<std::pair<std::string, double>> spearman;  // policy, rho
 };
 
+// The policy served in one split, chosen on its training people
+// (models/eval/policy_selection.h).
+struct SplitSelection {
+  std::size_t split = 0;
+  PolicySelection selection;
+};
+
 struct ScreeningEvaluation {
   std::string versions_json = "{}";
   std::string protocol, respondent;  // e.g. "live", "generator (held-out + 300 fresh per split)"
@@ -109,6 +120,7 @@ struct ScreeningEvaluation {
   std::vector<Reliability> reliability;
   std::vector<StopOutcome> stops;
   std::vector<SplitStopRule> stop_rules;
+  std::vector<SplitSelection> selections;  // when the served policy was selected
   std::vector<QuestionUse> question_use;
   YieldCheck yield;
   double seconds = 0;

@@ -165,6 +165,21 @@ StopOutcome Stops(const std::vector<SplitOutput>& outputs, const std::string& po
   return s;
 }
 
+// Pooled AUC of `policy` after k questions (k rounded to the nearest integer).
+double PooledAucAt(const std::vector<SplitOutput>& outputs, const std::string& policy, double k) {
+  const auto kk = static_cast<std::size_t>(std::lround(k));
+  std::vector<double> p;
+  std::vector<int> y;
+  for (const SplitOutput& o : outputs) {
+    const std::vector<Interview>& ivs = o.interviews.at(policy);
+    for (std::size_t i = 0; i < ivs.size(); ++i) {
+      p.push_back(ivs[i].p_mci[std::min(kk, ivs[i].p_mci.size() - 1)]);
+      y.push_back(o.labels[i]);
+    }
+  }
+  return RocAuc(p, y);
+}
+
 QuestionUse Use(const std::vector<SplitOutput>& outputs, const std::string& policy,
                 const QuestionCatalogue& catalogue) {
   std::vector<int> counts(catalogue.size(), 0);
@@ -232,7 +247,10 @@ void SummariseScreening(const std::vector<SplitOutput>& outputs, const QuestionC
                                                                              {"dqn", "greedy"},
                                                                              {"greedy", "random"},
                                                                              {"ranked", "random"},
-                                                                             {"greedy", "ranked"}})
+                                                                             {"greedy", "ranked"},
+                                                                             {"served", "random"},
+                                                                             {"served", "ranked"},
+                                                                             {"served", "greedy"}})
     AddPaired(*r, a, b, &r->paired);
   std::vector<int> rks = options.reliability_ks;
   if (rks.empty()) rks = {1, 5, r->budget};
@@ -246,10 +264,14 @@ void SummariseScreening(const std::vector<SplitOutput>& outputs, const QuestionC
     }
   for (const std::string& policy : r->policies) {
     r->stops.push_back(Stops(outputs, policy, r->budget));
+    if (Has(*r, "ranked"))
+      r->stops.back().ranked_auc_at_mean_questions =
+          PooledAucAt(outputs, "ranked", r->stops.back().mean_questions);
     r->question_use.push_back(Use(outputs, policy, catalogue));
   }
   std::size_t people = 0;
   for (const SplitOutput& o : outputs) {
+    if (o.selection) r->selections.push_back({o.split, *o.selection});
     r->stop_rules.push_back(RuleOf(o));
     people += o.labels.size();
   }

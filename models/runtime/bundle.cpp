@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "common/hash.h"
+#include "models/agent/evidence_state.h"
 
 namespace screener {
 namespace fs = std::filesystem;
@@ -142,9 +143,8 @@ Status LoadModels(const ComponentLoader& l, const BundleManifest& m,
   SCREENER_RETURN_IF_ERROR(l.CheckDim("scorer.bin dimension", b->scorer.dim(), c));
   SCREENER_ASSIGN_OR_RETURN(const std::string* qn, l.Need("qnet.bin"));
   SCREENER_ASSIGN_OR_RETURN(b->policy, QPolicy::Deserialize(*qn));
-  const std::size_t h = static_cast<std::size_t>(m.simulator_hidden);
-  SCREENER_RETURN_IF_ERROR(
-      l.CheckDim("qnet.bin state width", b->policy.state_dim(), 2 * c + h + 3));
+  SCREENER_RETURN_IF_ERROR(l.CheckDim("qnet.bin state width", b->policy.state_dim(),
+                                      EvidenceState::Dim(catalogue.size())));
   SCREENER_RETURN_IF_ERROR(
       l.CheckDim("qnet.bin actions", b->policy.num_actions(), catalogue.size()));
   b->environment = m.environment;
@@ -180,16 +180,21 @@ Status LoadPredictionModels(const ComponentLoader& l, const BundleManifest& m,
                               "(0.5, 1], got " + std::to_string(r.min_answers) + " and " +
                               std::to_string(r.confidence));
   b->stop_rule = r;
+  if (m.policy.policy != "dqn" && m.policy.policy != "greedy" && m.policy.policy != "ranked")
+    return Status::Corruption(l.mpath() + ": policy.served must be dqn, greedy or ranked, got '" +
+                              m.policy.policy + "'");
+  if (m.agent_horizon < 1)
+    return Status::Corruption(l.mpath() + ": policy.agent_horizon must be at least 1");
+  b->served_policy = m.policy.policy;
+  b->agent_horizon = m.agent_horizon;
+  b->ranked.emplace(RankedPolicy::FromModel(*b->answer_model));
   return Status::Ok();
 }
 
-// One simulator per participant, and the mean of their state summaries.
+// One simulator per participant (simulated sessions).
 Status LoadParticipants(const ComponentLoader& l, const BundleManifest& m,
                         const QuestionCatalogue& catalogue, Bundle* b) {
   const std::size_t c = b->encoder->dim(), h = static_cast<std::size_t>(m.simulator_hidden);
-  // The state's summary column: the greeting's (default) or column 0.
-  const bool first_column = m.summary_column == "first";
-  b->mean_summary.assign(h, 0.0f);
   for (const BundleManifestParticipant& p : m.participants) {
     BundleParticipant bp;
     bp.id = p.id;
@@ -203,12 +208,9 @@ Status LoadParticipants(const ComponentLoader& l, const BundleManifest& m,
         l.CheckDim(p.file + " questions", bp.simulator.num_questions(), catalogue.size()));
     SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " dimension", bp.simulator.dim(), c));
     SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " hidden", bp.simulator.hidden(), h));
-    bp.summary = bp.simulator.FirstLayerSummary(first_column ? 0 : b->greeting);
-    for (std::size_t i = 0; i < h; ++i) b->mean_summary[i] += bp.summary[i];
     b->participants.push_back(std::move(bp));
   }
   if (b->participants.empty()) return Status::Corruption(l.mpath() + ": no participants");
-  for (float& v : b->mean_summary) v /= static_cast<float>(b->participants.size());
   return Status::Ok();
 }
 

@@ -6,11 +6,12 @@
 // A bundle directory holds manifest.json and:
 //   encoder/            the encoder's own files (lexical: its category file)
 //   scaler.bin          the response scaler (ResponseScaler)
-//   scorer.bin          the MCI scorer (MciScorer): the agent environment's
-//                       P(MCI), a feature of the Q-network's state
+//   scorer.bin          the MCI scorer (MciScorer) on participant means: the
+//                       method's classifier (its training AUC is in the
+//                       manifest; sessions use the answer model)
 //   answer_model.bin    the partial-interview answer model (AnswerModel,
 //                       format 2): the served, calibrated P(MCI)
-//   qnet.bin            the Q-network (QPolicy)
+//   qnet.bin            the Q-network (QPolicy) on the serving-time state
 //   simulators/NNNN.bin one user simulator per participant (UserSimulator)
 // The manifest lists every file with its SHA-256 and (format 2) holds the
 // early-stop rule ("stop_rule"). LoadBundle checks the format version first
@@ -37,6 +38,7 @@
 #include "models/agent/dialogue_env.h"
 #include "models/agent/mci_scorer.h"
 #include "models/agent/q_policy.h"
+#include "models/agent/question_policy.h"
 #include "models/agent/stop_rule.h"
 #include "models/agent/user_simulator.h"
 #include "models/runtime/bundle_manifest.h"
@@ -47,13 +49,14 @@
 namespace screener {
 
 // 2: answer_model.bin and the manifest's stop_rule (format 1 had neither).
-inline constexpr int kBundleFormatVersion = 2;
+// 3: the manifest's policy (the served policy and how it was chosen); qnet.bin
+//    on the serving-time state (models/agent/evidence_state.h).
+inline constexpr int kBundleFormatVersion = 3;
 
 struct BundleParticipant {
   std::string id;
-  int label = 0;  // 1 = MCI, 0 = NL (the training label)
-  UserSimulator simulator;
-  std::vector<float> summary;  // the state's simulator summary
+  int label = 0;            // 1 = MCI, 0 = NL (the training label)
+  UserSimulator simulator;  // answers the participant's simulated sessions
 };
 
 struct Bundle {
@@ -70,15 +73,20 @@ struct Bundle {
   // LoadBundle returned (optional only because AnswerModel has no empty state).
   std::optional<AnswerModel> answer_model;
   StopRule stop_rule;  // the manifest's stop_rule.rule
+  // The served question policy (manifest policy.served: "dqn", "greedy" or
+  // "ranked"; format 3). `policy` is the agent on the serving-time state
+  // (models/agent/evidence_state.h, horizon agent_horizon), always loaded
+  // so that a forced --policy dqn can be compared; `ranked` is the answer
+  // model's order, computed at load.
+  std::string served_policy;
   QPolicy policy;
+  int agent_horizon = 0;
+  std::optional<RankedPolicy> ranked;
   EnvironmentOptions environment;
   std::size_t greeting = 0;
   std::vector<BundleParticipant> participants;
   // Index into participants of `id`, or -1.
   int FindParticipant(const std::string& id) const;
-  // The participant summary live (real) sessions use: the mean of every
-  // training participant's summary.
-  std::vector<float> mean_summary;
 };
 
 // Loads and validates `dir` against `catalogue` (see above). Errors:

@@ -37,6 +37,32 @@ Json StopRuleJson(const BundleStopRule& s) {
           {"answers_saved", s.answers_saved}};
 }
 
+Json PolicyJson(const PolicySelection& p, int horizon) {
+  Json scores = Json::array();
+  for (const PolicyScore& s : p.scores)
+    scores.push_back({{"policy", s.policy}, {"auc", s.auc}, {"brier", s.brier}});
+  return {{"served", p.policy}, {"chosen_by", p.chosen_by}, {"protocol", p.protocol},
+          {"k", p.k},           {"folds", p.folds},         {"people", p.people},
+          {"scores", scores},   {"agent_horizon", horizon}};
+}
+
+PolicySelection ReadPolicy(const JsonNode& n, int* horizon) {
+  PolicySelection p;
+  p.policy = n.At("served").String();
+  p.chosen_by = n.At("chosen_by").String();
+  p.protocol = n.At("protocol").String();
+  p.k = static_cast<int>(n.At("k").Integer());
+  p.folds = static_cast<int>(n.At("folds").Integer());
+  p.people = n.At("people").Unsigned();
+  const JsonNode scores = n.At("scores");
+  for (std::size_t i = 0; i < scores.Size(); ++i) {
+    const JsonNode s = scores.Index(i);
+    p.scores.push_back({s.At("policy").String(), s.At("auc").Number(), s.At("brier").Number()});
+  }
+  *horizon = static_cast<int>(n.At("agent_horizon").Integer());
+  return p;
+}
+
 EnvironmentOptions ReadEnvironment(const JsonNode& e) {
   EnvironmentOptions o;
   o.max_turns = static_cast<int>(e.At("max_turns").Integer());
@@ -123,6 +149,7 @@ BundleManifest Read(const JsonNode& d) {
   m.training = ReadTraining(d.At("training"));
   m.answer_model_json = d.At("answer_model").ObjectText();
   m.stop_rule = ReadStopRule(d.At("stop_rule"));
+  m.policy = ReadPolicy(d.At("policy"), &m.agent_horizon);
   m.versions_json = d.At("versions").ObjectText();
   ReadParticipantsAndFiles(d, &m);
   return m;
@@ -154,6 +181,7 @@ std::string BundleManifest::ToJson() const {
   m["training"] = TrainingJson(training);
   m["answer_model"] = Json::parse(answer_model_json);
   m["stop_rule"] = StopRuleJson(stop_rule);
+  m["policy"] = PolicyJson(policy, agent_horizon);
   m["versions"] = Json::parse(versions_json);
   Json ps = Json::array();
   for (const BundleManifestParticipant& p : participants)

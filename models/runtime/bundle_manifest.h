@@ -46,6 +46,26 @@ struct BundleStopRule {
   double answers_saved = 0.0;       // mean over all paths
 };
 
+// One candidate policy's training-side figures (models/eval/policy_selection.h).
+struct PolicyScore {
+  std::string policy;
+  double auc = 0.0;    // pooled over the folds, after k questions
+  double brier = 0.0;  // pooled, after k questions
+};
+
+// Format 3: which question policy the bundle serves and why. `chosen_by` is
+// "selection" (the best of `scores` on held-out folds of the training
+// corpus under `protocol`) or "forced" (`--policy`; scores may still be
+// there for reference).
+struct PolicySelection {
+  std::string policy;  // "dqn", "greedy" or "ranked"
+  std::string chosen_by = "selection";
+  std::string protocol = "restricted";
+  int k = 0, folds = 0;
+  std::size_t people = 0;
+  std::vector<PolicyScore> scores;  // in candidate order
+};
+
 struct BundleManifest {
   int format_version = 0;
   std::string bundle_id;  // SHA-256 (16 hex digits) over the file hashes
@@ -77,6 +97,10 @@ struct BundleManifest {
   // object written as is, and the stop rule ("stop_rule").
   std::string answer_model_json = "{}";
   BundleStopRule stop_rule;
+  // Format 3: the served policy ("policy") and the agent's horizon (its
+  // state's scale, models/agent/evidence_state.h).
+  PolicySelection policy;
+  int agent_horizon = 0;
   // The build's versions (models/learn/versions.h): a JSON object, written as is.
   std::string versions_json = "{}";
   std::vector<BundleManifestParticipant> participants;

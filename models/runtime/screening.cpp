@@ -20,59 +20,73 @@ Result<ScreeningSession> ScreeningSession::Start(const Bundle& bundle,
                                    " in the bundle");
   if (!bundle.answer_model)
     return Status::FailedPrecondition("bundle " + bundle.bundle_id + " has no answer model");
+  if (bundle.served_policy != "dqn" && bundle.served_policy != "greedy" &&
+      bundle.served_policy != "ranked")
+    return Status::FailedPrecondition("bundle " + bundle.bundle_id + " serves an unknown policy '" +
+                                      bundle.served_policy + "'");
   ScreeningSession s;
   s.bundle_ = &bundle;
   s.catalogue_ = &catalogue;
   s.options_ = options;
-  EnvironmentOptions eo = bundle.environment;
-  eo.max_turns = options.max_turns;
   SCREENER_ASSIGN_OR_RETURN(
-      DialogueEnvironment env,
-      DialogueEnvironment::Create(catalogue, bundle.scorer, bundle.encoder->dim(),
-                                  bundle.mean_summary.size(), bundle.greeting, eo));
-  s.env_.emplace(std::move(env));
-  s.participant_ = std::make_unique<EnvParticipant>();
-  const BundleParticipant* bp =
-      options.simulator >= 0 ? &bundle.participants[static_cast<std::size_t>(options.simulator)]
-                             : nullptr;
-  s.participant_->simulator = bp ? &bp->simulator : &bundle.participants.front().simulator;
-  s.participant_->summary = bp ? bp->summary : bundle.mean_summary;
-  s.participant_->label = bp ? bp->label : 0;  // unused: the server never scores the reward
-  s.env_->Begin(s.participant_.get());
+      EvidenceState state,
+      EvidenceState::Create(catalogue, &*bundle.answer_model, bundle.agent_horizon));
+  s.state_.emplace(std::move(state));
   return s;
 }
 
-bool ScreeningSession::done() const { return answered_ > 0 && env_->done(); }
+bool ScreeningSession::done() const {
+  if (answered_ == 0) return false;
+  if (answered_ > options_.max_turns) return true;
+  const std::vector<unsigned char> mask = state_->Mask();
+  return std::find(mask.begin(), mask.end(), 1) == mask.end();
+}
+
+// The served policy's best three allowed questions.
+NextQuestion ScreeningSession::Choose() const {
+  NextQuestion n;
+  n.turn = answered_ + 1;
+  n.policy = bundle_->served_policy;
+  const std::vector<unsigned char> mask = state_->Mask();
+  if (n.policy == "dqn") {
+    n.value_kind = "q_value";
+    std::vector<float> q;
+    n.question = bundle_->policy.Greedy(state_->Features().data(), mask.data(), &q);
+    std::vector<std::size_t> allowed;
+    for (std::size_t a = 0; a < q.size(); ++a)
+      if (mask[a] && a != n.question) allowed.push_back(a);
+    std::stable_sort(allowed.begin(), allowed.end(),
+                     [&](std::size_t a, std::size_t b) { return q[a] > q[b]; });
+    n.top.emplace_back(n.question, q[n.question]);
+    for (std::size_t i = 0; i < allowed.size() && n.top.size() < 3; ++i)
+      n.top.emplace_back(allowed[i], q[allowed[i]]);
+  } else {
+    n.value_kind = "expected_information";
+    GreedyPolicy greedy(&*bundle_->answer_model);
+    RankedPolicy ranked = *bundle_->ranked;
+    QuestionPolicy& chooser = n.policy == "greedy" ? static_cast<QuestionPolicy&>(greedy)
+                                                   : static_cast<QuestionPolicy&>(ranked);
+    for (const PolicyCandidate& c : chooser.Choose(state_->evidence(), mask, 3))
+      n.top.emplace_back(c.question, c.value);
+    n.question = n.top.front().first;
+  }
+  n.masked_categories = state_->MaskedCategories();
+  return n;
+}
 
 NextQuestion ScreeningSession::Next() const {
   if (next_cache_) return *next_cache_;
   NextQuestion n;
   if (done()) {
     n.done = true;
-    next_cache_ = n;
-    return n;
-  }
-  n.turn = answered_ + 1;
-  if (answered_ == 0) {
+  } else if (answered_ == 0) {
+    n.turn = 1;
     n.question = bundle_->greeting;
-    next_cache_ = n;
-    return n;
+    n.policy = bundle_->served_policy;
+    n.value_kind = n.policy == "dqn" ? "q_value" : "expected_information";
+  } else {
+    n = Choose();
   }
-  std::vector<float> q;
-  n.question = bundle_->policy.Greedy(env_->state().data(), env_->mask().data(), &q);
-  std::vector<std::size_t> allowed;
-  for (std::size_t a = 0; a < q.size(); ++a)
-    if (env_->mask()[a]) allowed.push_back(a);
-  std::stable_sort(allowed.begin(), allowed.end(),
-                   [&](std::size_t a, std::size_t b) { return q[a] > q[b]; });
-  // The chosen question first (the multiplicative rule can choose otherwise
-  // than the plain order), then the next best.
-  n.top.emplace_back(n.question, q[n.question]);
-  for (std::size_t a : allowed) {
-    if (n.top.size() >= 3) break;
-    if (a != n.question) n.top.emplace_back(a, q[a]);
-  }
-  n.masked_categories = env_->MaskedCategories();
   next_cache_ = n;
   return n;
 }
@@ -107,25 +121,24 @@ Result<TurnPreview> ScreeningSession::Preview(std::size_t question,
                                    std::to_string(bundle_->encoder->dim()));
   TurnPreview p;
   p.question_ = question;
-  p.env_.emplace(*env_);
-  p.env_->Observe(question, vector.data());
-  const AnswerModel& model = *bundle_->answer_model;
-  p.evidence_ = model.Add(evidence_, question, model.Score(question, vector.data()));
-  const double pm = model.ProbabilityMci(p.evidence_);
+  p.state_.emplace(*state_);
+  p.state_->Record(question, bundle_->answer_model->Score(question, vector.data()));
+  const double pm = p.state_->p_mci();
   const bool confident = std::max(pm, 1.0 - pm) >= bundle_->stop_rule.confidence;
   p.streak_ = confident ? streak_ + 1 : 0;
-  p.prediction_ = PredictionOf(*p.env_, p.evidence_, p.streak_);
+  p.tau_ = tau_ + (confident && answered_ > 0 ? 1 : 0);
+  p.prediction_ = PredictionOf(*p.state_, p.streak_, p.tau_);
   p.vector_ = std::move(vector);
   p.base_ = static_cast<std::uint64_t>(answered_);
   return p;
 }
 
 Status ScreeningSession::Commit(TurnPreview preview) {
-  if (!preview.env_ || preview.base_ != static_cast<std::uint64_t>(answered_))
+  if (!preview.state_ || preview.base_ != static_cast<std::uint64_t>(answered_))
     return Status::FailedPrecondition("the session changed since this turn was previewed");
-  env_ = std::move(preview.env_);
-  evidence_ = preview.evidence_;
+  state_ = std::move(preview.state_);
   streak_ = preview.streak_;
+  tau_ = preview.tau_;
   asked_.push_back(preview.question_);
   ++answered_;
   next_cache_.reset();
@@ -138,20 +151,20 @@ Status ScreeningSession::Apply(std::size_t question, const std::vector<float>& v
 }
 
 ScreeningPrediction ScreeningSession::prediction() const {
-  return PredictionOf(*env_, evidence_, streak_);
+  return PredictionOf(*state_, streak_, tau_);
 }
 
-ScreeningPrediction ScreeningSession::PredictionOf(const DialogueEnvironment& env,
-                                                   const AnswerModel::Evidence& evidence,
-                                                   int streak) const {
+ScreeningPrediction ScreeningSession::PredictionOf(const EvidenceState& state, int streak,
+                                                   int tau) const {
+  const AnswerModel::Evidence& evidence = state.evidence();
   ScreeningPrediction p;
   p.turns = evidence.answers;  // every answered turn is one answer
   p.answers = evidence.answers;
   if (evidence.answers == 0) return p;
-  p.p_mci = bundle_->answer_model->ProbabilityMci(evidence);
+  p.p_mci = state.p_mci();
   p.p_nl = 1.0 - p.p_mci;
   p.label = p.p_mci >= 0.5 ? "MCI" : "NL";
-  p.tau = env.tau();
+  p.tau = tau;
   p.confident_streak = streak;
   p.early_stop = bundle_->stop_rule.ShouldStop(p.p_mci, p.answers);
   return p;

@@ -7,18 +7,20 @@
 // the answer to goodbye or to the max_turns-th agent question.
 //
 // Live sessions encode each typed answer with the bundle's encoder and
-// scaler, and use the mean participant summary of the bundle (a new person
-// has no simulator). Simulated sessions answer with a bundle participant's
-// simulator and use that participant's summary.
+// scaler. Simulated sessions answer with a bundle participant's simulator.
 //
-// The prediction (format-2 bundles): P(MCI) is the bundle's answer model's
-// calibrated ProbabilityMci over every answered turn, greeting included (the
-// live answer's scaled vector, or the simulator's output); `answers` is how
-// many answers it rests on; `early_stop` is the bundle's stop rule,
-// stop_rule.ShouldStop(p_mci, answers). The agent still chooses the questions
-// from its own environment (the MCI scorer on the running mean, and tau), as
-// it was trained; that P(MCI) is internal to the agent's state and is not
-// what the session reports.
+// The next question is the bundle's served policy's (manifest "policy":
+// dqn, greedy or ranked) on the serving-time state (models/agent/
+// evidence_state.h): the answers so far, the questions that gave them and
+// the answer model, exactly as the evaluation computes it. Goodbye is never
+// suggested: when to stop is the stop rule's advice, and the session ends at
+// max_turns questions or when no question is left.
+//
+// The prediction: P(MCI) is the bundle's answer model's calibrated
+// ProbabilityMci over every answered turn, greeting included (the live
+// answer's scaled vector, or the simulator's output); `answers` is how many
+// answers it rests on; `early_stop` is the bundle's stop rule,
+// stop_rule.ShouldStop(p_mci, answers).
 //
 // Next() is const and has no observable side effects: asking twice gives the
 // same question (the answer is computed once per state and cached).
@@ -43,7 +45,8 @@
 
 #include "common/catalogue.h"
 #include "common/status.h"
-#include "models/agent/dialogue_env.h"
+#include "models/agent/evidence_state.h"
+#include "models/agent/question_policy.h"
 #include "models/runtime/bundle.h"
 
 namespace screener {
@@ -60,9 +63,12 @@ struct NextQuestion {
   bool done = false;
   int turn = 0;              // the API turn this question is (when !done)
   std::size_t question = 0;  // catalogue index (when !done)
-  // The agent's three best allowed questions with their Q-values (reward
-  // units); empty for the greeting, which the manager always asks first.
-  std::vector<std::pair<std::size_t, float>> top;
+  // The served policy's three best allowed questions with its values for
+  // them (the first is `question`); empty for the greeting, which is always
+  // asked first. value_kind: "q_value" (dqn) or "expected_information"
+  // (greedy, ranked: nats).
+  std::string policy, value_kind;
+  std::vector<std::pair<std::size_t, double>> top;
   std::vector<Category> masked_categories;
 };
 
@@ -73,7 +79,9 @@ struct ScreeningPrediction {
   std::string label;  // "MCI" or "NL" (P(MCI) >= 0.5), "" before any answer
   int turns = 0;      // answered API turns
   int answers = 0;    // answers the prediction rests on (greeting included)
-  int tau = 0;        // the agent environment's tau (its state; not the prediction's)
+  // Answered turns after the greeting whose P(MCI) was at least the stop
+  // rule's confidence away from undecided (the method's tau).
+  int tau = 0;
   // Consecutive answered turns, up to the last, whose P(MCI) is at least the
   // stop rule's confidence away from undecided (max(P(MCI), P(NL)) >=
   // stop_rule.confidence). Informational: the advice is `early_stop`.
@@ -95,9 +103,8 @@ class TurnPreview {
   std::size_t question_ = 0;
   std::vector<float> vector_;
   ScreeningPrediction prediction_;
-  std::optional<DialogueEnvironment> env_;
-  AnswerModel::Evidence evidence_;
-  int streak_ = 0;
+  std::optional<EvidenceState> state_;
+  int streak_ = 0, tau_ = 0;
   std::uint64_t base_ = 0;  // the session's turn count it was made from
 };
 
@@ -105,7 +112,7 @@ class ScreeningSession {
  public:
   // Errors: kInvalidArgument: max_turns outside 1..bundle T, a simulator
   // index outside the bundle; kFailedPrecondition: a bundle without an
-  // answer model (LoadBundle always sets one).
+  // answer model (LoadBundle always sets one) or with an unknown policy.
   static Result<ScreeningSession> Start(const Bundle& bundle, const QuestionCatalogue& catalogue,
                                         const ScreeningOptions& options);
   ScreeningSession(ScreeningSession&&) noexcept;
@@ -140,16 +147,12 @@ class ScreeningSession {
   const Bundle* bundle_ = nullptr;
   const QuestionCatalogue* catalogue_ = nullptr;
   ScreeningOptions options_;
-  ScreeningPrediction PredictionOf(const DialogueEnvironment& env,
-                                   const AnswerModel::Evidence& evidence, int streak) const;
-  // The participant the environment points at: on the heap, so that moving
-  // the session keeps the pointer valid.
-  std::unique_ptr<EnvParticipant> participant_;
-  std::optional<DialogueEnvironment> env_;
+  ScreeningPrediction PredictionOf(const EvidenceState& state, int streak, int tau) const;
+  NextQuestion Choose() const;
+  std::optional<EvidenceState> state_;  // the answers so far (always set after Start)
   std::vector<std::size_t> asked_;
   int answered_ = 0;
-  AnswerModel::Evidence evidence_;  // the answer model's, over every answer
-  int streak_ = 0;
+  int streak_ = 0, tau_ = 0;
   // Next() of the current state (the Q-network forward runs once per turn).
   mutable std::optional<NextQuestion> next_cache_;
 };

@@ -18,7 +18,7 @@ namespace {
 
 struct EvaluateArgs {
   std::string corpus, out, html, ks, rl_budgets, protocol, truth, bundle;
-  bool tables = false, no_dqn = false;
+  bool tables = false, no_dqn = false, no_select = false;
   LiveRespondentOptions live;
   AgentArgs agent;
   SplitOptions splits;
@@ -135,12 +135,15 @@ Result<ScreeningEvalOptions> ScreeningOptions(const EvaluateArgs& a, const Quest
   o.ks = ks;
   o.dqn = !a.no_dqn;
   SCREENER_ASSIGN_OR_RETURN(o.answer_model, AnswerModelProfile(po.profile));
+  SCREENER_ASSIGN_OR_RETURN(o.agent, a.agent.BuildAgent());
+  o.select = !a.no_select;
   const std::string truth = GeneratorTruthPath(a.corpus, a.truth);
   SCREENER_ASSIGN_OR_RETURN(o.protocols, Protocols(a.protocol, !truth.empty()));
   if (std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kLive) != o.protocols.end()) {
     SCREENER_ASSIGN_OR_RETURN(*live, MakeLiveRespondent(truth, cat, a.live));
     o.live_respondent = (*live)->factory;
     o.live_name = (*live)->description;
+    o.oracle_weights = (*live)->question_weights;  // the ceiling row, "oracle"
   }
   return o;
 }
@@ -248,7 +251,9 @@ LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue) {
                   "live: fresh generator participants per split (default 300)");
   eva->add_option("--fresh-seed", ev->live.fresh_seed,
                   "live: seed of the fresh participants (default 777; not the corpus's)");
-  eva->add_flag("--no-dqn", ev->no_dqn, "leave the agent out (no simulators, no DQN training)");
+  eva->add_flag("--no-dqn", ev->no_dqn, "leave the agent out (no DQN training)");
+  eva->add_flag("--no-select", ev->no_select,
+                "no `served` row (skip choosing the served policy inside each split)");
   eva->add_flag("--tables", ev->tables,
                 "the method's Tables 1, 4, 5 instead (paper protocol, rl_T/pi/pi_real rows)");
   eva->add_option("--rl-budgets", ev->rl_budgets,

@@ -118,6 +118,9 @@ void AgentArgs::Add(CLI::App* cmd) {
   cmd->add_option("--pretrain-updates", pretrain_updates, "Q updates on corpus episodes")
       ->check(CLI::Range(0, 10000000));
   cmd->add_option("--gamma", gamma, "discount")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--agent-episodes", agent_episodes,
+                  "episodes of the served agent's training against virtual participants")
+      ->check(CLI::Range(1, 10000000));
   cmd->add_option("--simulator-hidden", sim_hidden, "simulator hidden units")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--dqn-hidden", dqn_hidden, "Q-network hidden units")->check(CLI::Range(1, 4096));
@@ -153,6 +156,12 @@ Result<AgentPipelineOptions> AgentArgs::Build(std::uint64_t seed) const {
   o.environment.no_repeat = !allow_repeats;
   o.environment.policy_mask = !no_policy_mask;
   o.dqn.interleave = !sequential;
+  return o;
+}
+
+Result<EvidenceAgentOptions> AgentArgs::BuildAgent() const {
+  SCREENER_ASSIGN_OR_RETURN(EvidenceAgentOptions o, EvidenceAgentProfile(profile));
+  if (agent_episodes > 0) o.episodes = agent_episodes;
   return o;
 }
 

@@ -22,6 +22,7 @@
 #include "models/text/encoder_factory.h"
 #include "models/trainer/agent_pipeline.h"
 #include "models/trainer/dqn.h"
+#include "models/trainer/evidence_agent.h"
 
 namespace screener {
 
@@ -76,12 +77,15 @@ struct AgentArgs {
   std::string profile = "default", encoder = "lexical", classifier, masking, summary;
   EncoderFlags files;
   int max_turns = 0, episodes = -1, threads = 2, sim_hidden = 0, dqn_hidden = 0;
-  int pretrain_updates = -1;
+  int pretrain_updates = -1, agent_episodes = -1;
   double gamma = -1;
   bool allow_repeats = false, no_policy_mask = false, sequential = false, quiet = false;
 
   void Add(CLI::App* cmd);
   Result<AgentPipelineOptions> Build(std::uint64_t seed) const;
+  // The agent on the serving-time state: EvidenceAgentProfile(profile) with
+  // --agent-episodes.
+  Result<EvidenceAgentOptions> BuildAgent() const;
 };
 
 // A registered command: its CLI11 subcommand and what runs when it is chosen.

@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/random.h"
+#include "models/eval/policy_selection.h"
 #include "models/tools/lab_flags.h"
 #include "models/trainer/bundle_writer.h"
 
@@ -11,8 +13,38 @@ struct TrainArgs {
   std::string corpus, out;
   AgentArgs agent;
   std::uint64_t seed = SplitOptions{}.seed;
+  std::string policy;  // --policy: forced; empty: selected
+  int select_folds = 3, select_k = 5;
   bool force = false;
 };
+
+// The served policy: chosen on held-out folds of the corpus (restricted
+// protocol; models/eval/policy_selection.h), or forced with --policy (the
+// candidates are still scored, for the manifest).
+BundleTrainOptions::PolicyChooser Chooser(const TrainArgs& a, const BundleTrainOptions& o) {
+  PolicySelectionOptions so;
+  so.folds = a.select_folds;
+  so.k = a.select_k;
+  so.answer_model = o.answer_model;
+  so.agent = o.agent;
+  so.agent.budget = o.pipeline.environment.max_turns;
+  so.agent_respondents = o.agent_respondents;
+  const std::string forced = a.policy;
+  const std::uint64_t seed = DeriveSeed(o.pipeline.seed, 700);
+  return
+      [so, forced, seed](const EncodedCorpus& corpus, const QuestionCatalogue& catalogue,
+                         const Encoder& encoder, std::size_t greeting) -> Result<PolicySelection> {
+        std::vector<std::size_t> all(corpus.participants.size());
+        for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+        SCREENER_ASSIGN_OR_RETURN(
+            PolicySelection s, SelectPolicy(corpus, all, catalogue, encoder, greeting, so, seed));
+        if (!forced.empty()) {
+          s.policy = forced;
+          s.chosen_by = "forced";
+        }
+        return s;
+      };
+}
 
 int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   auto cat = LoadCatalogue(catalogue);
@@ -27,6 +59,10 @@ int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   auto answer_model = AnswerModelProfile(po->profile);
   if (!answer_model.ok()) return Fail(answer_model.status());
   o.answer_model = *answer_model;
+  auto agent = a.agent.BuildAgent();
+  if (!agent.ok()) return Fail(agent.status());
+  o.agent = *agent;
+  o.select_policy = Chooser(a, o);
   o.overwrite = a.force;
   o.progress = [&](const std::string& stage, int done, int total) {
     bars.Update(stage, done, total);
@@ -50,6 +86,14 @@ LabCommand AddTrainCommand(CLI::App* app, const std::string* catalogue) {
   trn->add_option("--out", tr->out, "bundle directory to write")->required();
   trn->add_option("--seed", tr->seed, "seed of all training");
   trn->add_flag("--force", tr->force, "replace an existing bundle directory");
+  trn->add_option("--policy", tr->policy,
+                  "serve this policy instead of the one selected on held-out folds")
+      ->check(CLI::IsMember({"dqn", "greedy", "ranked"}));
+  trn->add_option("--select-folds", tr->select_folds, "folds of the policy selection")
+      ->check(CLI::Range(2, 100));
+  trn->add_option("--select-k", tr->select_k,
+                  "questions after which the selection compares policies")
+      ->check(CLI::Range(1, 200));
   tr->agent.Add(trn);
   return {trn, [tr, catalogue] { return RunTrainCommand(*tr, *catalogue); }};
 }

@@ -298,6 +298,10 @@ Result<HeldOut> HeldOutInterviews(const EncodedCorpus& corpus,
   std::vector<std::size_t> order = train;
   Rng rng(DeriveSeed(seed, 1)), path_rng(DeriveSeed(seed, 2));
   rng.Shuffle(&order);
+  // Stratified: NL first, then MCI, each in shuffled order, dealt round-robin,
+  // so every fold's fit keeps both classes.
+  std::stable_partition(order.begin(), order.end(),
+                        [&](std::size_t p) { return corpus.participants[p].label == 0; });
   HeldOut out;
   const std::size_t folds = static_cast<std::size_t>(o.calibration_folds);
   for (std::size_t f = 0; f < folds; ++f) {
@@ -333,6 +337,27 @@ Status ValidateOptions(const EncodedCorpus& corpus, const std::vector<std::size_
   if (o.calibration_folds > per_label[0] + per_label[1])
     return Status::InvalidArgument("answer model: more calibration folds than participants");
   return Status::Ok();
+}
+
+// The scores of `answers` under `model`.
+std::vector<double> ScoresUnder(const EncodedCorpus& corpus, const std::vector<Answer>& answers,
+                                const AnswerModel& model) {
+  std::vector<double> s(answers.size());
+  for (std::size_t i = 0; i < answers.size(); ++i)
+    s[i] = model.Score(answers[i].question, corpus.vector(answers[i].row));
+  return s;
+}
+
+// Participants of `train` drawn with replacement, as many of each label as
+// `train` has (so both classes stay).
+std::vector<std::size_t> Resample(const EncodedCorpus& corpus,
+                                  const std::vector<std::size_t>& train, Rng* rng) {
+  std::vector<std::size_t> by_label[2];
+  for (std::size_t p : train) by_label[corpus.participants[p].label].push_back(p);
+  std::vector<std::size_t> out;
+  for (const auto& group : by_label)
+    for (std::size_t i = 0; i < group.size(); ++i) out.push_back(group[rng->Index(group.size())]);
+  return out;
 }
 
 }  // namespace
@@ -391,6 +416,24 @@ Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
     report->paths = std::move(held_out.paths);
   }
   return model;
+}
+
+Result<std::vector<AnswerModel::Parameters>> BootstrapScoreModels(
+    const EncodedCorpus& corpus, const std::vector<std::size_t>& train, const AnswerModel& model,
+    const AnswerModelOptions& options, int count, std::uint64_t seed) {
+  SCREENER_RETURN_IF_ERROR(ValidateOptions(corpus, train, options));
+  if (count < 1) return Status::InvalidArgument("answer model: bootstrap count must be at least 1");
+  Rng rng(seed);
+  std::vector<AnswerModel::Parameters> out;
+  for (int b = 0; b < count; ++b) {
+    const std::vector<Answer> answers = AnswersOf(corpus, Resample(corpus, train, &rng));
+    const std::vector<double> s = ScoresUnder(corpus, answers, model);
+    AnswerModel::Parameters p = model.parameters();
+    FitClassMeans(corpus, answers, s, options.class_prior, &p);
+    FitVariances(corpus, answers, s, options.class_prior, &p);
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 }  // namespace screener

@@ -15,7 +15,7 @@
 //   3. score model: class means per question (shrunk towards the class mean
 //      by `class_prior` pseudo-answers), per-question noise (shrunk the same
 //      way), person variance by the method of moments;
-//   4. calibration: the same fit on K-1 folds, log-odds of random partial
+//   4. calibration: the same fit on K-1 (stratified) folds, log-odds of random partial
 //      interviews (k answers, k in calibration_k) of the held-out fold, and
 //      Platt scaling of those log-odds.
 //
@@ -92,5 +92,16 @@ Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
                                    const std::vector<std::size_t>& train, std::size_t num_questions,
                                    const AnswerModelOptions& options, std::uint64_t seed,
                                    AnswerModelFitReport* report = nullptr);
+
+// `count` score models refitted on bootstrap resamples of `train` (by
+// participant, stratified by label), each with `model`'s question statistics
+// and direction and its own class means, noise and person variance: the
+// spread of what the training side can say about each question's yield.
+// The agent's virtual participants are drawn from them
+// (models/trainer/evidence_agent.h). Errors: as FitAnswerModel's options
+// check; kInvalidArgument for count < 1.
+Result<std::vector<AnswerModel::Parameters>> BootstrapScoreModels(
+    const EncodedCorpus& corpus, const std::vector<std::size_t>& train, const AnswerModel& model,
+    const AnswerModelOptions& options, int count, std::uint64_t seed);
 
 }  // namespace screener

@@ -9,6 +9,7 @@
 #include "common/hash.h"
 #include "common/random.h"
 #include "common/stats.h"
+#include "models/agent/evidence_state.h"
 #include "models/learn/response_space.h"
 #include "models/learn/versions.h"
 #include "models/runtime/bundle.h"
@@ -68,8 +69,8 @@ struct TrainedModels {
   AnswerModelOptions answer_options;  // as fitted
   StopRuleFit stop_rule;
   std::optional<QPolicy> policy;
-  std::size_t state_dim = 0;
-  AgentTrainReport report;
+  EvidenceAgentReport report;
+  PolicySelection served;
 };
 
 using StageProgress = std::function<void(const std::string&, int, int)>;
@@ -130,29 +131,31 @@ Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrain
   return Status::Ok();
 }
 
-// Stage 3: the agent on every participant.
+// Stage 3: the agent on every participant, on the serving-time state, and
+// the served policy.
 Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
                         std::size_t greeting, TrainedModels* t) {
   const AgentPipelineOptions& po = options.pipeline;
+  const std::vector<std::size_t> all = AllParticipants(t->corpus);
   SCREENER_ASSIGN_OR_RETURN(
-      DialogueEnvironment env,
-      DialogueEnvironment::Create(catalogue, *t->scorer, t->corpus.dim,
-                                  static_cast<std::size_t>(po.simulator.hidden), greeting,
-                                  po.environment));
-  std::vector<AgentParticipant> train;
-  for (std::size_t p = 0; p < t->corpus.participants.size(); ++p) {
-    AgentParticipant ap;
-    ap.env.simulator = &*t->sims[p];
-    ap.env.summary = SimulatorSummary(*t->sims[p], po, greeting);
-    ap.env.label = t->corpus.participants[p].label;
-    ap.corpus_questions = CorpusQuestionSequences(t->corpus.participants[p], catalogue);
-    train.push_back(std::move(ap));
-  }
-  SCREENER_ASSIGN_OR_RETURN(QPolicy policy,
-                            TrainAgent(&env, train, po.dqn, DeriveSeed(po.seed, 300),
-                                       options.agent_progress, &t->report));
+      std::vector<AnswerModel::Parameters> respondents,
+      BootstrapScoreModels(t->corpus, all, *t->answer_model, t->answer_options,
+                           options.agent_respondents, DeriveSeed(po.seed, 600)));
+  const std::vector<int> y = t->corpus.Labels(all);
+  const double base_rate = static_cast<double>(std::count(y.begin(), y.end(), 1)) / y.size();
+  EvidenceAgentOptions ao = options.agent;
+  ao.budget = po.environment.max_turns;
+  SCREENER_ASSIGN_OR_RETURN(
+      QPolicy policy, TrainEvidenceAgent(*t->answer_model, respondents, catalogue, greeting,
+                                         base_rate, ao, DeriveSeed(po.seed, 300), &t->report));
   t->policy = std::move(policy);
-  t->state_dim = env.state_dim();
+  if (options.select_policy) {
+    SCREENER_ASSIGN_OR_RETURN(t->served,
+                              options.select_policy(t->corpus, catalogue, *t->encoder, greeting));
+  } else {
+    t->served.policy = "dqn";
+    t->served.chosen_by = "forced";
+  }
   return Status::Ok();
 }
 
@@ -193,14 +196,14 @@ BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
   for (std::size_t p = 0; p < n; ++p)
     p_train.push_back(t.scorer->ProbabilityMci(t.corpus.ParticipantMean(p).data()));
   s.scorer_training_auc = RocAuc(p_train, t.corpus.Labels(AllParticipants(t.corpus)));
-  const AgentTrainReport& rep = t.report;
+  const EvidenceAgentReport& rep = t.report;
   s.agent_episodes = rep.episodes;
   s.agent_steps = rep.steps;
   s.agent_updates = rep.updates;
   s.agent_seconds = rep.seconds;
   s.agent_final_mean_return = rep.final_mean_return;
   s.agent_final_accuracy = rep.final_accuracy;
-  s.pretrain_transitions = rep.pretrain_transitions;
+  s.pretrain_transitions = 0;  // the agent has no corpus pre-training
   return s;
 }
 
@@ -232,14 +235,16 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->questions = catalogue.size();
   m->response_dim = t.corpus.dim;
   m->simulator_hidden = po.simulator.hidden;
-  m->state_dim = t.state_dim;
-  m->dqn_hidden = po.dqn.hidden;
+  m->state_dim = EvidenceState::Dim(catalogue.size());
+  m->dqn_hidden = t.policy->hidden();
   m->environment = po.environment;
   m->options_json = PipelineOptionsJson(po);
   m->summary_column = po.summary == SummaryColumn::kFirst ? "first" : "greeting";
   m->training = TrainingSummary(t);
   m->answer_model_json = AnswerModelOptionsJson(t.answer_options);
   m->stop_rule = StopRuleSummary(t.stop_rule);
+  m->policy = t.served;
+  m->agent_horizon = po.environment.max_turns;
   m->versions_json = VersionsJson().dump();
   m->files = staged.hashes;
 }

@@ -1,11 +1,13 @@
 // Writes a screening bundle (models/runtime/bundle.h): trains the user
-// simulators, the MCI scorer, the answer model with its stop rule (format 2)
-// and the DQN agent on every labelled participant of a corpus, then stages
-// the files and renames them into place.
+// simulators (simulated sessions), the MCI scorer, the answer model with its
+// stop rule and the agent on the serving-time state on every labelled
+// participant of a corpus, records the served policy (format 3), then
+// stages the files and renames them into place.
 //
 // Seeds: everything derives from options.pipeline.seed (DeriveSeed streams:
 // 200 the scorer, 300 the agent, 400 the answer model and its held-out paths,
-// which also choose the stop rule); the same seed gives the same files.
+// which also choose the stop rule, 600 the agent's bootstrap respondents);
+// the same seed gives the same files.
 //
 // Thread-safety: TrainBundle may run concurrently for different out_dirs.
 #pragma once
@@ -17,9 +19,11 @@
 #include "common/corpus.h"
 #include "common/status.h"
 #include "models/runtime/bundle_manifest.h"
+#include "models/text/encoder.h"
 #include "models/trainer/agent_pipeline.h"
 #include "models/trainer/answer_model_fit.h"
 #include "models/trainer/dqn.h"
+#include "models/trainer/evidence_agent.h"
 
 namespace screener {
 
@@ -30,6 +34,17 @@ struct BundleTrainOptions {
   // greeting plus pipeline.environment.max_turns; the options used are
   // recorded in the manifest's "answer_model".
   AnswerModelOptions answer_model;
+  // The agent on the serving-time state (evidence_agent.h; budget: the
+  // pipeline's max_turns), trained against `agent_respondents` bootstrap
+  // refits of the answer model.
+  EvidenceAgentOptions agent;
+  int agent_respondents = 16;
+  // Chooses the served policy once the corpus is encoded (screener-lab
+  // train passes models/eval's SelectPolicy; the writer cannot depend on
+  // evaluation code). Unset: the agent is served, recorded as "forced".
+  using PolicyChooser = std::function<Result<PolicySelection>(
+      const EncodedCorpus&, const QuestionCatalogue&, const Encoder&, std::size_t greeting)>;
+  PolicyChooser select_policy;
   bool overwrite = false;  // replace an existing bundle directory
   std::function<void(const std::string&, int, int)> progress;
   std::function<void(const TrainProgress&)> agent_progress;

@@ -17,7 +17,7 @@
 namespace screener::service {
 namespace {
 
-constexpr std::size_t kMaxResponseBytes = 16 * 1024;
+constexpr std::size_t kMaxResponseBytes = std::size_t{16} * 1024;
 constexpr std::size_t kMaxReasonBytes = 200;
 constexpr std::size_t kMaxParticipantRefBytes = 200;
 constexpr std::size_t kMaxCachedTokens = 10000;
@@ -105,6 +105,8 @@ struct ScreeningService::Impl {
     if (n.done) return b;
     b.turn = n.turn;
     b.question = QuestionBodyOf(n.question);
+    b.policy = n.policy;
+    b.value_kind = n.value_kind;
     for (const auto& [q, v] : n.top) b.candidates.push_back({catalogue->question(q).id, v});
     for (Category c : n.masked_categories) b.masked_categories.emplace_back(CategoryName(c));
     return b;

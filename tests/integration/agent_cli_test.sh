@@ -27,8 +27,9 @@ check "restricted has every policy, corpus order included" /usr/bin/python3 -c "
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d['protocol'] == 'restricted', d['protocol']
-assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus'}
+assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus', 'served'}
 assert 'yield' not in d
+assert len(d['selections']) == 2 and all(s['served'] in ('dqn', 'greedy', 'ranked') for s in d['selections'])
 " "$TMP/r.json"
 run 0 "evaluate (live)" "$LAB" evaluate --corpus "$TMP/c" --truth "$TMP/raw/truth.json" --fresh 6 --no-dqn \
   --out "$TMP/l.json" --html "$TMP/l.html" --profile quick --splits 2 --quiet
@@ -37,6 +38,7 @@ check "live has the yield check and fresh people" /usr/bin/python3 -c "
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d['protocol'] == 'live' and d['yield']['yield_profile'] == 'default'
+assert {'oracle', 'served'} <= {r['policy'] for r in d['rows']}
 assert d['test_people_per_split'] > 6, d['test_people_per_split']
 " "$TMP/l.json"
 check "live html has the reliability plot" grep -q "Reliability after 5 questions" "$TMP/l.html"
@@ -80,6 +82,23 @@ check "existing bundle reported" err_has "exists"
 check "existing bundle kept" test -s "$TMP/bundle/manifest.json"
 run 0 "train again with --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2 --force
 check "forced manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$TMP/bundle/manifest.json"
+check "the served policy was selected on held-out folds" /usr/bin/python3 -c "
+import json, sys
+p = json.load(open(sys.argv[1]))['policy']
+assert p['chosen_by'] == 'selection' and p['protocol'] == 'restricted', p
+assert [s['policy'] for s in p['scores']] == ['dqn', 'greedy', 'ranked'], p
+best = max(s['auc'] for s in p['scores'])
+assert [s['auc'] for s in p['scores'] if s['policy'] == p['served']] == [best], p
+" "$TMP/bundle/manifest.json"
+run 0 "train --policy ranked" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-r" --profile quick --quiet --episodes 2 \
+  --policy ranked
+check "a forced policy is served and says so" /usr/bin/python3 -c "
+import json, sys
+p = json.load(open(sys.argv[1]))['policy']
+assert p['served'] == 'ranked' and p['chosen_by'] == 'forced', p
+" "$TMP/bundle-r/manifest.json"
+run 2 "train --policy random" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-x" --profile quick --quiet --policy random
+check "unservable policy named" err_has "random"
 # A frozen bundle on a corpus it has never seen (another seed): restricted
 # protocol, every policy the bundle serves, nothing refitted.
 run 0 "synth another cohort" "$LAB" synth --participants 10 --mci-fraction 0.4 --seed 6 --out "$TMP/raw2"
@@ -90,7 +109,7 @@ check "bundle evaluation scores every person with every policy" /usr/bin/python3
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d['protocol'] == 'restricted' and d['participants'] == 10 and d['test_people_per_split'] == 10
-assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus'}
+assert {r['policy'] for r in d['rows']} == {'dqn', 'greedy', 'ranked', 'random', 'corpus', 'served'}
 assert 'bundle' in d['respondent']
 " "$TMP/b.json"
 run 1 "evaluate --bundle live" "$LAB" evaluate --bundle "$TMP/bundle" --corpus "$TMP/c2" --protocol live --out "$TMP/y.json" --quiet

@@ -165,8 +165,9 @@ check("questions 200", s == 200 and len(b["questions"]) == 107)
 s, b, _ = call(srv, "GET", "/v1/model", token=A)
 manifest = json.load(open(f"{TMP}/bundle/manifest.json"))
 check("model is the manifest", s == 200 and b == manifest)
-check("bundle format 2: answer model and stop rule", b.get("format_version") == 2
-      and "answer_model.bin" in b["files"] and "min_answers" in b["stop_rule"])
+check("bundle format 3: answer model, stop rule, served policy", b.get("format_version") == 3
+      and "answer_model.bin" in b["files"] and "min_answers" in b["stop_rule"]
+      and b["policy"]["served"] in ("dqn", "greedy", "ranked"))
 
 # ---------------------------------------------------------------- a live session
 s, b, r = call(srv, "POST", "/v1/sessions", token=A,
@@ -197,6 +198,10 @@ check("early_stop is the bundle's stop rule", p1["early_stop"] == (
 nq = b["next_question"]
 check("agent question has candidates", 1 <= len(nq.get("candidates", [])) <= 3
       and nq["candidates"][0]["id"] == nq["question"]["id"])
+check("the served policy names itself and its values",
+      nq.get("policy") in ("dqn", "greedy", "ranked")
+      and nq.get("value_kind") == ("q_value" if nq.get("policy") == "dqn" else "expected_information")
+      and all(isinstance(c.get("value"), (int, float)) for c in nq["candidates"]))
 s, b2, r = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, body=turn1)
 check("retried turn is idempotent", s == 200 and r.getheader("Idempotent-Replay") == "true"
       and b2["prediction"] == b["prediction"])

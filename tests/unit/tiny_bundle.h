@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "common/catalogue.h"
@@ -41,7 +42,20 @@ inline BundleTrainOptions TinyBundleOptions(std::uint64_t seed = 20190804) {
   bo.pipeline.dqn.episodes_per_participant = 2;
   bo.pipeline.seed = seed;
   bo.answer_model = *AnswerModelProfile("quick");
+  bo.agent.dqn.hidden = 16;
+  bo.agent.episodes = 40;
+  bo.agent_respondents = 4;
   return bo;
+}
+
+// A tiny bundle trained on an 8-person half-MCI cohort written under `dir`
+// (cohort/ and bundle/), loaded against `catalogue`.
+inline Result<std::unique_ptr<Bundle>> TrainTinyBundle(const QuestionCatalogue& catalogue,
+                                                       const TempDir& dir) {
+  SCREENER_ASSIGN_OR_RETURN(Corpus corpus, SmallCohort(catalogue, dir.File("cohort"), 8, 0.5));
+  SCREENER_RETURN_IF_ERROR(
+      TrainBundle(corpus, catalogue, "cohort", dir.File("bundle"), TinyBundleOptions()).status());
+  return LoadBundle(dir.File("bundle"), catalogue);
 }
 
 }  // namespace screener::testing

@@ -12,7 +12,9 @@ NextQuestionBody PendingNext() {
   NextQuestionBody n;
   n.turn = 2;
   n.question = {"hobbies.any", "Any hobbies?", "hobbies"};
-  n.candidates = {{"hobbies.any", -3.5f}, {"family.kids", 0.1f}};
+  n.policy = "greedy";
+  n.value_kind = "expected_information";
+  n.candidates = {{"hobbies.any", 0.25}, {"family.kids", 0.125}};
   n.masked_categories = {"greetings"};
   return n;
 }
@@ -42,7 +44,9 @@ TEST(ApiV1ReadTest, NextQuestionRoundTrips) {
   ASSERT_TRUE(n.ok()) << n.status().ToString();
   EXPECT_EQ(n->question.id, "hobbies.any");
   ASSERT_EQ(n->candidates.size(), 2u);
-  EXPECT_EQ(n->candidates[1].q_value, 0.1f);
+  EXPECT_EQ(n->candidates[1].value, 0.125);
+  EXPECT_EQ(n->policy, "greedy");
+  EXPECT_EQ(n->value_kind, "expected_information");
   EXPECT_EQ(ToJson(*n), pending);
   NextQuestionBody done;
   done.done = true;

@@ -93,6 +93,12 @@ class ScreeningEvalTest : public ::testing::Test {
     o.protocols = {protocol};
     o.ks = {1, 3, 6};
     o.answer_model.calibration_folds = 3;
+    o.agent = *EvidenceAgentProfile("quick");
+    o.agent.dqn.hidden = 16;
+    o.agent.episodes = 40;
+    o.agent_respondents = 4;
+    o.select_folds = 2;
+    o.select_k = 3;
     return o;
   }
   static json Stable(const ScreeningEvaluation& e) {
@@ -121,9 +127,27 @@ TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
     EXPECT_GE(r.ece, 0.0);
     EXPECT_EQ(r.per_split_auc.size(), 2u);
   }
-  EXPECT_EQ(policies, (std::set<std::string>{"dqn", "greedy", "ranked", "random", "corpus"}));
-  EXPECT_EQ(e->stops.size(), 5u);
+  EXPECT_EQ(policies,
+            (std::set<std::string>{"dqn", "greedy", "ranked", "random", "corpus", "served"}));
+  EXPECT_EQ(e->stops.size(), 6u);
   EXPECT_EQ(e->stop_rules.size(), 2u);
+  // The served policy of each split was chosen on its training side, and its
+  // rows are that policy's interviews.
+  ASSERT_EQ(e->selections.size(), 2u);
+  for (const SplitSelection& s : e->selections) {
+    EXPECT_EQ(s.selection.protocol, "restricted");
+    EXPECT_EQ(s.selection.k, 3);
+    ASSERT_EQ(s.selection.scores.size(), 3u);
+    const ScreeningRow* served = nullptr;
+    const ScreeningRow* chosen = nullptr;
+    for (const ScreeningRow& r : e->rows) {
+      if (r.k != 6) continue;
+      if (r.policy == "served") served = &r;
+      if (r.policy == s.selection.policy) chosen = &r;
+    }
+    ASSERT_TRUE(served && chosen);
+    EXPECT_EQ(served->per_split_auc[s.split], chosen->per_split_auc[s.split]);
+  }
   EXPECT_FALSE(e->paired.empty());
   EXPECT_EQ(e->budget, 6);
 }

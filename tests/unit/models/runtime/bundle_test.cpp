@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "common/hash.h"
+#include "models/agent/evidence_state.h"
+#include "models/runtime/screening.h"
 #include "models/trainer/bundle_writer.h"
 #include "tests/unit/tiny_bundle.h"
 
@@ -38,7 +40,7 @@ class BundleTest : public ::testing::Test {
   static BundleTrainOptions Options() { return testing::TinyBundleOptions(); }
   // A copy of the bundle to damage.
   std::string Copy() {
-    const std::string to = scratch_.File("copy");
+    std::string to = scratch_.File("copy");
     fs::copy(dir_->File("bundle"), to, fs::copy_options::recursive);
     return to;
   }
@@ -64,7 +66,7 @@ TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
   const Bundle& bundle = **b;
   EXPECT_EQ(bundle.participants.size(), 10u);
   EXPECT_EQ(bundle.encoder->dim(), bundle.scorer.dim());
-  EXPECT_EQ(bundle.policy.state_dim(), 2 * bundle.encoder->dim() + 16 + 3);
+  EXPECT_EQ(bundle.policy.state_dim(), 2 * catalogue_->size() + 4);  // the serving-time state
   EXPECT_EQ(bundle.policy.num_actions(), catalogue_->size());
   EXPECT_EQ(bundle.manifest["format_version"], kBundleFormatVersion);
   EXPECT_EQ(bundle.manifest["corpus"]["transcripts_sha256"], corpus_->transcripts_sha256);
@@ -74,16 +76,24 @@ TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
   EXPECT_EQ(bundle.parsed_manifest.participants.size(), bundle.participants.size());
   EXPECT_GE(bundle.FindParticipant("S001"), 0);
   EXPECT_EQ(bundle.FindParticipant("nobody"), -1);
-  EXPECT_EQ(bundle.mean_summary.size(), 16u);
-  // The loaded pieces work together: a greedy episode with participant 0.
-  auto env = DialogueEnvironment::Create(*catalogue_, bundle.scorer, bundle.encoder->dim(), 16,
-                                         bundle.greeting, bundle.environment);
-  ASSERT_TRUE(env.ok());
-  EnvParticipant ep{&bundle.participants[0].simulator, bundle.participants[0].summary,
-                    bundle.participants[0].label, nullptr};
-  const EpisodeTrace tr = RunGreedyEpisode(&*env, bundle.policy, &ep);
-  EXPECT_FALSE(tr.questions.empty());
-  EXPECT_EQ(tr.p_mci.size(), tr.questions.size() + 1);
+  // Format 3: the served policy and the agent on the serving-time state.
+  EXPECT_EQ(bundle.parsed_manifest.format_version, 3);
+  EXPECT_EQ(bundle.served_policy, bundle.parsed_manifest.policy.policy);
+  EXPECT_EQ(bundle.policy.state_dim(), EvidenceState::Dim(catalogue_->size()));
+  EXPECT_EQ(bundle.policy.num_actions(), catalogue_->size());
+  EXPECT_EQ(bundle.agent_horizon, bundle.environment.max_turns);
+  // The loaded pieces work together: a simulated session runs to its end.
+  ScreeningOptions so;
+  so.simulator = 0;
+  auto session = ScreeningSession::Start(bundle, *catalogue_, so);
+  ASSERT_TRUE(session.ok()) << session.status().ToString();
+  while (!session->done()) {
+    const NextQuestion n = session->Next();
+    auto v = session->ResponseVector("");
+    ASSERT_TRUE(v.ok());
+    ASSERT_TRUE(session->Apply(n.question, *v).ok());
+  }
+  EXPECT_EQ(session->answered(), bundle.environment.max_turns + 1);
 }
 
 TEST_F(BundleTest, SameSeedGivesTheSameWeights) {
@@ -126,7 +136,21 @@ TEST_F(BundleTest, RefusesFormatOneNamingBothVersions) {
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(b.status().message(), "bundle format 1 in " + d +
-                                      "/manifest.json; this build reads format 2: retrain it "
+                                      "/manifest.json; this build reads format 3: retrain it "
+                                      "(scripts/serve does)");
+}
+
+TEST_F(BundleTest, RefusesFormatTwoNamingBothVersions) {
+  // A format-2 manifest: no policy section, an agent on the old state.
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["format_version"] = 2;
+  m.erase("policy");
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(b.status().message(), "bundle format 2 in " + d +
+                                      "/manifest.json; this build reads format 3: retrain it "
                                       "(scripts/serve does)");
 }
 
@@ -236,7 +260,17 @@ TEST_F(BundleTest, RefusesInconsistentDimensions) {
   Write(d + "/manifest.json", m.dump());
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
-  EXPECT_THAT(b.status().message(), HasSubstr("qnet.bin state width"));
+  EXPECT_THAT(b.status().message(), HasSubstr("simulators/0000.bin hidden is 16"));
+}
+
+TEST_F(BundleTest, RefusesAnUnknownServedPolicy) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["policy"]["served"] = "oracle";
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("policy.served must be dqn, greedy or ranked"));
 }
 
 TEST_F(BundleTest, MistypedManifestFieldIsNamed) {

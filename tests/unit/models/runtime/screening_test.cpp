@@ -181,7 +181,7 @@ TEST_F(ScreeningTest, AStalePreviewIsRefused) {
   EXPECT_EQ(s->answered(), 1);
 }
 
-TEST_F(ScreeningTest, SimulatedSessionMatchesTheGreedyEpisodeAndReplaysExactly) {
+TEST_F(ScreeningTest, SimulatedSessionFollowsTheServedPolicyAndReplaysExactly) {
   ScreeningOptions o;
   o.simulator = 2;
   auto s = ScreeningSession::Start(*bundle_, *catalogue_, o);
@@ -194,19 +194,31 @@ TEST_F(ScreeningTest, SimulatedSessionMatchesTheGreedyEpisodeAndReplaysExactly) 
     turns.emplace_back(n.question, *v);
     ASSERT_TRUE(s->Apply(n.question, *v).ok());
   }
-  // The same questions as the agent's greedy episode with this simulator.
-  const BundleParticipant& bp = bundle_->participants[2];
-  EnvironmentOptions eo = bundle_->environment;
-  auto env = DialogueEnvironment::Create(*catalogue_, bundle_->scorer, bundle_->encoder->dim(),
-                                         bp.summary.size(), bundle_->greeting, eo);
-  ASSERT_TRUE(env.ok());
-  EnvParticipant ep{&bp.simulator, bp.summary, bp.label, nullptr};
-  const EpisodeTrace tr = RunGreedyEpisode(&*env, bundle_->policy, &ep);
-  ASSERT_EQ(turns.size(), tr.questions.size() + 1);
-  for (std::size_t i = 0; i < tr.questions.size(); ++i)
-    EXPECT_EQ(turns[i + 1].first, tr.questions[i]);
-  // The prediction is the answer model's on the simulator's answers, not the
-  // agent environment's P(MCI).
+  // The same questions as the served policy on the serving-time state
+  // rebuilt apart from the session from the same answers.
+  auto state = EvidenceState::Create(*catalogue_, &*bundle_->answer_model, bundle_->agent_horizon);
+  ASSERT_TRUE(state.ok());
+  ASSERT_EQ(turns.front().first, bundle_->greeting);
+  for (std::size_t i = 0; i < turns.size(); ++i) {
+    if (i > 0) {
+      const std::vector<unsigned char> mask = state->Mask();
+      std::size_t want = 0;
+      if (bundle_->served_policy == "dqn") {
+        want = bundle_->policy.Greedy(state->Features().data(), mask.data());
+      } else if (bundle_->served_policy == "greedy") {
+        GreedyPolicy g(&*bundle_->answer_model);
+        want = g.Choose(state->evidence(), mask, 1).front().question;
+      } else {
+        RankedPolicy r = *bundle_->ranked;
+        want = r.Choose(state->evidence(), mask, 1).front().question;
+      }
+      EXPECT_EQ(turns[i].first, want) << "turn " << i + 1;
+    }
+    const auto& [q, v] = turns[i];
+    state->Record(q, bundle_->answer_model->Score(q, v.data()));
+  }
+  EXPECT_EQ(turns.size(), static_cast<std::size_t>(bundle_->environment.max_turns) + 1);
+  // The prediction is the answer model's on the simulator's answers.
   EXPECT_DOUBLE_EQ(s->prediction().p_mci, AnswerModelP(turns));
   EXPECT_EQ(s->prediction().answers, static_cast<int>(turns.size()));
 
