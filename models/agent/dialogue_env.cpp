@@ -22,9 +22,9 @@ bool IsTopicalCategory(Category c) {
   }
 }
 
-namespace {
-bool IsGated(Category c) { return c == Category::kConfirmation || c == Category::kClarification; }
-}  // namespace
+bool IsGatedCategory(Category c) {
+  return c == Category::kConfirmation || c == Category::kClarification;
+}
 
 Result<DialogueEnvironment> DialogueEnvironment::Create(const QuestionCatalogue& catalogue,
                                                         const MciScorer& scorer, std::size_t dim,
@@ -144,7 +144,7 @@ void DialogueEnvironment::RefreshState() {
 void DialogueEnvironment::RefreshMask() {
   for (std::size_t a = 0; a < category_.size(); ++a) {
     bool allowed = true;
-    if (options_.policy_mask && !unlocked_ && IsGated(category_[a])) allowed = false;
+    if (options_.policy_mask && !unlocked_ && IsGatedCategory(category_[a])) allowed = false;
     if (options_.no_repeat && asked_flag_[a]) allowed = false;
     if (a == goodbye_) allowed = true;
     mask_[a] = allowed ? 1 : 0;

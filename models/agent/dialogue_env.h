@@ -56,6 +56,8 @@ struct EnvironmentOptions {
 
 // Categories whose questions unlock confirmation and clarification.
 bool IsTopicalCategory(Category c);
+// Confirmation and clarification: masked until a topical question was asked.
+bool IsGatedCategory(Category c);
 
 struct StepResult {
   double reward = 0.0;

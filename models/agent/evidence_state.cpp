@@ -6,12 +6,6 @@
 #include "models/agent/dialogue_env.h"
 
 namespace screener {
-namespace {
-
-bool IsGated(Category c) { return c == Category::kConfirmation || c == Category::kClarification; }
-
-}  // namespace
-
 Result<EvidenceState> EvidenceState::Create(const QuestionCatalogue& catalogue,
                                             const AnswerModel* model, int budget) {
   if (budget < 1) return Status::InvalidArgument("agent state: budget must be at least 1");
@@ -43,7 +37,7 @@ void EvidenceState::Record(std::size_t question, double score) {
 std::vector<unsigned char> EvidenceState::Mask() const {
   std::vector<unsigned char> mask(category_.size(), 0);
   for (std::size_t q = 0; q < mask.size(); ++q)
-    mask[q] = !asked_[q] && q != goodbye_ && (unlocked_ || !IsGated(category_[q])) ? 1 : 0;
+    mask[q] = !asked_[q] && q != goodbye_ && (unlocked_ || !IsGatedCategory(category_[q])) ? 1 : 0;
   return mask;
 }
 

@@ -120,10 +120,6 @@ std::string Best(const std::vector<PolicyScore>& scores) {
 
 }  // namespace
 
-bool IsServablePolicy(const std::string& name) {
-  return std::find(Servable().begin(), Servable().end(), name) != Servable().end();
-}
-
 Result<PolicySelection> SelectPolicy(const EncodedCorpus& corpus,
                                      const std::vector<std::size_t>& people,
                                      const QuestionCatalogue& catalogue, const Encoder& encoder,

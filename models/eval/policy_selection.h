@@ -40,11 +40,8 @@ struct PolicySelectionOptions {
   int agent_respondents = 16;
 };
 
-// PolicyScore and PolicySelection: models/runtime/bundle_manifest.h (the
-// manifest records them).
-
-// "dqn", "greedy", "ranked" (the policies a bundle can serve).
-bool IsServablePolicy(const std::string& name);
+// PolicyScore, PolicySelection and IsServablePolicy:
+// models/runtime/bundle_manifest.h (the manifest records them).
 
 // Errors (kInvalidArgument): an unknown or repeated candidate, no
 // candidate, fewer than 2 folds, k < 1, fewer people of a label than folds;

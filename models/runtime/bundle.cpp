@@ -180,7 +180,7 @@ Status LoadPredictionModels(const ComponentLoader& l, const BundleManifest& m,
                               "(0.5, 1], got " + std::to_string(r.min_answers) + " and " +
                               std::to_string(r.confidence));
   b->stop_rule = r;
-  if (m.policy.policy != "dqn" && m.policy.policy != "greedy" && m.policy.policy != "ranked")
+  if (!IsServablePolicy(m.policy.policy))
     return Status::Corruption(l.mpath() + ": policy.served must be dqn, greedy or ranked, got '" +
                               m.policy.policy + "'");
   if (m.agent_horizon < 1)

@@ -157,6 +157,10 @@ BundleManifest Read(const JsonNode& d) {
 
 }  // namespace
 
+bool IsServablePolicy(const std::string& name) {
+  return name == "dqn" || name == "greedy" || name == "ranked";
+}
+
 std::string BundleManifest::ToJson() const {
   Json m;
   m["format_version"] = format_version;

@@ -66,6 +66,9 @@ struct PolicySelection {
   std::vector<PolicyScore> scores;  // in candidate order
 };
 
+// "dqn", "greedy", "ranked": the policies a bundle can serve.
+bool IsServablePolicy(const std::string& name);
+
 struct BundleManifest {
   int format_version = 0;
   std::string bundle_id;  // SHA-256 (16 hex digits) over the file hashes

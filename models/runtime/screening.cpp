@@ -20,8 +20,7 @@ Result<ScreeningSession> ScreeningSession::Start(const Bundle& bundle,
                                    " in the bundle");
   if (!bundle.answer_model)
     return Status::FailedPrecondition("bundle " + bundle.bundle_id + " has no answer model");
-  if (bundle.served_policy != "dqn" && bundle.served_policy != "greedy" &&
-      bundle.served_policy != "ranked")
+  if (!IsServablePolicy(bundle.served_policy))
     return Status::FailedPrecondition("bundle " + bundle.bundle_id + " serves an unknown policy '" +
                                       bundle.served_policy + "'");
   ScreeningSession s;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "tests/unit/answer_model_fixture.h"
 #include "tests/unit/test_paths.h"
 
 namespace screener {
@@ -15,20 +16,7 @@ QuestionCatalogue Shipped() {
 
 // A model over the catalogue in which only question `signal` carries the label.
 AnswerModel OneSignal(std::size_t n, std::size_t signal) {
-  AnswerModel::Parameters p;
-  p.dim = 1;
-  p.num_questions = n;
-  p.question_mean.assign(n, 0.0);
-  p.question_sd.assign(n, 1.0);
-  p.direction = {1.0};
-  p.class_mean[0].assign(n, 0.0);
-  p.class_mean[1].assign(n, 0.0);
-  p.class_mean[0][signal] = -1.0;
-  p.class_mean[1][signal] = 1.0;
-  p.noise_var.assign(n, 1.0);
-  p.person_var = 0.2;
-  p.prior_log_odds = std::log(0.5);
-  return std::move(AnswerModel::Create(p)).value();
+  return std::move(AnswerModel::Create(testing::OneSignalParameters(n, signal, 1.0, 0.2))).value();
 }
 
 TEST(EvidenceStateTest, MaskHidesFollowUpsUntilATopicalQuestionAndNeverOffersGoodbye) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "models/agent/evidence_state.h"
+#include "tests/unit/answer_model_fixture.h"
 #include "tests/unit/test_paths.h"
 
 namespace screener {
@@ -16,20 +17,7 @@ QuestionCatalogue Shipped() {
 
 // Only question `signal` carries the label (a large class difference).
 AnswerModel::Parameters OneSignal(std::size_t n, std::size_t signal) {
-  AnswerModel::Parameters p;
-  p.dim = 1;
-  p.num_questions = n;
-  p.question_mean.assign(n, 0.0);
-  p.question_sd.assign(n, 1.0);
-  p.direction = {1.0};
-  p.class_mean[0].assign(n, 0.0);
-  p.class_mean[1].assign(n, 0.0);
-  p.class_mean[0][signal] = -1.5;
-  p.class_mean[1][signal] = 1.5;
-  p.noise_var.assign(n, 1.0);
-  p.person_var = 0.1;
-  p.prior_log_odds = 0.0;
-  return p;
+  return testing::OneSignalParameters(n, signal, 1.5, 0.1);
 }
 
 EvidenceAgentOptions Small() {
