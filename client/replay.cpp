@@ -86,7 +86,9 @@ ReplaySessionReport ReplaySession(const Bundle& bundle, const QuestionCatalogue&
       break;
     }
     const std::string& asked = catalogue.question(next.question).id;
-    if (asked != t.question_id) AddDifference(&r, t.turn, "question", t.question_id, asked);
+    // A clinician's choice is not the bundle's to reproduce; its answer still replays.
+    if (asked != t.question_id && t.chosen_by == "agent")
+      AddDifference(&r, t.turn, "question", t.question_id, asked);
     const std::optional<std::size_t> stored_question = catalogue.IndexOf(t.question_id);
     if (!stored_question) {
       r.diverged_at = t.turn;

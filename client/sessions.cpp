@@ -94,10 +94,12 @@ std::vector<TranscriptLine> SessionTranscriptLines(const api::SessionDetailBody&
     q.conversation = session.summary.session_id;
     q.turn = 2 * static_cast<std::int64_t>(t.turn) - 1;
     q.speaker = Speaker::kInterviewer;
-    // The server sends the catalogue's text; an id it no longer knows has
-    // none, and the importer wants interviewer words, so the id stands in.
+    // The server sends the text asked (the catalogue's unless reworded); an
+    // id it no longer knows has none, and the importer wants interviewer
+    // words, so the id stands in.
     q.text = t.question_text.empty() ? t.question_id : t.question_text;
     q.question_id = t.question_id;
+    q.chosen_by = t.chosen_by;
     lines.push_back(std::move(q));
     TranscriptLine a;
     a.participant = session.summary.participant_ref;

@@ -54,6 +54,10 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
         return Set(&seen_text_, &out_->text, val);
       case Key::kQuestionId:
         return Set(&seen_question_id_, &out_->question_id, val);
+      case Key::kChosenBy:
+        if (val != "agent" && val != "clinician")
+          return Fail("unknown chosen_by \"" + val + "\" (expected agent or clinician)");
+        return Set(&seen_chosen_by_, &out_->chosen_by, val);
       case Key::kSpeaker:
         if (seen_speaker_) return Fail("duplicate field \"speaker\"");
         seen_speaker_ = true;
@@ -95,6 +99,8 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
       key_ = Key::kText;
     else if (val == "question_id")
       key_ = Key::kQuestionId;
+    else if (val == "chosen_by")
+      key_ = Key::kChosenBy;
     else
       return Fail("unknown field \"" + val + "\"");
     return true;
@@ -122,11 +128,13 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
     if (out_->conversation.empty()) return Status::InvalidArgument("empty \"conversation\"");
     if (seen_question_id_ && out_->speaker != Speaker::kInterviewer)
       return Status::InvalidArgument("\"question_id\" is only allowed on interviewer lines");
+    if (seen_chosen_by_ && out_->speaker != Speaker::kInterviewer)
+      return Status::InvalidArgument("\"chosen_by\" is only allowed on interviewer lines");
     return Status::Ok();
   }
 
  private:
-  enum class Key { kParticipant, kConversation, kTurn, kSpeaker, kText, kQuestionId };
+  enum class Key { kParticipant, kConversation, kTurn, kSpeaker, kText, kQuestionId, kChosenBy };
 
   bool Fail(std::string msg) {
     if (error_.empty()) error_ = std::move(msg);
@@ -157,6 +165,7 @@ class TranscriptLineSax : public nlohmann::json_sax<nlohmann::json> {
   Key key_ = Key::kParticipant;
   bool seen_participant_ = false, seen_conversation_ = false, seen_turn_ = false;
   bool seen_speaker_ = false, seen_text_ = false, seen_question_id_ = false;
+  bool seen_chosen_by_ = false;
   std::string error_;
 };
 
@@ -332,6 +341,10 @@ std::string FormatTranscriptLine(const TranscriptLine& line) {
   if (!line.question_id.empty()) {
     out += ",\"question_id\":";
     AppendJsonString(&out, line.question_id);
+  }
+  if (!line.chosen_by.empty()) {
+    out += ",\"chosen_by\":";
+    AppendJsonString(&out, line.chosen_by);
   }
   out += '}';
   return out;

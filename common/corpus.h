@@ -41,13 +41,16 @@ struct TranscriptLine {
   Speaker speaker = Speaker::kInterviewer;
   std::string text;
   std::string question_id;  // empty when absent
+  // Interviewer lines of a screening export: who chose the question
+  // ("agent" | "clinician"); empty when absent (an imported transcript).
+  std::string chosen_by;
 };
 
 // Parses one JSONL line. Errors (kInvalidArgument) describe the problem
 // without a location; callers prefix "file:line". Unknown fields are errors.
 Result<TranscriptLine> ParseTranscriptLine(std::string_view line);
 // Serialises one line (no trailing newline) with keys in the order above;
-// `question_id` omitted when empty.
+// `question_id` and `chosen_by` omitted when empty.
 std::string FormatTranscriptLine(const TranscriptLine& line);
 
 // Reads labels.csv. Errors name `path:line` (bad header, unknown label,

@@ -13,6 +13,31 @@ servers:
 security:
   - bearer: []
 paths:
+  /:
+    get:
+      security: []
+      summary: The clinician's web page (client/web; docs/web.md)
+      description: >
+        index.html of the built page, with a strict Content-Security-Policy,
+        X-Content-Type-Options nosniff, Referrer-Policy no-referrer and
+        Cache-Control no-cache. 404 when the server runs without a page.
+      responses:
+        "200":
+          description: The page.
+          content:
+            text/html: {}
+        "404": {$ref: "#/components/responses/Problem"}
+  /assets/{file}:
+    parameters:
+      - {name: file, in: path, required: true, schema: {type: string, pattern: "^[A-Za-z0-9._-]+$"}}
+    get:
+      security: []
+      summary: A file of the web page (scripts and styles, content-hashed names)
+      description: Cached for a year (immutable) when the name carries a content hash.
+      responses:
+        "200":
+          description: The file, with its content type and the page's security headers.
+        "404": {$ref: "#/components/responses/Problem"}
   /healthz:
     get:
       security: []
@@ -137,7 +162,8 @@ paths:
     post:
       summary: Record the answer to the pending question
       description: >
-        Idempotent by turn: the same turn, question and text again returns
+        Idempotent by turn: the same turn, question, text, chooser and
+        asked text again returns
         200 with the current state and header `Idempotent-Replay: true`;
         other content for a recorded turn, an out-of-order turn, or a
         question that is not the pending one is 409. A 2xx answer means the
@@ -231,7 +257,11 @@ components:
             store already holds this turn although this server had not seen
             it (another writer); fetch the session and continue from there.
             409 https://screener.invalid/problems/not-pending-question:
-            question_id is not the question the session is waiting for.
+            question_id is not the question the session is waiting for (and
+            chosen_by is not clinician).
+            409 https://screener.invalid/problems/question-not-askable: a
+            clinician's question the session cannot ask now (already asked,
+            its category masked, goodbye, or before the greeting).
             409 https://screener.invalid/problems/session-ended: the session
             has ended (a turn or a second end).
             409 https://screener.invalid/problems/screening-finished: the
@@ -248,6 +278,7 @@ components:
                 - https://screener.invalid/problems/turn-out-of-order
                 - https://screener.invalid/problems/turn-already-stored
                 - https://screener.invalid/problems/not-pending-question
+                - https://screener.invalid/problems/question-not-askable
                 - https://screener.invalid/problems/session-ended
                 - https://screener.invalid/problems/screening-finished
                 - https://screener.invalid/problems/session-stale
@@ -290,8 +321,21 @@ components:
       additionalProperties: false
       properties:
         turn: {type: integer, minimum: 1, description: 1-based index of the turn being answered (1 is the greeting)}
-        question_id: {type: string, description: must be the pending question}
+        question_id: {type: string, description: "the pending question (chosen_by agent), or any catalogue question the session may ask now (chosen_by clinician)"}
         response_text: {type: string, maxLength: 16384, description: required (non-empty) in live mode; ignored in simulated mode}
+        chosen_by:
+          enum: [agent, clinician]
+          default: agent
+          description: >
+            Who chose the question: the served policy's suggestion (agent) or
+            the clinician (another catalogue question: not asked yet, its
+            category not masked, not goodbye, not before the greeting). The
+            agent continues from the state after this answer.
+        question_text:
+          type: string
+          minLength: 1
+          maxLength: 1000
+          description: the question as actually asked, when the clinician reworded it or filled a slot (stored with the turn; omit when the catalogue text was asked)
     Candidate:
       type: object
       required: [id, value]
@@ -369,15 +413,16 @@ components:
               type: array
               items:
                 type: object
-                required: [turn, question_id, question_text, response_text, p_mci, tau]
+                required: [turn, question_id, question_text, response_text, p_mci, tau, chosen_by]
                 additionalProperties: false
                 properties:
                   turn: {type: integer}
                   question_id: {type: string}
-                  question_text: {type: string}
+                  question_text: {type: string, description: the text asked (the catalogue's unless reworded)}
                   response_text: {type: string}
                   p_mci: {type: number}
                   tau: {type: integer}
+                  chosen_by: {enum: [agent, clinician], description: who chose the question}
             prediction: {$ref: "#/components/schemas/Prediction"}
             next_question: {$ref: "#/components/schemas/NextQuestion"}
             stale: {type: string, description: why the session refuses new turns after a restart with another bundle}

@@ -11,3 +11,5 @@ screener_library(screener_server
 
 add_executable(screener-server tools/screener_server_main.cpp)
 target_link_libraries(screener-server PRIVATE screener_server)
+# Where scripts/build puts the built page (client/web): served by default.
+target_compile_definitions(screener_server PRIVATE SCREENER_WEB_DIR_DEFAULT="${CMAKE_BINARY_DIR}/web")

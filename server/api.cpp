@@ -66,12 +66,13 @@ struct RouteRequest {
   Caller caller;
 };
 
-// "{id}" in a pattern matches any one segment.
+// "{id}" (a session) or "{file}" (a page asset) in a pattern matches any
+// one segment.
 bool Matches(std::string_view pattern, const std::vector<std::string>& segments, std::string* id) {
   const std::vector<std::string> parts = SplitPath(pattern);
   if (parts.size() != segments.size()) return false;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i] == "{id}") {
+    if (parts[i] == "{id}" || parts[i] == "{file}") {
       *id = segments[i];
     } else if (parts[i] != segments[i]) {
       return false;
@@ -129,6 +130,7 @@ HttpResponse ProblemOf(const Status& s) {
 
 struct Api::Impl {
   std::unique_ptr<service::ScreeningService> service;
+  const WebRoot* web = nullptr;  // the clinician's page; nullptr: not served
   RequestMetrics metrics;
 
   using Handler = HttpResponse (Impl::*)(const RouteRequest&);
@@ -168,6 +170,7 @@ struct Api::Impl {
   HttpResponse Model(const RouteRequest&) {
     return JsonResponse(200, service->bundle().manifest.dump());
   }
+  HttpResponse Page(const RouteRequest& r);
   HttpResponse ListSessions(const RouteRequest& r);
   HttpResponse CreateSession(const RouteRequest& r);
   HttpResponse GetSession(const RouteRequest& r) {
@@ -189,6 +192,8 @@ struct Api::Impl {
 
 // Every route, once. Methods of one pattern are listed in Allow's order.
 const Api::Impl::Route Api::Impl::kRoutes[] = {
+    {"GET", "/", &Api::Impl::Page},
+    {"GET", "/assets/{file}", &Api::Impl::Page},
     {"GET", "/healthz", &Api::Impl::Health},
     {"GET", "/readyz", &Api::Impl::Ready},
     {"GET", "/metrics", &Api::Impl::Metrics},
@@ -241,6 +246,22 @@ HttpResponse Api::Impl::Dispatch(const HttpRequest& req, const Target& t, const 
   return (this->*(m.route->handler))(rr);
 }
 
+// The page's files, with their caching and security headers.
+HttpResponse Api::Impl::Page(const RouteRequest& r) {
+  const std::string_view path = std::string_view(r.http.target).substr(0, r.http.target.find('?'));
+  const WebFile* f = web == nullptr ? nullptr : web->Find(path);
+  if (f == nullptr)
+    return Problem(404, "Not Found",
+                   web == nullptr ? "the web page is not installed on this server (--web-root)"
+                                  : "no file " + std::string(path));
+  HttpResponse resp;
+  resp.content_type = f->content_type;
+  resp.body = f->body;
+  resp.headers = SecurityHeaders();
+  resp.headers.emplace_back("Cache-Control", f->cache_control);
+  return resp;
+}
+
 HttpResponse Api::Impl::ListSessions(const RouteRequest& r) {
   std::optional<int> limit;
   if (auto it = r.target.query.find("limit"); it != r.target.query.end()) {
@@ -281,8 +302,10 @@ Api::Api(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Api::~Api() = default;
 
 Result<std::unique_ptr<Api>> Api::Create(const Bundle* bundle, const QuestionCatalogue* catalogue,
-                                         Store* store, const ApiOptions& options) {
+                                         Store* store, const ApiOptions& options,
+                                         const WebRoot* web) {
   auto impl = std::make_unique<Impl>();
+  impl->web = web;
   SCREENER_ASSIGN_OR_RETURN(impl->service,
                             service::ScreeningService::Create(bundle, catalogue, store, options));
   return std::unique_ptr<Api>(new Api(std::move(impl)));
@@ -301,7 +324,8 @@ HttpResponse Api::Handle(const HttpRequest& req, RequestInfo* info) {
   const std::string route = m.pattern.empty() ? "other" : req.method + " " + std::string(m.pattern);
   Observe(route, r.status,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  if (info != nullptr) *info = {route, m.id};
+  const bool session_route = m.pattern.find("{id}") != std::string_view::npos;
+  if (info != nullptr) *info = {route, session_route ? m.id : ""};
   return r;
 }
 

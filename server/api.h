@@ -6,7 +6,9 @@
 // turn protocol) is the ScreeningService's (server/service).
 //
 // Every /v1 path needs a bearer token, checked (with the rate limit) before
-// routing, so an unauthenticated caller learns nothing about the routes.
+// routing, so an unauthenticated caller learns nothing about the routes. The
+// page's files ("/", "/assets/{file}", server/web_root.h) need none: the page
+// signs in through the API.
 //
 // Thread-safety: Handle() and Observe() are safe to call concurrently.
 #pragma once
@@ -20,6 +22,7 @@
 #include "server/http_server.h"
 #include "server/service/screening_service.h"
 #include "server/store/store.h"
+#include "server/web_root.h"
 
 namespace screener::server {
 
@@ -43,10 +46,13 @@ HttpResponse ProblemOf(const Status& status);
 class Api {
  public:
   // Creates the screening service over the borrowed bundle, catalogue and
-  // store (they must outlive the Api). Errors: ScreeningService::Create's.
+  // store, and serves the clinician's page from `web` at "/" and
+  // "/assets/{file}" (nullptr: those answer 404); all borrowed, they must
+  // outlive the Api. Errors: ScreeningService::Create's.
   static Result<std::unique_ptr<Api>> Create(const Bundle* bundle,
                                              const QuestionCatalogue* catalogue, Store* store,
-                                             const ApiOptions& options);
+                                             const ApiOptions& options,
+                                             const WebRoot* web = nullptr);
   ~Api();
 
   // Answers one request (never throws: an unexpected exception is a 500),

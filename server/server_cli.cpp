@@ -40,6 +40,9 @@ int Fail(const std::string& what) {
 
 struct ServeArgs {
   std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
+  // The clinician's page: "" = the build's (build/web) when it is there;
+  // "none" = no page.
+  std::string web_root;
   // Handlers block on the store's fsync; 4 threads keep 2 cores busy
   // (docs/benchmarks.md: 2 threads gave 1,276 turns/s, 4 and 8 about 1,530;
   // 32 no better than 4 in paced runs).
@@ -94,11 +97,29 @@ Status MakeHttpOptions(const ServeArgs& a, HttpServerOptions* ho) {
 // What the service runs on; `api` points into the other three, which must
 // outlive it.
 struct Service {
+  std::unique_ptr<WebRoot> web;  // nullptr: no page
   std::unique_ptr<QuestionCatalogue> catalogue;
   std::unique_ptr<Bundle> bundle;
   std::unique_ptr<Store> store;
   std::unique_ptr<Api> api;
 };
+
+// The page of --web-root: an error when the named directory does not load;
+// the build's page when it is there and none was named; none for "none".
+Status OpenWebRoot(const ServeArgs& a, Service* svc, spdlog::logger& boot) {
+  if (a.web_root == "none") return Status::Ok();
+  const std::string dir = a.web_root.empty() ? SCREENER_WEB_DIR_DEFAULT : a.web_root;
+  auto web = WebRoot::Load(dir);
+  if (!web.ok()) {
+    if (!a.web_root.empty())
+      return Status(web.status().code(), "--web-root " + web.status().message());
+    boot.warn("no web page served: {}", web.status().message());
+    return Status::Ok();
+  }
+  svc->web = std::make_unique<WebRoot>(std::move(web).value());
+  boot.info("web page: {} files, {} bytes from {}", svc->web->files(), svc->web->bytes(), dir);
+  return Status::Ok();
+}
 
 Status OpenService(const ServeArgs& a, Service* svc) {
   auto cat = QuestionCatalogue::Load(a.catalogue.empty() ? DefaultCataloguePath() : a.catalogue);
@@ -115,7 +136,8 @@ Status OpenService(const ServeArgs& a, Service* svc) {
   ApiOptions ao;
   ao.rate_per_second = a.rate;
   ao.rate_burst = a.burst;
-  auto api = Api::Create(svc->bundle.get(), svc->catalogue.get(), svc->store.get(), ao);
+  auto api =
+      Api::Create(svc->bundle.get(), svc->catalogue.get(), svc->store.get(), ao, svc->web.get());
   if (!api.ok()) return api.status();
   svc->api = std::move(api).value();
   return Status::Ok();
@@ -193,6 +215,7 @@ int Serve(const ServeArgs& a) {
   HttpServerOptions ho;
   if (Status s = MakeHttpOptions(a, &ho); !s.ok()) return Fail(s.message());
   Service svc;
+  if (Status s = OpenWebRoot(a, &svc, *logs.boot); !s.ok()) return Fail(s.message());
   if (Status s = OpenService(a, &svc); !s.ok()) return Fail(s.message());
   if (Status s = InstallSignalHandlers(); !s.ok()) return Fail(s.message());
   auto server = CreateHttpServer(ho, svc.api.get(), logs.log);
@@ -218,6 +241,8 @@ void AddServeOptions(CLI::App& app, ServeArgs* a) {
   app.add_option("--listen", a->listen, "HOST:PORT (default 127.0.0.1:8080; port 0 = any free)");
   app.add_option("--threads", a->threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--catalogue", a->catalogue, "question catalogue (default schema/questions.json)");
+  app.add_option("--web-root", a->web_root,
+                 "the clinician's page (default: the build's, build/web; none: no page)");
   app.add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve HTTPS");
   app.add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert");
   app.add_option("--body-limit", a->body_limit, "largest request body in bytes (413 above)")

@@ -120,7 +120,8 @@ std::string ToJson(const SessionDetailBody& body) {
                           {"question_text", t.question_text},
                           {"response_text", t.response_text},
                           {"p_mci", t.p_mci},
-                          {"tau", t.tau}});
+                          {"tau", t.tau},
+                          {"chosen_by", t.chosen_by}});
   j["transcript"] = transcript;
   if (body.prediction) j["prediction"] = Prediction(*body.prediction);
   if (body.next_question) j["next_question"] = Next(*body.next_question);
@@ -176,8 +177,11 @@ std::string ToJson(const EpisodeBody& body) {
   j["mode"] = body.mode;
   json turns = json::array();
   for (const EpisodeTurnBody& t : body.turns)
-    turns.push_back(
-        {{"turn", t.turn}, {"question_id", t.question_id}, {"p_mci", t.p_mci}, {"tau", t.tau}});
+    turns.push_back({{"turn", t.turn},
+                     {"question_id", t.question_id},
+                     {"p_mci", t.p_mci},
+                     {"tau", t.tau},
+                     {"chosen_by", t.chosen_by}});
   j["turns"] = turns;
   if (body.prediction) j["prediction"] = Prediction(*body.prediction);
   j["reason"] = body.reason;
@@ -213,9 +217,12 @@ Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
 
 Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type) {
   SCREENER_ASSIGN_OR_RETURN(
-      json j, ParseObject(body, content_type, {"turn", "question_id", "response_text"}, false));
+      json j,
+      ParseObject(body, content_type,
+                  {"turn", "question_id", "response_text", "chosen_by", "question_text"}, false));
   for (const Status& st :
-       {ExpectInteger(j, "turn"), ExpectString(j, "question_id"), ExpectString(j, "response_text")})
+       {ExpectInteger(j, "turn"), ExpectString(j, "question_id"), ExpectString(j, "response_text"),
+        ExpectString(j, "chosen_by"), ExpectString(j, "question_text")})
     SCREENER_RETURN_IF_ERROR(st);
   if (!j.contains("turn") || !j.contains("question_id"))
     return Status::InvalidArgument("fields 'turn' and 'question_id' are required");
@@ -223,6 +230,8 @@ Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view con
   r.turn = j["turn"].get<std::int64_t>();
   r.question_id = j["question_id"].get<std::string>();
   r.response_text = j.value("response_text", std::string());
+  r.chosen_by = j.value("chosen_by", std::string());
+  r.question_text = j.value("question_text", std::string());
   return r;
 }
 
@@ -249,6 +258,8 @@ std::string ToJson(const TurnRequest& request) {
   j["turn"] = request.turn;
   j["question_id"] = request.question_id;
   if (!request.response_text.empty()) j["response_text"] = request.response_text;
+  if (!request.chosen_by.empty()) j["chosen_by"] = request.chosen_by;
+  if (!request.question_text.empty()) j["question_text"] = request.question_text;
   return j.dump();
 }
 

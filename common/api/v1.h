@@ -79,11 +79,15 @@ struct SessionSummaryBody {
   std::size_t turns = 0;  // answered turns
 };
 
+// question_text: the text actually asked (the catalogue's text unless the
+// clinician reworded it). chosen_by: "agent" (the served policy's suggestion)
+// or "clinician" (another catalogue question, picked by the clinician).
 struct TranscriptEntryBody {
   int turn = 0;
   std::string question_id, question_text, response_text;
   double p_mci = 0;
   int tau = 0;
+  std::string chosen_by = "agent";
 };
 
 // POST /v1/sessions (201).
@@ -148,6 +152,7 @@ struct EpisodeTurnBody {
   std::string question_id;
   double p_mci = 0;
   int tau = 0;
+  std::string chosen_by = "agent";  // as in TranscriptEntryBody
 };
 struct EpisodeBody {
   std::string session_id, bundle_id, mode;
@@ -196,7 +201,7 @@ struct ModelBody {
 // a required field is missing, a field has the wrong type. Optional, with
 // their defaults when absent: Question.category, the candidates and
 // masked_categories of NextQuestion, SessionSummary.simulator and .turns,
-// transcript question_text/response_text/tau, Prediction.answers (default:
+// transcript question_text/response_text/tau/chosen_by ("agent"), Prediction.answers (default:
 // its turns, which is what a server before bundle format 2 based it on),
 // .confident_streak and .early_stop, a SessionDetail's
 // prediction/next_question/stale, a SessionEnded's prediction, a manifest
@@ -222,10 +227,15 @@ struct CreateSessionRequest {
 };
 
 // POST /v1/sessions/{id}/turns. turn and question_id are required.
+// chosen_by: "agent" (default: question_id must be the pending question) or
+// "clinician" (any catalogue question the session may ask now). The service
+// checks the values; the parser only the types.
 struct TurnRequest {
   std::int64_t turn = 0;
   std::string question_id;
   std::string response_text;  // "" when absent
+  std::string chosen_by;      // "" when absent (= "agent")
+  std::string question_text;  // the text asked when reworded; "" = the catalogue's
 };
 
 // POST /v1/sessions/{id}/end; the body may be empty.
@@ -243,7 +253,8 @@ Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
 
 // The request bodies as the client sends them: absent optionals are omitted,
 // and so is an empty TurnRequest.response_text (a simulated turn has none),
-// so Parse*Request(ToJson(r), "application/json") gives r back.
+// and so are an empty chosen_by and question_text, so
+// Parse*Request(ToJson(r), "application/json") gives r back.
 std::string ToJson(const CreateSessionRequest& request);
 std::string ToJson(const TurnRequest& request);
 std::string ToJson(const EndSessionRequest& request);

@@ -190,6 +190,7 @@ Result<TranscriptEntryBody> ReadTranscriptEntry(const json& j) {
   SCREENER_RETURN_IF_ERROR(r.String("response_text", false, &t.response_text));
   SCREENER_RETURN_IF_ERROR(r.Number("p_mci", true, &t.p_mci));
   SCREENER_RETURN_IF_ERROR(r.Integer("tau", false, &t.tau));
+  SCREENER_RETURN_IF_ERROR(r.String("chosen_by", false, &t.chosen_by));
   return t;
 }
 

@@ -90,14 +90,44 @@ NextQuestion ScreeningSession::Next() const {
   return n;
 }
 
+Status ScreeningSession::CheckAskable(std::size_t question) const {
+  if (done()) return Status::FailedPrecondition("the screening is finished");
+  if (question >= catalogue_->size())
+    return Status::InvalidArgument("question index " + std::to_string(question) +
+                                   " is outside the catalogue");
+  const NextQuestion n = Next();
+  if (question == n.question) return Status::Ok();
+  const std::string id = catalogue_->question(question).id;
+  if (answered_ == 0)
+    return Status::InvalidArgument("question " + id + " cannot be asked before the greeting (" +
+                                   catalogue_->question(n.question).id + ")");
+  if (std::find(asked_.begin(), asked_.end(), question) != asked_.end())
+    return Status::InvalidArgument("question " + id + " was already asked in this session");
+  if (question == catalogue_->goodbye_index())
+    return Status::InvalidArgument("goodbye is not asked as a question: end the session instead");
+  if (!state_->Mask()[question])
+    return Status::InvalidArgument(
+        "question " + id + " cannot be asked now: its category (" +
+        std::string(CategoryName(catalogue_->question(question).category)) + ") is masked");
+  return Status::Ok();
+}
+
 Result<std::vector<float>> ScreeningSession::ResponseVector(std::string_view text) const {
+  if (done()) return Status::FailedPrecondition("the screening is finished");
+  return ResponseVector(Next().question, text);
+}
+
+Result<std::vector<float>> ScreeningSession::ResponseVector(std::size_t question,
+                                                            std::string_view text) const {
   const std::size_t dim = bundle_->encoder->dim();
   std::vector<float> v(dim);
   if (simulated()) {
-    const NextQuestion n = Next();
-    if (n.done) return Status::FailedPrecondition("the screening is finished");
-    bundle_->participants[static_cast<std::size_t>(options_.simulator)].simulator.Predict(
-        n.question, v.data());
+    if (done()) return Status::FailedPrecondition("the screening is finished");
+    if (question >= catalogue_->size())
+      return Status::InvalidArgument("question index " + std::to_string(question) +
+                                     " is outside the catalogue");
+    bundle_->participants[static_cast<std::size_t>(options_.simulator)].simulator.Predict(question,
+                                                                                          v.data());
     return v;
   }
   if (text.empty()) return Status::InvalidArgument("response_text is empty");
@@ -108,12 +138,7 @@ Result<std::vector<float>> ScreeningSession::ResponseVector(std::string_view tex
 
 Result<TurnPreview> ScreeningSession::Preview(std::size_t question,
                                               std::vector<float> vector) const {
-  if (done()) return Status::FailedPrecondition("the screening is finished");
-  const NextQuestion n = Next();
-  if (question != n.question)
-    return Status::InvalidArgument("question " + catalogue_->question(question).id +
-                                   " is not the pending one (" +
-                                   catalogue_->question(n.question).id + ")");
+  SCREENER_RETURN_IF_ERROR(CheckAskable(question));
   if (vector.size() != bundle_->encoder->dim())
     return Status::InvalidArgument("response vector has " + std::to_string(vector.size()) +
                                    " values, the encoder " +

@@ -124,13 +124,22 @@ class ScreeningSession {
   bool simulated() const { return options_.simulator >= 0; }
   int answered() const { return answered_; }
 
-  // The response vector for an answer to the pending question: live: the
-  // encoded, scaled text (kInvalidArgument for text that is not UTF-8 or
-  // empty); simulated: the simulator's output (text ignored).
+  // Whether `question` may be asked now: the pending one always; another
+  // (a clinician's choice) when the serving-time mask allows it: not asked
+  // yet, its category not masked, not goodbye (ending is the caller's), and
+  // only after the greeting, which is always the first turn.
+  // kFailedPrecondition when done; kInvalidArgument naming the reason.
+  Status CheckAskable(std::size_t question) const;
+  // The response vector for an answer to `question`: live: the encoded,
+  // scaled text (kInvalidArgument for text that is not UTF-8 or empty);
+  // simulated: the simulator's output for that question (text ignored).
+  // The one-argument form answers the pending question.
+  Result<std::vector<float>> ResponseVector(std::size_t question, std::string_view text) const;
   Result<std::vector<float>> ResponseVector(std::string_view text) const;
-  // The state after `vector` answers the pending question `question`; the
-  // session is unchanged. kFailedPrecondition when done; kInvalidArgument
-  // when `question` is not the pending one or the vector has the wrong width.
+  // The state after `vector` answers `question`; the session is unchanged.
+  // kFailedPrecondition when done; kInvalidArgument when CheckAskable
+  // refuses `question` or the vector has the wrong width. The next question
+  // is chosen from the new state, whoever chose this one.
   Result<TurnPreview> Preview(std::size_t question, std::vector<float> vector) const;
   // Makes a preview of the current state the session's state.
   // kFailedPrecondition when the session has changed since the preview.

@@ -19,6 +19,7 @@ namespace {
 
 constexpr std::size_t kMaxResponseBytes = std::size_t{16} * 1024;
 constexpr std::size_t kMaxReasonBytes = 200;
+constexpr std::size_t kMaxQuestionTextBytes = 1000;
 constexpr std::size_t kMaxParticipantRefBytes = 200;
 constexpr std::size_t kMaxCachedTokens = 10000;
 
@@ -188,6 +189,16 @@ struct ScreeningService::Impl {
     return Status::Ok();
   }
 
+  // Who chose the question and the text asked (the values; the parser
+  // checked the types).
+  static Status CheckChoice(const api::TurnRequest& in) {
+    if (!in.chosen_by.empty() && in.chosen_by != "agent" && in.chosen_by != "clinician")
+      return Status::InvalidArgument("field 'chosen_by' must be \"agent\" or \"clinician\"");
+    if (in.question_text.size() > kMaxQuestionTextBytes || !IsValidUtf8(in.question_text))
+      return Status::InvalidArgument("field 'question_text' must be at most 1000 bytes of UTF-8");
+    return Status::Ok();
+  }
+
   // Whether `s` takes a new turn at all.
   static Status CheckAcceptsTurns(const LiveSession& s) REQUIRES(s.mu) {
     if (!s.engine) return Conflict(s.stale, reason::kSessionStale);
@@ -200,6 +211,7 @@ struct ScreeningService::Impl {
 
   Result<TurnResult> PostTurnLocked(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
   Result<TurnResult> ScoreAndStore(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
+  Result<std::size_t> QuestionOf(const LiveSession& s, const TurnRecord& turn) const REQUIRES(s.mu);
   Result<SessionRecord> NewRecord(const Caller& caller, const api::CreateSessionRequest& in) const;
   api::EpisodeBody EpisodeOf(const LiveSession& s, const std::string& why) const REQUIRES(s.mu);
 };
@@ -229,18 +241,34 @@ Result<TurnResult> ScreeningService::Impl::PostTurnLocked(LiveSession& s, TurnRe
   return ScoreAndStore(s, std::move(turn));
 }
 
+// The catalogue index of the turn's question: the pending one when the agent
+// chose it; any question the session may ask now when the clinician did.
+Result<std::size_t> ScreeningService::Impl::QuestionOf(const LiveSession& s,
+                                                       const TurnRecord& turn) const {
+  const std::size_t pending = s.engine->Next().question;
+  if (turn.chosen_by == "agent") {
+    if (catalogue->question(pending).id == turn.question_id) return pending;
+    return Conflict("question_id '" + turn.question_id + "' is not the pending question '" +
+                        catalogue->question(pending).id +
+                        "' (a clinician's choice says \"chosen_by\": \"clinician\")",
+                    reason::kNotPendingQuestion);
+  }
+  const std::optional<std::size_t> q = catalogue->IndexOf(turn.question_id);
+  if (!q) return Status::InvalidArgument("unknown question_id '" + turn.question_id + "'");
+  const Status askable = s.engine->CheckAskable(*q);
+  if (!askable.ok()) return Conflict(askable.message(), reason::kQuestionNotAskable);
+  return *q;
+}
+
 // Previews the state after the answer, writes the turn, and commits the
 // preview only once the write is durable: a failed write changes nothing.
 Result<TurnResult> ScreeningService::Impl::ScoreAndStore(LiveSession& s, TurnRecord turn) {
-  const std::size_t pending = s.engine->Next().question;
-  if (catalogue->question(pending).id != turn.question_id)
-    return Conflict("question_id '" + turn.question_id + "' is not the pending question '" +
-                        catalogue->question(pending).id + "'",
-                    reason::kNotPendingQuestion);
+  SCREENER_ASSIGN_OR_RETURN(const std::size_t question, QuestionOf(s, turn));
   if (!s.engine->simulated() && turn.response_text.empty())
     return Status::InvalidArgument("a live turn needs a non-empty 'response_text'");
-  SCREENER_ASSIGN_OR_RETURN(turn.response_vector, s.engine->ResponseVector(turn.response_text));
-  SCREENER_ASSIGN_OR_RETURN(TurnPreview preview, s.engine->Preview(pending, turn.response_vector));
+  SCREENER_ASSIGN_OR_RETURN(turn.response_vector,
+                            s.engine->ResponseVector(question, turn.response_text));
+  SCREENER_ASSIGN_OR_RETURN(TurnPreview preview, s.engine->Preview(question, turn.response_vector));
   turn.p_mci = preview.prediction().p_mci;
   turn.p_nl = preview.prediction().p_nl;
   turn.tau = preview.prediction().tau;
@@ -302,7 +330,8 @@ api::EpisodeBody ScreeningService::Impl::EpisodeOf(const LiveSession& s,
   e.session_id = s.record.id;
   e.bundle_id = s.record.bundle_id;
   e.mode = s.record.mode;
-  for (const TurnRecord& t : s.turns) e.turns.push_back({t.turn, t.question_id, t.p_mci, t.tau});
+  for (const TurnRecord& t : s.turns)
+    e.turns.push_back({t.turn, t.question_id, t.p_mci, t.tau, t.chosen_by});
   if (s.engine) e.prediction = PredictionBodyOf(s.engine->prediction());
   e.reason = why;
   return e;
@@ -403,12 +432,15 @@ Result<TurnResult> ScreeningService::PostTurn(const Caller& caller, std::string_
                                               const api::TurnRequest& request) {
   SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
   SCREENER_RETURN_IF_ERROR(Impl::CheckTurnRequest(request));
+  SCREENER_RETURN_IF_ERROR(Impl::CheckChoice(request));
   TurnRecord turn;
   turn.session_id = std::string(session_id);
   // Out of int's range is out of order (or < 1) either way.
   turn.turn = static_cast<int>(std::clamp<std::int64_t>(request.turn, -1, 1 << 30));
   turn.question_id = request.question_id;
   turn.response_text = request.response_text;
+  turn.chosen_by = request.chosen_by.empty() ? "agent" : request.chosen_by;
+  turn.question_text = request.question_text;
   MutexLock lock(&s->mu);
   SCREENER_ASSIGN_OR_RETURN(TurnResult out, impl_->PostTurnLocked(*s, std::move(turn)));
   out.body.turn = request.turn;
@@ -443,8 +475,11 @@ Result<api::SessionDetailBody> ScreeningService::GetSession(const Caller& caller
   out.summary = Impl::SummaryOf(*s);
   for (const TurnRecord& t : s->turns) {
     const auto q = impl_->catalogue->IndexOf(t.question_id);
-    out.transcript.push_back({t.turn, t.question_id, q ? impl_->catalogue->question(*q).text : "",
-                              t.response_text, t.p_mci, t.tau});
+    const std::string asked = !t.question_text.empty() ? t.question_text
+                              : q                      ? impl_->catalogue->question(*q).text
+                                                       : "";
+    out.transcript.push_back(
+        {t.turn, t.question_id, asked, t.response_text, t.p_mci, t.tau, t.chosen_by});
   }
   if (s->engine) {
     out.prediction = PredictionBodyOf(s->engine->prediction());

@@ -60,9 +60,12 @@ inline constexpr char kTokenMissing[] = "token-missing";  // kUnauthenticated: n
 inline constexpr char kTokenInvalid[] = "token-invalid";  // kUnauthenticated: unknown or revoked
 // kFailedPrecondition (409) on a turn or an end:
 inline constexpr char kTurnConflict[] = "turn-conflict";  // this turn number holds other content
-inline constexpr char kTurnOutOfOrder[] = "turn-out-of-order";       // not stored turns + 1
-inline constexpr char kTurnAlreadyStored[] = "turn-already-stored";  // the store had it already
-inline constexpr char kNotPendingQuestion[] = "not-pending-question";
+inline constexpr char kTurnOutOfOrder[] = "turn-out-of-order";         // not stored turns + 1
+inline constexpr char kTurnAlreadyStored[] = "turn-already-stored";    // the store had it already
+inline constexpr char kNotPendingQuestion[] = "not-pending-question";  // agent turn, other question
+// A clinician's question the session cannot ask now (already asked, its
+// category masked, goodbye, or before the greeting).
+inline constexpr char kQuestionNotAskable[] = "question-not-askable";
 inline constexpr char kSessionEnded[] = "session-ended";
 inline constexpr char kScreeningFinished[] = "screening-finished";  // done; end the session
 inline constexpr char kSessionStale[] = "session-stale";            // stored turns do not replay
@@ -119,12 +122,17 @@ class ScreeningService {
   // live session; max_turns outside 1..the bundle's. The store's errors.
   Result<api::SessionCreatedBody> CreateSession(const Caller& caller,
                                                 const api::CreateSessionRequest& request);
-  // Records one answer (see the header comment). Errors: kNotFound;
-  // kInvalidArgument: turn < 1, response_text over 16 KiB, not UTF-8, or
-  // empty in a live session; kFailedPrecondition with reason kTurnConflict,
-  // kTurnOutOfOrder, kTurnAlreadyStored, kNotPendingQuestion, kSessionEnded,
-  // kScreeningFinished or kSessionStale; the store's (kUnavailable: nothing
-  // changed, retry).
+  // Records one answer (see the header comment). The question is the pending
+  // one (chosen_by "agent", the default) or any question the session may ask
+  // now (chosen_by "clinician"); question_text, when given, is the text that
+  // was asked (stored with the turn). Errors: kNotFound; kInvalidArgument:
+  // turn < 1, response_text over 16 KiB, not UTF-8, or empty in a live
+  // session; chosen_by not "agent"/"clinician"; question_text over 1000
+  // bytes or not UTF-8; an unknown question_id from a clinician;
+  // kFailedPrecondition with reason kTurnConflict, kTurnOutOfOrder,
+  // kTurnAlreadyStored, kNotPendingQuestion, kQuestionNotAskable,
+  // kSessionEnded, kScreeningFinished or kSessionStale; the store's
+  // (kUnavailable: nothing changed, retry).
   Result<TurnResult> PostTurn(const Caller& caller, std::string_view session_id,
                               const api::TurnRequest& request);
   // Ends the session and stores its episode. kNotFound; kInvalidArgument:

@@ -495,7 +495,7 @@ SessionRecord ReadSession(const Stmt& s) {
 
 constexpr const char* kTurnColumns =
     "session_id, turn, question_id, response_text, response_vector, p_mci, p_nl, tau, bundle_id, "
-    "created_at";
+    "created_at, chosen_by, question_text";
 
 Result<TurnRecord> ReadTurn(const Stmt& s) {
   TurnRecord r;
@@ -514,6 +514,8 @@ Result<TurnRecord> ReadTurn(const Stmt& s) {
   r.tau = s.Int(7);
   r.bundle_id = s.Text(8);
   r.created_ms = s.Int64(9);
+  r.chosen_by = s.Text(10);
+  r.question_text = s.Text(11);
   return r;
 }
 
@@ -948,8 +950,9 @@ class SqliteStore final : public Store {
     {
       SCREENER_ASSIGN_OR_RETURN(
           Stmt s, Prepare("INSERT INTO turns (session_id, turn, question_id, response_text, "
-                          "response_vector, p_mci, p_nl, tau, bundle_id, created_at) "
-                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                          "response_vector, p_mci, p_nl, tau, bundle_id, created_at, "
+                          "chosen_by, question_text) "
+                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
                           kWhat));
       s.Bind(1, turn.session_id);
       s.Bind(2, turn.turn);
@@ -961,6 +964,8 @@ class SqliteStore final : public Store {
       s.Bind(8, turn.tau);
       s.Bind(9, turn.bundle_id);
       s.Bind(10, now);
+      s.Bind(11, turn.chosen_by);
+      s.BindTextOrNull(12, turn.question_text);
       SCREENER_RETURN_IF_ERROR(s.Run());
     }
     {
@@ -1191,7 +1196,8 @@ AppendOutcome::Kind ClassifyAppend(int stored_turns, const TurnRecord* stored,
                                    const TurnRecord& turn) {
   if (turn.turn <= stored_turns) {
     const bool same =
-        stored->question_id == turn.question_id && stored->response_text == turn.response_text;
+        stored->question_id == turn.question_id && stored->response_text == turn.response_text &&
+        stored->chosen_by == turn.chosen_by && stored->question_text == turn.question_text;
     return same ? AppendOutcome::kDuplicate : AppendOutcome::kConflict;
   }
   return turn.turn == stored_turns + 1 ? AppendOutcome::kInserted : AppendOutcome::kOutOfOrder;

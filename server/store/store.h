@@ -106,8 +106,10 @@ struct TurnRecord {
   double p_mci = 0;                    // in [0, 1]
   double p_nl = 0;                     // in [0, 1]
   int tau = 0;
-  std::string bundle_id;        // the bundle that scored this turn, non-empty
-  std::int64_t created_ms = 0;  // set by the store (ignored by AppendTurn)
+  std::string chosen_by = "agent";  // "agent" | "clinician" (who chose the question)
+  std::string question_text;        // the text asked when reworded; "" (NULL) = the catalogue's
+  std::string bundle_id;            // the bundle that scored this turn, non-empty
+  std::int64_t created_ms = 0;      // set by the store (ignored by AppendTurn)
 };
 
 struct EpisodeRecord {

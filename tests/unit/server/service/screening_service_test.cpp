@@ -127,6 +127,45 @@ TEST_F(ScreeningServiceTest, ARetriedTurnIsAReplayAndADifferentOneAConflict) {
   EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
 }
 
+TEST_F(ScreeningServiceTest, AClinicianMayAskAnotherQuestionAndTheAgentGoesOnFromThere) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  auto greeted = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(greeted.ok()) << greeted.status().ToString();
+  // A catalogue question other than the suggestion, not masked, not asked.
+  const std::string suggested = greeted->body.next_question.question.id;
+  std::string other;
+  for (const api::QuestionBody& q : service_->Questions().questions)
+    if (q.id != suggested && q.category == "pets") other = q.id;
+  ASSERT_FALSE(other.empty());
+  api::TurnRequest pick{2, other, "we had a dog called rex", "clinician",
+                        "how long did you have rex?"};
+  api::TurnRequest as_agent = pick;
+  as_agent.chosen_by = "";
+  EXPECT_EQ(service_->PostTurn(caller_, id, as_agent).status().reason(),
+            reason::kNotPendingQuestion);
+  auto picked = service_->PostTurn(caller_, id, pick);
+  ASSERT_TRUE(picked.ok()) << picked.status().ToString();
+  EXPECT_NE(picked->body.next_question.question.id, other);  // no repeat
+  EXPECT_EQ(picked->body.prediction.answers, 2);
+  auto detail = service_->GetSession(caller_, id);
+  ASSERT_TRUE(detail.ok());
+  EXPECT_EQ(detail->transcript[0].chosen_by, "agent");
+  EXPECT_EQ(detail->transcript[1].chosen_by, "clinician");
+  EXPECT_EQ(detail->transcript[1].question_text, "how long did you have rex?");
+  EXPECT_EQ((*store_->GetTurns(id))[1].chosen_by, "clinician");
+  // Asked already, unknown, goodbye, a bad chooser: refused, nothing stored.
+  api::TurnRequest again{3, other, "still rex", "clinician", ""};
+  EXPECT_EQ(service_->PostTurn(caller_, id, again).status().reason(), reason::kQuestionNotAskable);
+  again.question_id = "pets.no_such_question";
+  EXPECT_EQ(service_->PostTurn(caller_, id, again).status().code(), StatusCode::kInvalidArgument);
+  again.question_id = catalogue_->question(catalogue_->goodbye_index()).id;
+  EXPECT_EQ(service_->PostTurn(caller_, id, again).status().reason(), reason::kQuestionNotAskable);
+  again.chosen_by = "nurse";
+  EXPECT_EQ(service_->PostTurn(caller_, id, again).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->GetTurns(id)->size(), 2u);
+}
+
 TEST_F(ScreeningServiceTest, AFailedWriteLeavesTheSessionAsItWas) {
   const api::SessionCreatedBody s = NewSession();
   const std::string& id = s.summary.session_id;

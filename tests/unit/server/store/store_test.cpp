@@ -268,6 +268,9 @@ TEST_F(StoreTest, SchemaRejectsInvalidRowsFromAnyClient) {
   NewSessionWithTurns("s1", token, 1);
   RawDb raw(path_);
   const std::string t = std::to_string(token);
+  const std::string kTurnInsert =
+      "INSERT INTO turns (session_id, turn, question_id, response_text, response_vector, p_mci, "
+      "p_nl, tau, bundle_id, created_at) VALUES ";
   const std::string good_session = "INSERT INTO sessions VALUES ('s2', " + t +
                                    ", 'p', 'live', NULL, 5, 'b', 'open', 1, 1, "
                                    "NULL, NULL)";
@@ -316,18 +319,26 @@ TEST_F(StoreTest, SchemaRejectsInvalidRowsFromAnyClient) {
        "INSERT INTO sessions VALUES ('s3', " + t +
            ", 'p', 'live', NULL, 'many', 'b', 'open', 1, 1, NULL, NULL)",
        SQLITE_CONSTRAINT_DATATYPE},
-      {"turn 0", "INSERT INTO turns VALUES ('s1', 0, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
+      {"turn 0", kTurnInsert + "('s1', 0, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
        SQLITE_CONSTRAINT_CHECK},
-      {"vector not float32",
-       "INSERT INTO turns VALUES ('s1', 2, 'q', 'r', x'010203', 0.5, 0.5, 0, 'b', 1)",
+      {"vector not float32", kTurnInsert + "('s1', 2, 'q', 'r', x'010203', 0.5, 0.5, 0, 'b', 1)",
        SQLITE_CONSTRAINT_CHECK},
-      {"p out of range", "INSERT INTO turns VALUES ('s1', 2, 'q', 'r', x'', 1.5, 0.5, 0, 'b', 1)",
+      {"p out of range", kTurnInsert + "('s1', 2, 'q', 'r', x'', 1.5, 0.5, 0, 'b', 1)",
        SQLITE_CONSTRAINT_CHECK},
-      {"turn of unknown session",
-       "INSERT INTO turns VALUES ('nope', 1, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
+      {"turn of unknown session", kTurnInsert + "('nope', 1, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
        SQLITE_CONSTRAINT_FOREIGNKEY},
-      {"duplicate turn", "INSERT INTO turns VALUES ('s1', 1, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
+      {"duplicate turn", kTurnInsert + "('s1', 1, 'q', 'r', x'', 0.5, 0.5, 0, 'b', 1)",
        SQLITE_CONSTRAINT_PRIMARYKEY},
+      {"unknown chooser",
+       "INSERT INTO turns (session_id, turn, question_id, response_text, response_vector, p_mci, "
+       "p_nl, tau, bundle_id, created_at, chosen_by) VALUES ('s1', 2, 'q', 'r', x'', 0.5, 0.5, 0, "
+       "'b', 1, 'nurse')",
+       SQLITE_CONSTRAINT_CHECK},
+      {"empty asked text",
+       "INSERT INTO turns (session_id, turn, question_id, response_text, response_vector, p_mci, "
+       "p_nl, tau, bundle_id, created_at, question_text) VALUES ('s1', 2, 'q', 'r', x'', 0.5, 0.5, "
+       "0, 'b', 1, '')",
+       SQLITE_CONSTRAINT_CHECK},
       {"turns immutable", "UPDATE turns SET response_text = 'edited'", SQLITE_CONSTRAINT_TRIGGER},
       {"invalid episode json", "INSERT INTO episodes VALUES ('s1', 'b', '{\"a\":', 1)",
        SQLITE_CONSTRAINT_CHECK},
@@ -1232,6 +1243,36 @@ TEST(StoreConcurrencyTest, ThreadsShareOneStore) {
   EXPECT_EQ(store->AuditLog(kStoreMaxPageSize)->size(),
             static_cast<std::size_t>(kThreads * (kTurns + 1)));
   EXPECT_TRUE(store->IntegrityCheck().ok());
+}
+
+}  // namespace
+}  // namespace screener
+
+namespace screener {
+namespace {
+
+TEST_F(StoreTest, KeepsWhoChoseEachQuestionAndTheTextAsked) {
+  const std::int64_t token = NewToken();
+  NewSessionWithTurns("s1", token, 1);
+  TurnRecord picked = MakeTurn("s1", 2);
+  picked.chosen_by = "clinician";
+  picked.question_text = "how long have you had your dog?";
+  ASSERT_EQ(store_->AppendTurn(picked)->kind, AppendOutcome::kInserted);
+  auto turns = store_->GetTurns("s1");
+  ASSERT_TRUE(turns.ok());
+  ASSERT_EQ(turns->size(), 2u);
+  EXPECT_EQ((*turns)[0].chosen_by, "agent");
+  EXPECT_EQ((*turns)[0].question_text, "");  // stored as NULL: the catalogue's text
+  EXPECT_EQ((*turns)[1].chosen_by, "clinician");
+  EXPECT_EQ((*turns)[1].question_text, "how long have you had your dog?");
+  // The chooser and the text asked are part of a turn's content.
+  EXPECT_EQ(store_->AppendTurn(picked)->kind, AppendOutcome::kDuplicate);
+  TurnRecord as_agent = picked;
+  as_agent.chosen_by = "agent";
+  EXPECT_EQ(store_->AppendTurn(as_agent)->kind, AppendOutcome::kConflict);
+  TurnRecord reworded = picked;
+  reworded.question_text = "do you still have the dog?";
+  EXPECT_EQ(store_->AppendTurn(reworded)->kind, AppendOutcome::kConflict);
 }
 
 }  // namespace
