@@ -5,9 +5,15 @@ info:
   description: >
     Turn-by-turn MCI screening sessions served from a trained bundle
     (docs/server.md). JSON in and out; errors are RFC 9457 problem+json.
-    Every /v1 route needs `Authorization: Bearer <token>`; a clinician sees
-    only the sessions created with their token (another's id is 404), an
-    admin sees all.
+    Every /v1 route needs `Authorization: Bearer <token>` (the scheme in any
+    case, then one or more spaces); a clinician sees only the sessions
+    created with their token (another's id is 404), an admin sees all.
+    Failed authentications are limited per remote address: after 20 unknown
+    or revoked tokens (refilled at one per 5 s) every /v1 request from that
+    address gets 429 with Retry-After. Request bodies are JSON objects: a
+    duplicate key, a number out of range, invalid UTF-8 or malformed JSON
+    is 400 (the detail names the field, or gives the byte offset). String
+    lengths (maxLength) count characters (Unicode code points), not bytes.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -27,6 +33,12 @@ paths:
     get:
       security: []
       summary: Readiness (bundle loaded, store writable)
+      description: >
+        503 when the store's probe write fails, or when a write of a turn,
+        session or end failed within the last 10 s and none has succeeded
+        since (a full disk can take the probe's one row but not a turn). The
+        detail names no file. Served from a small reserve of connections
+        over --max-connections, as /healthz is.
       responses:
         "200":
           description: Ready.
@@ -72,6 +84,7 @@ paths:
             application/json:
               schema: {type: object}
         "401": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
   /v1/sessions:
     post:
       summary: Start a screening session
@@ -104,6 +117,7 @@ paths:
               schema: {$ref: "#/components/schemas/SessionList"}
         "400": {$ref: "#/components/responses/Problem"}
         "401": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
   /v1/sessions/{id}:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
@@ -117,6 +131,7 @@ paths:
               schema: {$ref: "#/components/schemas/SessionDetail"}
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
   /v1/sessions/{id}/next-question:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
@@ -131,6 +146,7 @@ paths:
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
   /v1/sessions/{id}/turns:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
@@ -173,6 +189,7 @@ paths:
               schema: {$ref: "#/components/schemas/Prediction"}
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
   /v1/sessions/{id}/end:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
@@ -186,7 +203,7 @@ paths:
               type: object
               additionalProperties: false
               properties:
-                reason: {type: string, maxLength: 200}
+                reason: {type: string, minLength: 1, maxLength: 200, description: characters (code points)}
       responses:
         "200":
           description: Ended.
@@ -197,6 +214,7 @@ paths:
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
 components:
   securitySchemes:
@@ -280,7 +298,7 @@ components:
       required: [participant_ref]
       additionalProperties: false
       properties:
-        participant_ref: {type: string, minLength: 1, maxLength: 200}
+        participant_ref: {type: string, minLength: 1, maxLength: 200, description: "characters (code points); also at most 800 bytes"}
         mode: {enum: [live, simulated], default: live}
         simulator: {type: string, description: a participant id of the bundle (simulated mode only)}
         max_turns: {type: integer, minimum: 1, maximum: 35, default: 35}
@@ -291,7 +309,7 @@ components:
       properties:
         turn: {type: integer, minimum: 1, description: 1-based index of the turn being answered (1 is the greeting)}
         question_id: {type: string, description: must be the pending question}
-        response_text: {type: string, maxLength: 16384, description: required (non-empty) in live mode; ignored in simulated mode}
+        response_text: {type: string, maxLength: 16384, description: "required (non-empty) in live mode; ignored in simulated mode. maxLength counts characters (code points); the body limit (--body-limit, 64 KiB by default) bounds the bytes"}
     Candidate:
       type: object
       required: [id, value]

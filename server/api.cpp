@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/api/v1.h"
+#include "common/utf8.h"
 #include "server/metrics.h"
 
 namespace screener::server {
@@ -81,6 +82,18 @@ bool Matches(std::string_view pattern, const std::vector<std::string>& segments,
 }
 
 bool IsV1(const Target& t) { return !t.segments.empty() && t.segments[0] == "v1"; }
+
+// Request bytes quoted in a problem detail or a log line are escaped
+// (PrintableExcerpt) and cut at this many bytes.
+constexpr std::size_t kMaxQuotedBytes = 128;
+// Session ids are 32 hex digits; a logged {id} is cut at this many bytes.
+constexpr std::size_t kMaxLoggedIdBytes = 64;
+
+HttpResponse TooManyRequests(const std::string& detail, const service::Admission& a) {
+  HttpResponse r = Problem(429, "Too Many Requests", detail);
+  r.headers.emplace_back("Retry-After", std::to_string(a.retry_after_s));
+  return r;
+}
 
 // Renders a Result's value with `to_json`, or its error as a problem.
 template <typename T>
@@ -221,20 +234,20 @@ Api::Impl::Match Api::Impl::Find(const std::string& method, const Target& t) {
 HttpResponse Api::Impl::Dispatch(const HttpRequest& req, const Target& t, const Match& m) {
   RouteRequest rr{req, t, m.id, {}};
   if (IsV1(t)) {
-    auto caller = service->Authenticate(req.Header("authorization"));
+    if (const service::Admission a = service->AdmitAuthentication(req.remote); !a.admitted)
+      return TooManyRequests("too many failed authentications from this address", a);
+    auto caller = service->Authenticate(req.Header("authorization"), req.remote);
     if (!caller.ok()) return ProblemOf(caller.status());
     rr.caller = *caller;
     const service::Admission a = service->Admit(rr.caller);
-    if (!a.admitted) {
-      HttpResponse r = Problem(429, "Too Many Requests", "rate limit of this token exceeded");
-      r.headers.emplace_back("Retry-After", std::to_string(a.retry_after_s));
-      return r;
-    }
+    if (!a.admitted) return TooManyRequests("rate limit of this token exceeded", a);
   }
-  if (m.pattern.empty()) return Problem(404, "Not Found", "no route for " + req.target);
+  const std::string target = PrintableExcerpt(req.target, kMaxQuotedBytes);
+  if (m.pattern.empty()) return Problem(404, "Not Found", "no route for " + target);
   if (m.route == nullptr) {
     HttpResponse r =
-        Problem(405, "Method Not Allowed", req.method + " is not allowed on " + req.target);
+        Problem(405, "Method Not Allowed",
+                PrintableExcerpt(req.method, kMaxQuotedBytes) + " is not allowed on " + target);
     r.headers.emplace_back("Allow", m.allow);
     return r;
   }
@@ -301,7 +314,7 @@ HttpResponse Api::Handle(const HttpRequest& req, RequestInfo* info) {
   const std::string route = m.pattern.empty() ? "other" : req.method + " " + std::string(m.pattern);
   Observe(route, r.status,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  if (info != nullptr) *info = {route, m.id};
+  if (info != nullptr) *info = {route, PrintableExcerpt(m.id, kMaxLoggedIdBytes)};
   return r;
 }
 

@@ -5,8 +5,10 @@
 // (GET /metrics). The screening itself (sessions, auth, rate limits, the
 // turn protocol) is the ScreeningService's (server/service).
 //
-// Every /v1 path needs a bearer token, checked (with the rate limit) before
+// Every /v1 path needs a bearer token, checked (with the rate limits: of
+// failed authentications per remote address, then per token) before
 // routing, so an unauthenticated caller learns nothing about the routes.
+// Request bytes quoted in a problem detail are escaped (PrintableExcerpt).
 //
 // Thread-safety: Handle() and Observe() are safe to call concurrently.
 #pragma once
@@ -27,8 +29,11 @@ using ApiOptions = service::ServiceOptions;
 
 // What a request was, for the request log (filled by Api::Handle).
 struct RequestInfo {
-  std::string route;       // the metrics label: "POST /v1/sessions/{id}/turns", or "other"
-  std::string session_id;  // the {id} of the path, "" when none
+  std::string route;  // the metrics label: "POST /v1/sessions/{id}/turns", or "other"
+  // The {id} of the path, "" when none, as PrintableExcerpt (common/utf8.h)
+  // writes it (non-printable bytes as \xHH) and cut at 64 bytes: it is
+  // the client's bytes, and goes into the log line.
+  std::string session_id;
 };
 
 // Prefix of the problem `type` URIs; the suffix is the Status reason()

@@ -10,6 +10,7 @@
 #include <boost/beast/version.hpp>
 #include <chrono>
 #include <optional>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -24,6 +25,19 @@ namespace http = beast::http;
 namespace net = boost::asio;
 namespace ssl = net::ssl;
 using tcp = net::ip::tcp;
+
+// What an accepted connection may do, from the open connections at accept.
+enum class Admit {
+  kFull,       // under max_connections: any request, keep-alive
+  kProbeOnly,  // in the probe reserve: one GET /healthz or /readyz, then closed
+  kReject,     // over both: 503 and closed
+};
+
+// Whether a request is an operator's probe, which the reserve serves.
+bool IsProbe(std::string_view method, std::string_view target) {
+  const std::string_view path = target.substr(0, target.find('?'));
+  return method == "GET" && (path == "/healthz" || path == "/readyz");
+}
 
 class ConnectionBase : public std::enable_shared_from_this<ConnectionBase> {
  public:
@@ -71,8 +85,8 @@ template <class Stream>
 class Connection final : public ConnectionBase {
  public:
   template <class... Args>
-  Connection(HttpServer::Impl* srv, bool reject, Args&&... args)
-      : srv_(srv), stream_(std::forward<Args>(args)...), reject_(reject) {
+  Connection(HttpServer::Impl* srv, Admit admit, Args&&... args)
+      : srv_(srv), stream_(std::forward<Args>(args)...), admit_(admit) {
     ++srv_->connections;
   }
   ~Connection() override { --srv_->connections; }
@@ -104,11 +118,13 @@ class Connection final : public ConnectionBase {
   }
 
   void Begin() {
-    if (reject_) {
-      srv_->Transport(503, "connection cap reached");
-      return Send(Problem(503, "Service Unavailable", "too many open connections"), false);
-    }
+    if (admit_ == Admit::kReject) return RefuseAtCap();
     Read();
+  }
+
+  void RefuseAtCap() {
+    srv_->Transport(503, "connection cap reached");
+    Send(Problem(503, "Service Unavailable", "too many open connections"), false);
   }
 
   void Read() {
@@ -149,6 +165,11 @@ class Connection final : public ConnectionBase {
     }
     busy_ = true;
     const auto& req = parser_->get();
+    const auto method = req.method_string();
+    const auto target = req.target();
+    if (admit_ == Admit::kProbeOnly && !IsProbe(std::string_view(method.data(), method.size()),
+                                                std::string_view(target.data(), target.size())))
+      return RefuseAtCap();
     HttpRequest r;
     r.method = std::string(req.method_string());
     r.target = std::string(req.target());
@@ -162,7 +183,7 @@ class Connection final : public ConnectionBase {
     beast::error_code pe;
     auto ep = beast::get_lowest_layer(stream_).socket().remote_endpoint(pe);
     if (!pe) r.remote = ep.address().to_string();
-    const bool keep = req.keep_alive();
+    const bool keep = req.keep_alive() && admit_ == Admit::kFull;
     HttpResponse out;
     try {
       out = srv_->handler(r);
@@ -210,7 +231,7 @@ class Connection final : public ConnectionBase {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   http::response<http::string_body> res_;
-  bool reject_ = false;
+  Admit admit_ = Admit::kFull;
   bool busy_ = false;
 };
 
@@ -223,15 +244,18 @@ void HttpServer::Impl::Accept() {
       return;
     }
     if (stopping) return;
-    const bool reject = connections.load() >= options.max_connections;
+    const int open = connections.load();
+    const Admit admit = open < options.max_connections                           ? Admit::kFull
+                        : open < options.max_connections + options.probe_reserve ? Admit::kProbeOnly
+                                                                                 : Admit::kReject;
     std::shared_ptr<ConnectionBase> c;
     if (tls) {
       auto conn = std::make_shared<Connection<beast::ssl_stream<beast::tcp_stream>>>(
-          this, reject, std::move(socket), *tls);
+          this, admit, std::move(socket), *tls);
       conn->Start();
       c = conn;
     } else {
-      auto conn = std::make_shared<Connection<beast::tcp_stream>>(this, reject, std::move(socket));
+      auto conn = std::make_shared<Connection<beast::tcp_stream>>(this, admit, std::move(socket));
       conn->Start();
       c = conn;
     }

@@ -7,7 +7,11 @@
 // Limits: request headers (header_limit, 431 when exceeded), body
 // (body_limit, 413), a read timeout per request (the connection is closed
 // when a client is too slow), a cap on open connections (over it a new
-// connection gets 503 and is closed). Keep-alive is honoured.
+// connection gets 503 and is closed), with a small reserve over the cap for
+// operators' probes: a connection in the reserve is served one GET /healthz
+// or /readyz and closed (any other request on it gets 503), so probes
+// still answer when clients hold every connection. Keep-alive is honoured
+// (not on a reserve connection).
 //
 // Shutdown() (safe from any thread and from a signal handler's posted
 // callback) stops accepting, lets requests in flight finish and be answered
@@ -66,6 +70,9 @@ struct HttpServerOptions {
   std::size_t header_limit = std::size_t{16} * 1024;
   int read_timeout_ms = 10000;
   int max_connections = 512;
+  // Connections over max_connections kept for GET /healthz and /readyz
+  // (see the header comment); 0: none.
+  int probe_reserve = 8;
   int drain_timeout_ms = 10000;
   std::string tls_cert, tls_key;  // both or neither
 };

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/utf8.h"
 
 namespace screener::api {
 namespace {
@@ -61,6 +65,65 @@ json Summary(const SessionSummaryBody& s) {
   return j;
 }
 
+// Reads a request body as nlohmann's parser does, for what its DOM parser
+// lets through or reports in its own words (with the input's bytes, which
+// need not be UTF-8): a duplicate key is refused; a number out of double's
+// range, invalid UTF-8 and a syntax error get a plain message with the byte
+// offset (and the field, for a number).
+class RequestChecker final : public nlohmann::json_sax<json> {
+ public:
+  const Status& status() const { return status_; }
+
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool start_object(std::size_t) override {
+    keys_.emplace_back();
+    return true;
+  }
+  bool end_object() override {
+    keys_.pop_back();
+    return true;
+  }
+  bool key(string_t& k) override {
+    field_ = k;
+    if (std::find(keys_.back().begin(), keys_.back().end(), k) == keys_.back().end()) {
+      keys_.back().push_back(k);
+      return true;
+    }
+    status_ = Status::InvalidArgument("duplicate field '" + k + "'");
+    return false;
+  }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::json::exception& e) override {
+    const std::string at = " at byte " + std::to_string(position);
+    if (e.id == kNumberOverflow) {
+      status_ = Status::InvalidArgument(
+          (field_.empty() ? std::string("a number") : "field '" + field_ + "'") +
+          " is out of range" + at);
+    } else if (std::string_view(e.what()).find("UTF-8") != std::string_view::npos) {
+      status_ = Status::InvalidArgument("invalid UTF-8 in a string" + at);
+    } else {
+      status_ = Status::InvalidArgument("malformed JSON" + at);
+    }
+    return false;
+  }
+
+ private:
+  static constexpr int kNumberOverflow = 406;  // nlohmann's out_of_range.406
+  // The keys seen in each open object, outermost first (request objects are
+  // small, so a linear search is fine).
+  std::vector<std::vector<std::string>> keys_;
+  std::string field_;  // the latest key
+  Status status_;
+};
+
 // A JSON object body with only `allowed` keys (see the header's errors).
 Result<json> ParseObject(std::string_view body, std::string_view content_type,
                          std::initializer_list<std::string_view> allowed, bool allow_empty) {
@@ -70,14 +133,12 @@ Result<json> ParseObject(std::string_view body, std::string_view content_type,
   }
   if (!content_type.empty() && content_type.find("application/json") == std::string_view::npos)
     return Status::InvalidArgument("Content-Type must be application/json, got '" +
-                                   std::string(content_type) + "'");
-  json j;
-  try {
-    j = json::parse(body);
-  } catch (const json::parse_error& e) {
-    return Status::InvalidArgument(std::string("malformed JSON at byte ") + std::to_string(e.byte) +
-                                   ": " + e.what());
-  }
+                                   PrintableExcerpt(content_type, 100) + "'");
+  RequestChecker checker;
+  json::sax_parse(body, &checker);
+  SCREENER_RETURN_IF_ERROR(checker.status());
+  json j = json::parse(body, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return Status::InvalidArgument("malformed JSON");
   if (!j.is_object()) return Status::InvalidArgument("the body must be a JSON object");
   for (const auto& [k, v] : j.items())
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
@@ -190,7 +251,8 @@ std::string ToJson(const ProblemBody& body) {
   j["title"] = body.title;
   j["status"] = body.status;
   j["detail"] = body.detail;
-  return j.dump();
+  // A detail may quote request bytes; they must not turn an error into a 500.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,

@@ -7,8 +7,11 @@
 // ToJson(x): the body text, keys in the documented order, numbers as the
 // server has always written them. Parse*Request(body): a request body, with
 // the errors the API answers 400 with (kInvalidArgument naming the field: not
-// a JSON object, unknown field, wrong type, missing required field). Range and
-// content checks (lengths, modes, turn numbers) are the service's.
+// a JSON object, unknown field, duplicate field, wrong type, missing required
+// field, a number out of range; or with the byte offset: malformed JSON,
+// invalid UTF-8 in a string). Messages never quote the JSON library's text
+// nor bytes that are not printable. Range and content checks (lengths,
+// modes, turn numbers) are the service's.
 // Parse*Body(json): a response body as the client reads it, the inverse of
 // ToJson (ToJson(Parse*Body(ToJson(x))) == ToJson(x)); see "Reading the
 // bodies the server writes" below for its errors.

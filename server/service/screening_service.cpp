@@ -1,9 +1,11 @@
 #include "server/service/screening_service.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <random>
 #include <unordered_map>
 #include <utility>
@@ -12,15 +14,53 @@
 #include "common/corpus.h"
 #include "common/hash.h"
 #include "common/mutex.h"
+#include "common/utf8.h"
 #include "models/runtime/screening.h"
 
 namespace screener::service {
 namespace {
 
-constexpr std::size_t kMaxResponseBytes = std::size_t{16} * 1024;
-constexpr std::size_t kMaxReasonBytes = 200;
-constexpr std::size_t kMaxParticipantRefBytes = 200;
+// Text limits in code points (schema/openapi.yaml's maxLength counts
+// characters). Each is also a byte cap of 4 bytes a code point, the most
+// UTF-8 takes, checked first: it bounds the work and never refuses a text
+// within the limit.
+constexpr std::size_t kMaxResponseChars = 16384;
+constexpr std::size_t kMaxReasonChars = 200;
+constexpr std::size_t kMaxParticipantRefChars = 200;
 constexpr std::size_t kMaxCachedTokens = 10000;
+// Addresses tracked by the failed-authentication limit; over it, those
+// whose bucket is full again are forgotten (and all, if none is).
+constexpr std::size_t kMaxTrackedAddresses = 10000;
+
+// OK when `s` is UTF-8 of 1 (0 when `may_be_empty`) to `max_chars` code
+// points; kInvalidArgument naming `field` otherwise.
+Status CheckText(std::string_view s, std::size_t max_chars, const char* field, bool may_be_empty) {
+  if ((s.empty() && !may_be_empty) || s.size() > 4 * max_chars || !IsValidUtf8(s) ||
+      CountCodePoints(s) > max_chars)
+    return Status::InvalidArgument("field '" + std::string(field) + "' must be " +
+                                   (may_be_empty ? "0" : "1") + "-" + std::to_string(max_chars) +
+                                   " characters of UTF-8");
+  return Status::Ok();
+}
+
+// Whether a store error says the store cannot write now (not a refusal of
+// the content), which readiness remembers.
+bool IsWriteFailure(const Status& s) {
+  return s.code() == StatusCode::kUnavailable || s.code() == StatusCode::kIOError;
+}
+
+// The token of an Authorization header value: the scheme "Bearer" in any
+// case (RFC 7235), then one or more spaces or tabs; "" when none.
+std::string_view BearerToken(std::string_view authorization) {
+  constexpr std::string_view kBearer = "bearer";
+  if (authorization.size() <= kBearer.size()) return {};
+  for (std::size_t i = 0; i < kBearer.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(authorization[i])) != kBearer[i]) return {};
+  std::size_t i = kBearer.size();
+  if (authorization[i] != ' ' && authorization[i] != '\t') return {};
+  while (i < authorization.size() && (authorization[i] == ' ' || authorization[i] == '\t')) ++i;
+  return authorization.substr(i);
+}
 
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -87,9 +127,77 @@ struct ScreeningService::Impl {
   std::unordered_map<std::string, std::shared_ptr<LiveSession>> sessions GUARDED_BY(sessions_mu);
   Mutex rate_mu;
   std::unordered_map<std::int64_t, Bucket> buckets GUARDED_BY(rate_mu);
+  // Failed authentications by remote address (AdmitAuthentication).
+  std::unordered_map<std::string, Bucket> failed_auth GUARDED_BY(rate_mu);
+  // When the latest store write failed (IsWriteFailure), if no write has
+  // succeeded since.
+  Mutex write_mu;
+  std::optional<std::chrono::steady_clock::time_point> write_failed GUARDED_BY(write_mu);
   // Valid tokens by the SHA-256 of their value.
   Mutex token_mu;
   std::unordered_map<std::string, CachedToken> token_cache GUARDED_BY(token_mu);
+
+  // --- Rate limits and readiness ---------------------------------------------
+
+  // Refills `b` (at `per_second`, up to `burst`) and takes `cost` from it
+  // when it holds at least one; a cost of 0 only asks.
+  static Admission Take(Bucket& b, std::chrono::steady_clock::time_point now, double burst,
+                        double per_second, double cost) {
+    const double dt = std::chrono::duration<double>(now - b.last).count();
+    b.tokens = std::min(burst, b.tokens + dt * per_second);
+    b.last = now;
+    if (b.tokens >= 1.0) {
+      b.tokens -= cost;
+      return {};
+    }
+    return {false, static_cast<int>(std::ceil((1.0 - b.tokens) / per_second))};
+  }
+
+  void NoteFailedAuthentication(std::string_view remote) {
+    MutexLock lock(&rate_mu);
+    const auto now = std::chrono::steady_clock::now();
+    if (failed_auth.size() >= kMaxTrackedAddresses) ForgetRefilledAddresses(now);
+    auto [it, fresh] = failed_auth.try_emplace(std::string(remote));
+    if (fresh) it->second = {options.failed_auth_burst, now};
+    Bucket& b = it->second;
+    Take(b, now, options.failed_auth_burst, options.failed_auth_per_second, 0.0);
+    b.tokens = std::max(0.0, b.tokens - 1.0);
+  }
+
+  void ForgetRefilledAddresses(std::chrono::steady_clock::time_point now) REQUIRES(rate_mu) {
+    for (auto it = failed_auth.begin(); it != failed_auth.end();) {
+      const double dt = std::chrono::duration<double>(now - it->second.last).count();
+      const bool full =
+          it->second.tokens + dt * options.failed_auth_per_second >= options.failed_auth_burst;
+      it = full ? failed_auth.erase(it) : std::next(it);
+    }
+    if (failed_auth.size() >= kMaxTrackedAddresses) failed_auth.clear();
+  }
+
+  // Remembers the outcome of a store write for Ready(); returns `s`.
+  Status NoteWrite(Status s) {
+    if (!s.ok() && !IsWriteFailure(s)) return s;
+    MutexLock lock(&write_mu);
+    if (s.ok()) {
+      write_failed.reset();
+    } else {
+      write_failed = std::chrono::steady_clock::now();
+    }
+    return s;
+  }
+
+  // How long ago ("1.2 s") the latest write failed, when that is within
+  // options.write_failure_ready_ms and no write has succeeded since.
+  std::optional<std::string> RecentWriteFailure() {
+    MutexLock lock(&write_mu);
+    if (!write_failed) return std::nullopt;
+    const double ago =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - *write_failed).count();
+    if (ago * 1000 >= options.write_failure_ready_ms) return std::nullopt;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f s", ago);
+    return std::string(buf);
+  }
 
   // --- Wire bodies -----------------------------------------------------------
 
@@ -176,16 +284,12 @@ struct ScreeningService::Impl {
     ReaderMutexLock lock(&sessions_mu);
     auto it = sessions.find(std::string(id));
     if (it == sessions.end() || (!caller.admin && it->second->owner != caller.token_id))
-      return Status::NotFound("no session " + std::string(id));
+      return Status::NotFound("no session " + PrintableExcerpt(id, 64));
     return it->second;
   }
 
   static Status CheckTurnRequest(const api::TurnRequest& in) {
-    if (in.response_text.size() > kMaxResponseBytes)
-      return Status::InvalidArgument("response_text is over 16 KiB");
-    if (!IsValidUtf8(in.response_text))
-      return Status::InvalidArgument("response_text is not valid UTF-8");
-    return Status::Ok();
+    return CheckText(in.response_text, kMaxResponseChars, "response_text", true);
   }
 
   // Whether `s` takes a new turn at all.
@@ -246,7 +350,9 @@ Result<TurnResult> ScreeningService::Impl::ScoreAndStore(LiveSession& s, TurnRec
   turn.tau = preview.prediction().tau;
   turn.bundle_id = bundle->bundle_id;
   turn.created_ms = NowMs();
-  SCREENER_ASSIGN_OR_RETURN(AppendOutcome outcome, store->AppendTurn(turn));
+  Result<AppendOutcome> appended = store->AppendTurn(turn);
+  SCREENER_RETURN_IF_ERROR(NoteWrite(appended.status()));
+  const AppendOutcome outcome = *appended;
   const std::string n = std::to_string(turn.turn);
   switch (outcome.kind) {
     case AppendOutcome::kInserted:
@@ -272,9 +378,8 @@ Result<SessionRecord> ScreeningService::Impl::NewRecord(const Caller& caller,
                                                         const api::CreateSessionRequest& in) const {
   SessionRecord r;
   r.participant_ref = in.participant_ref;
-  if (r.participant_ref.empty() || r.participant_ref.size() > kMaxParticipantRefBytes ||
-      !IsValidUtf8(r.participant_ref))
-    return Status::InvalidArgument("field 'participant_ref' must be 1-200 bytes of UTF-8");
+  SCREENER_RETURN_IF_ERROR(
+      CheckText(r.participant_ref, kMaxParticipantRefChars, "participant_ref", false));
   r.mode = in.mode.value_or("live");
   if (r.mode != "live" && r.mode != "simulated")
     return Status::InvalidArgument("field 'mode' must be \"live\" or \"simulated\"");
@@ -325,12 +430,12 @@ Result<std::unique_ptr<ScreeningService>> ScreeningService::Create(
   return std::unique_ptr<ScreeningService>(new ScreeningService(std::move(impl)));
 }
 
-Result<Caller> ScreeningService::Authenticate(std::string_view authorization) {
-  constexpr std::string_view kBearer = "Bearer ";
-  if (authorization.substr(0, kBearer.size()) != kBearer || authorization.size() <= kBearer.size())
+Result<Caller> ScreeningService::Authenticate(std::string_view authorization,
+                                              std::string_view remote) {
+  const std::string_view plaintext = BearerToken(authorization);
+  if (plaintext.empty())
     return Status::Unauthenticated("missing bearer token (Authorization: Bearer ...)")
         .WithReason(reason::kTokenMissing);
-  const std::string_view plaintext = authorization.substr(kBearer.size());
   const std::string key = Sha256Hex(plaintext);
   const auto now = std::chrono::steady_clock::now();
   auto caller_of = [](const TokenRecord& t) { return Caller{t.id, t.role == "admin"}; };
@@ -341,12 +446,23 @@ Result<Caller> ScreeningService::Authenticate(std::string_view authorization) {
       return caller_of(it->second.token);
   }
   SCREENER_ASSIGN_OR_RETURN(std::optional<TokenRecord> rec, impl_->store->FindToken(plaintext));
-  if (!rec)
+  if (!rec) {
+    impl_->NoteFailedAuthentication(remote);
     return Status::Unauthenticated("unknown or revoked token").WithReason(reason::kTokenInvalid);
+  }
   MutexLock lock(&impl_->token_mu);
   if (impl_->token_cache.size() > kMaxCachedTokens) impl_->token_cache.clear();
   impl_->token_cache[key] = {*rec, now + std::chrono::milliseconds(impl_->options.token_cache_ms)};
   return caller_of(*rec);
+}
+
+Admission ScreeningService::AdmitAuthentication(std::string_view remote) {
+  const ServiceOptions& o = impl_->options;
+  MutexLock lock(&impl_->rate_mu);
+  auto it = impl_->failed_auth.find(std::string(remote));
+  if (it == impl_->failed_auth.end()) return {};
+  return Impl::Take(it->second, std::chrono::steady_clock::now(), o.failed_auth_burst,
+                    o.failed_auth_per_second, /*cost=*/0.0);
 }
 
 Admission ScreeningService::Admit(const Caller& caller) {
@@ -354,25 +470,18 @@ Admission ScreeningService::Admit(const Caller& caller) {
   MutexLock lock(&impl_->rate_mu);
   const auto now = std::chrono::steady_clock::now();
   auto [it, fresh] = impl_->buckets.try_emplace(caller.token_id);
-  Bucket& b = it->second;
-  if (fresh) {
-    b.tokens = o.rate_burst;
-    b.last = now;
-  }
-  const double dt = std::chrono::duration<double>(now - b.last).count();
-  b.tokens = std::min(o.rate_burst, b.tokens + dt * o.rate_per_second);
-  b.last = now;
-  if (b.tokens >= 1.0) {
-    b.tokens -= 1.0;
-    return {};
-  }
-  return {false, static_cast<int>(std::ceil((1.0 - b.tokens) / o.rate_per_second))};
+  if (fresh) it->second = {o.rate_burst, now};
+  return Impl::Take(it->second, now, o.rate_burst, o.rate_per_second, /*cost=*/1.0);
 }
 
 Status ScreeningService::Ready() {
-  Status w = impl_->store->ProbeWritable();
-  if (w.ok()) return w;
-  return Status::Unavailable("the session store is not writable: " + w.message());
+  if (std::optional<std::string> failed = impl_->RecentWriteFailure())
+    return Status::Unavailable("the session store failed a write " + *failed +
+                               " ago and none has succeeded since");
+  // The store's message names the database file: not for unauthenticated callers.
+  if (!impl_->store->ProbeWritable().ok())
+    return Status::Unavailable("the session store is not writable");
+  return Status::Ok();
 }
 
 const Bundle& ScreeningService::bundle() const { return *impl_->bundle; }
@@ -388,8 +497,8 @@ Result<api::SessionCreatedBody> ScreeningService::CreateSession(
     const Caller& caller, const api::CreateSessionRequest& request) {
   SCREENER_ASSIGN_OR_RETURN(SessionRecord r, impl_->NewRecord(caller, request));
   SCREENER_ASSIGN_OR_RETURN(ScreeningSession engine, impl_->StartEngine(r));
-  SCREENER_RETURN_IF_ERROR(
-      impl_->store->CreateSession(r, SessionAudit{caller.token_id, "session.create", r.mode}));
+  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(
+      impl_->store->CreateSession(r, SessionAudit{caller.token_id, "session.create", r.mode})));
   auto s = std::make_shared<LiveSession>(r);
   MutexLock lock(&s->mu);
   s->engine.emplace(std::move(engine));
@@ -420,14 +529,13 @@ Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
                                                            const api::EndSessionRequest& request) {
   SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
   const std::string why = request.reason.value_or("ended");
-  if (why.size() > kMaxReasonBytes || !IsValidUtf8(why))
-    return Status::InvalidArgument("field 'reason' must be at most 200 bytes of UTF-8");
+  SCREENER_RETURN_IF_ERROR(CheckText(why, kMaxReasonChars, "reason", false));
   MutexLock lock(&s->mu);
   if (s->record.status != "open")
     return Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded);
-  SCREENER_RETURN_IF_ERROR(impl_->store->EndSession(
+  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(impl_->store->EndSession(
       s->record.id, why, api::ToJson(impl_->EpisodeOf(*s, why)), impl_->bundle->bundle_id,
-      SessionAudit{caller.token_id, "session.end", why}));
+      SessionAudit{caller.token_id, "session.end", why})));
   s->record.status = "ended";
   s->record.end_reason = why;
   api::SessionEndedBody out{Impl::SummaryOf(*s), std::nullopt};

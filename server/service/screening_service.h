@@ -52,6 +52,18 @@ struct ServiceOptions {
   // How long a valid token is trusted without asking the store (a revocation
   // takes effect within this time). 0: ask the store every time.
   int token_cache_ms = 5000;
+  // Failed authentications (an unknown or revoked token) per remote address:
+  // a bucket of `failed_auth_burst` failures, refilled at
+  // `failed_auth_per_second`. Once it is empty, AdmitAuthentication refuses
+  // that address (any token, valid or not) until it refills: guessing tokens
+  // costs time. Default: 20 at once, then one every 5 s.
+  double failed_auth_burst = 20.0;
+  double failed_auth_per_second = 0.2;
+  // For how long after a store write failed (kUnavailable / kIOError: disk
+  // full, read-only, I/O error) Ready() reports not ready, unless a write
+  // succeeds meanwhile. Its own probe is one tiny row, which may fit where a
+  // turn does not. 0: only the probe counts.
+  int write_failure_ready_ms = 10000;
 };
 
 // Status::reason() values of the service's errors.
@@ -101,26 +113,35 @@ class ScreeningService {
   ScreeningService(const ScreeningService&) = delete;
   ScreeningService& operator=(const ScreeningService&) = delete;
 
-  // The caller of an Authorization header value ("Bearer <token>").
-  // kUnauthenticated (reason kTokenMissing or kTokenInvalid); the store's
-  // errors (kUnavailable).
-  Result<Caller> Authenticate(std::string_view authorization);
+  // The caller of an Authorization header value: "Bearer <token>", the
+  // scheme in any case, then one or more spaces or tabs (RFC 7235).
+  // kUnauthenticated (reason kTokenMissing or kTokenInvalid: the latter
+  // counts against `remote`, the peer's address, in AdmitAuthentication);
+  // the store's errors (kUnavailable).
+  Result<Caller> Authenticate(std::string_view authorization, std::string_view remote = "");
+  // Whether `remote` may try to authenticate now (see
+  // ServiceOptions::failed_auth_burst); takes nothing.
+  Admission AdmitAuthentication(std::string_view remote);
   // Takes one request from the caller's token bucket.
   Admission Admit(const Caller& caller);
-  // OK when the store accepts writes now; kUnavailable otherwise. One tiny
-  // write: for readiness probes.
+  // OK when the store accepts writes now: no write of a turn, session or end
+  // has failed within ServiceOptions::write_failure_ready_ms without one
+  // succeeding since, and one tiny probe write succeeds. kUnavailable
+  // otherwise, with a message that names no file (readiness probes need no
+  // token).
   Status Ready();
 
   const Bundle& bundle() const;
   api::QuestionListBody Questions() const;
 
   // A new open session. kInvalidArgument: participant_ref empty, over 200
-  // bytes or not UTF-8; bad mode; simulator missing, unknown or given for a
+  // characters (code points) or not UTF-8; bad mode; simulator missing, unknown or given for a
   // live session; max_turns outside 1..the bundle's. The store's errors.
   Result<api::SessionCreatedBody> CreateSession(const Caller& caller,
                                                 const api::CreateSessionRequest& request);
   // Records one answer (see the header comment). Errors: kNotFound;
-  // kInvalidArgument: turn < 1, response_text over 16 KiB, not UTF-8, or
+  // kInvalidArgument: turn < 1, response_text over 16,384 characters (code
+  // points), not UTF-8, or
   // empty in a live session; kFailedPrecondition with reason kTurnConflict,
   // kTurnOutOfOrder, kTurnAlreadyStored, kNotPendingQuestion, kSessionEnded,
   // kScreeningFinished or kSessionStale; the store's (kUnavailable: nothing
@@ -128,7 +149,7 @@ class ScreeningService {
   Result<TurnResult> PostTurn(const Caller& caller, std::string_view session_id,
                               const api::TurnRequest& request);
   // Ends the session and stores its episode. kNotFound; kInvalidArgument:
-  // reason over 200 bytes or not UTF-8; kFailedPrecondition (kSessionEnded);
+  // reason empty, over 200 characters or not UTF-8; kFailedPrecondition (kSessionEnded);
   // the store's.
   Result<api::SessionEndedBody> EndSession(const Caller& caller, std::string_view session_id,
                                            const api::EndSessionRequest& request);

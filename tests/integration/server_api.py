@@ -106,6 +106,25 @@ def call(server, method, path, token=None, body=None, raw=None, headers=None, co
     return r.status, parsed, r
 
 
+def raw_request(server, data):
+    """Sends `data` (bytes, a whole request) on a new connection; returns the
+    status code and the body (b"" when the server sent nothing)."""
+    sock = socket.create_connection(("127.0.0.1", server.port), timeout=5)
+    sock.sendall(data)
+    out = b""
+    try:
+        while True:
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            out += chunk
+    except socket.timeout:
+        pass
+    sock.close()
+    m = re.match(rb"HTTP/1\.1 (\d+)", out)
+    return (int(m.group(1)) if m else None), out.partition(b"\r\n\r\n")[2]
+
+
 PROBLEMS = "https://screener.invalid/problems/"
 
 
@@ -217,6 +236,38 @@ s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
 problem("not the pending question", s, b, 409, "not-pending-question")
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, raw="{not json")
 problem("malformed JSON", s, b, 400)
+check("malformed JSON: a plain message with the byte offset, not the JSON library's",
+      isinstance(b, dict) and b.get("detail") == "malformed JSON at byte 3", str(b))
+# Issue 14, section 0: each of these was a 500.
+for name, path, body, field in (
+        ("max_turns 1e400", "/v1/sessions", b'{"participant_ref":"x","max_turns":1e400}', "max_turns"),
+        ("max_turns -1e400", "/v1/sessions", b'{"participant_ref":"x","max_turns":-1e400}', "max_turns"),
+        ("reason 1e999", f"/v1/sessions/{sid}/end", b'{"reason":1e999}', "reason"),
+        ("response_text \\xff", f"/v1/sessions/{sid}/turns",
+         b'{"turn":2,"question_id":"q","response_text":"abc\xff"}', None),
+        ("overlong \\xc0\\xaf", f"/v1/sessions/{sid}/turns",
+         b'{"turn":2,"question_id":"q","response_text":"\xc0\xaf"}', None),
+        ("surrogate \\xed\\xa0\\x80", f"/v1/sessions/{sid}/turns",
+         b'{"turn":2,"question_id":"\xed\xa0\x80"}', None),
+        ("truncated \\xe2\\x82 in a key", f"/v1/sessions/{sid}/turns",
+         b'{"turn":2,"\xe2\x82":1}', None),
+        ("duplicate key", f"/v1/sessions/{sid}/turns",
+         b'{"turn":5,"turn":2,"question_id":"q","response_text":"x"}', "turn")):
+    s, b, _ = call(srv, "POST", path, token=A, raw=body)
+    problem(name, s, b, 400)
+    if field:
+        check(f"{name}: names the field", isinstance(b, dict) and f"'{field}'" in b.get("detail", ""), str(b))
+for target in (b"/\xff", b"/healthz\xff"):
+    st, body = raw_request(srv, b"GET " + target + b" HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    check(f"GET {target!r} without a token is 404", st == 404, str((st, body)))
+st, body = raw_request(srv, b"GET /v1/sessions/a\xffb HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer "
+                       + A.encode() + b"\r\nConnection: close\r\n\r\n")
+check("GET /v1/sessions/a\\xffb is 404", st == 404, str((st, body)))
+# RFC 7235: the auth scheme is case-insensitive.
+s, b, _ = call(srv, "GET", "/v1/questions", headers={"Authorization": "bearer " + A})
+check("'bearer <token>' is accepted", s == 200, str(s))
+s, b, _ = call(srv, "GET", "/v1/questions", headers={"Authorization": "Bearer  \t" + A})
+check("'Bearer  <tab><token>' is accepted", s == 200, str(s))
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                body={"turn": "2", "question_id": nq["question"]["id"], "response_text": "x"})
 problem("wrong type", s, b, 400)
@@ -333,6 +384,15 @@ s, b, _ = call(srv, "GET", f"/v1/sessions/{csid}", token=A)
 check("8 concurrent posts of one turn store it once", len(b["transcript"]) == 1 and
       all(c == 200 for c in codes), str(codes))
 
+# Lengths in characters (schema/openapi.yaml's maxLength), not bytes.
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "\u00e9" * 200})
+check("participant_ref of 200 x U+00E9 (400 bytes) is 201", s == 201, str(b))
+if s == 201:
+    s, b, _ = call(srv, "POST", f"/v1/sessions/{b['session_id']}/turns", token=A,
+                   body={"turn": 1, "question_id": b["next_question"]["question"]["id"],
+                         "response_text": "\u00e9" * 10000})
+    check("response_text of 10,000 x U+00E9 (20,000 bytes) is 200", s == 200, str(b))
+
 # ---------------------------------------------------------------- slow and malformed requests
 sock = socket.create_connection(("127.0.0.1", srv.port))
 sock.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")  # never finishes the headers
@@ -364,6 +424,9 @@ log = srv.logtext()
 check("one log line per request with route and status", 'route="GET /healthz" status=200' in log)
 check("logs never contain response text", "walk in the park" not in log and "a bit tired" not in log)
 check("logs never contain participant refs", "P-001" not in log and "SIM-0" not in log)
+check("the logged session segment is escaped", "session=a\\xffb" in log and "a\ufffdb" not in log)
+check("every log line is printable ASCII", all(32 <= ord(ch) < 127 for line in log.splitlines()
+                                               for ch in line), "")
 
 # ---------------------------------------------------------------- SIGTERM drain
 code = srv.stop(signal.SIGTERM)
@@ -450,6 +513,34 @@ check("rate limit gives 429 with Retry-After", statuses[3][0] == 429 and statuse
       and all(x[0] == 200 for x in statuses[:3]), str(statuses))
 s, b, _ = call(srv, "GET", "/v1/questions", token=A)
 check("rate limits are per token", s == 200)
+# Failed authentications per address: 20 at once (docs/server.md).
+statuses = []
+for i in range(21):
+    s, b, r = call(srv, "GET", "/v1/questions", token=f"scr_guess{i}")
+    statuses.append((s, r.getheader("Retry-After")))
+check("failed sign-ins are limited per address: 429 with Retry-After",
+      all(x[0] == 401 for x in statuses[:20]) and statuses[20][0] == 429
+      and statuses[20][1] is not None, str(statuses))
+s, b, _ = call(srv, "GET", "/v1/questions", token=A)
+check("the address waits, even with a valid token", s == 429, str(s))
+srv.stop()
+
+# ---------------------------------------------------------------- connection cap and probe reserve
+srv = Server(DB, "--max-connections", "2")
+idle = [socket.create_connection(("127.0.0.1", srv.port)) for _ in range(2)]
+time.sleep(0.3)
+s, b, _ = call(srv, "GET", "/healthz")
+check("at the connection cap /healthz still answers (probe reserve)", s == 200, str((s, b)))
+s, b, _ = call(srv, "GET", "/readyz")
+check("at the connection cap /readyz still answers (probe reserve)", s == 200, str((s, b)))
+s, b, _ = call(srv, "GET", "/v1/questions", token=A)
+problem("at the connection cap other requests get 503", s, b, 503)
+more = [socket.create_connection(("127.0.0.1", srv.port)) for _ in range(8)]
+time.sleep(0.3)
+st, body = raw_request(srv, b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
+check("over the cap and the reserve, /healthz gets 503", st == 503, str((st, body)))
+for c in idle + more:
+    c.close()
 srv.stop()
 
 # ---------------------------------------------------------------- TLS

@@ -72,6 +72,19 @@ class ApiTest : public ::testing::Test {
     return api.Handle(r);
   }
 
+  // A request with `body` sent as it is (bytes that are not JSON or UTF-8).
+  HttpResponse CallRaw(Api& api, const std::string& method, const std::string& target,
+                       const std::string& body, bool with_token = true,
+                       RequestInfo* info = nullptr) {
+    HttpRequest r;
+    r.method = method;
+    r.target = target;
+    if (with_token) r.headers["authorization"] = "Bearer " + token_;
+    r.headers["content-type"] = "application/json";
+    r.body = body;
+    return api.Handle(r, info);
+  }
+
   static QuestionCatalogue* catalogue_;
   static Bundle *bundle_, *other_;
   static testing::TempDir* dir_;
@@ -270,6 +283,160 @@ TEST_F(ApiTest, TheRouteTableGivesMethodNotAllowedWithAllow) {
   EXPECT_THAT(m.body, HasSubstr("screener_open_sessions 0"));
   EXPECT_THAT(m.body, HasSubstr("route=\"DELETE /v1/sessions\",code=\"405\""));
   EXPECT_EQ(info.route, "GET /metrics");
+}
+
+// Found by probing the running server (issue 14, section 0): each was a 500.
+TEST_F(ApiTest, OutOfRangeNumbersAndInvalidUtf8Are400NotServerErrors) {
+  auto api = MakeApi(bundle_);
+  const json created =
+      json::parse(Call(*api, "POST", "/v1/sessions", {{"participant_ref", "p"}}).body);
+  const std::string id = created["session_id"];
+  const std::string q = created["next_question"]["question"]["id"];
+  const std::string turns = "/v1/sessions/" + id + "/turns";
+  struct Case {
+    std::string target, body, field;
+  };
+  const std::vector<Case> cases = {
+      {"/v1/sessions", R"({"participant_ref":"x","max_turns":1e400})", "max_turns"},
+      {"/v1/sessions", R"({"participant_ref":"x","max_turns":-1e400})", "max_turns"},
+      {"/v1/sessions/" + id + "/end", R"({"reason":1e999})", "reason"},
+      {turns, R"({"turn":1e400,"question_id":"q"})", "turn"},
+      {turns, "{\"turn\":1,\"question_id\":\"" + q + "\",\"response_text\":\"abc\xff\"}", ""},
+      {turns, "{\"turn\":1,\"question_id\":\"" + q + "\",\"response_text\":\"\xc0\xaf\"}", ""},
+      {turns, "{\"turn\":1,\"question_id\":\"" + q + "\",\"response_text\":\"\xed\xa0\x80\"}", ""},
+      {turns, "{\"turn\":1,\"question_id\":\"" + q + "\",\"response_text\":\"\xe2\x82\"}", ""},
+      {turns,
+       "{\"turn\":1,\"question_id\":\"a\xff"
+       "b\"}",
+       ""},
+      {turns,
+       "{\"turn\":1,\"qu\xff"
+       "estion_id\":\"q\"}",
+       ""},
+      {"/v1/sessions", "{\"participant_ref\":\"\xff\"}", ""},
+  };
+  for (const Case& c : cases) {
+    const HttpResponse r = CallRaw(*api, "POST", c.target, c.body);
+    EXPECT_EQ(r.status, 400) << c.body << " -> " << r.body;
+    ASSERT_NO_THROW(json::parse(r.body)) << r.body;
+    const std::string detail = json::parse(r.body)["detail"];
+    if (!c.field.empty()) EXPECT_THAT(detail, HasSubstr("field '" + c.field + "'")) << c.body;
+    EXPECT_THAT(detail, ::testing::Not(HasSubstr("json.exception"))) << detail;
+  }
+  EXPECT_EQ(store_->GetTurns(id)->size(), 0u);
+  // A Content-Type of bytes that are not UTF-8 is quoted, escaped.
+  HttpRequest h;
+  h.method = "POST";
+  h.target = "/v1/sessions";
+  h.headers["authorization"] = "Bearer " + token_;
+  h.headers["content-type"] = "text/\xff";
+  h.body = "{}";
+  const HttpResponse ct = api->Handle(h);
+  EXPECT_EQ(ct.status, 400);
+  EXPECT_THAT(json::parse(ct.body)["detail"].get<std::string>(), HasSubstr("text/\\xff"));
+}
+
+TEST_F(ApiTest, DuplicateKeysAreRefusedNotLastWins) {
+  auto api = MakeApi(bundle_);
+  const json created =
+      json::parse(Call(*api, "POST", "/v1/sessions", {{"participant_ref", "p"}}).body);
+  const std::string id = created["session_id"];
+  const std::string q = created["next_question"]["question"]["id"];
+  const HttpResponse r =
+      CallRaw(*api, "POST", "/v1/sessions/" + id + "/turns",
+              R"({"turn":5,"turn":1,"question_id":")" + q + R"(","response_text":"fine"})");
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_THAT(r.body, HasSubstr("duplicate field 'turn'"));
+  EXPECT_EQ(store_->GetTurns(id)->size(), 0u);
+  EXPECT_EQ(
+      CallRaw(*api, "POST", "/v1/sessions", R"({"participant_ref":"a","participant_ref":"b"})")
+          .status,
+      400);
+}
+
+TEST_F(ApiTest, MalformedJsonGetsAPlainMessageWithTheByteOffset) {
+  auto api = MakeApi(bundle_);
+  const HttpResponse r = CallRaw(*api, "POST", "/v1/sessions", "{not json");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["detail"], "malformed JSON at byte 3");
+}
+
+TEST_F(ApiTest, TargetBytesThatAreNotUtf8AreNotFoundNotServerErrors) {
+  auto api = MakeApi(bundle_);
+  for (const std::string target : {"/\xff", "/healthz\xff", "/v1\xff"}) {
+    const HttpResponse r = CallRaw(*api, "GET", target, "", /*with_token=*/false);
+    EXPECT_TRUE(r.status == 404 || r.status == 401) << target << " -> " << r.status << r.body;
+    EXPECT_NO_THROW(json::parse(r.body));
+  }
+  const HttpResponse r = CallRaw(*api, "GET",
+                                 "/v1/sessions/a\xff"
+                                 "b",
+                                 "");
+  EXPECT_EQ(r.status, 404) << r.body;
+  EXPECT_THAT(json::parse(r.body)["detail"].get<std::string>(), HasSubstr("a\\xffb"));
+  EXPECT_EQ(CallRaw(*api, "DELETE", "/healthz\xff", "", false).status, 404);
+  EXPECT_EQ(CallRaw(*api, "GET\xff", "/healthz", "", false).status, 405);
+}
+
+TEST_F(ApiTest, TheLoggedSessionSegmentIsEscapedAndCapped) {
+  auto api = MakeApi(bundle_);
+  RequestInfo info;
+  CallRaw(*api, "GET",
+          "/v1/sessions/a\xff"
+          "b\n\"c",
+          "", true, &info);
+  EXPECT_EQ(info.session_id, "a\\xffb\\x0a\\x22c");
+  CallRaw(*api, "GET", "/v1/sessions/" + std::string(10000, 'z'), "", true, &info);
+  EXPECT_EQ(info.session_id, std::string(64, 'z') + "...(10000 bytes)");
+}
+
+TEST_F(ApiTest, FailedAuthenticationsFromOneAddressGet429WithRetryAfter) {
+  ApiOptions o;
+  o.failed_auth_burst = 2;
+  auto made = Api::Create(bundle_, catalogue_, store_.get(), o);
+  ASSERT_TRUE(made.ok());
+  Api& api = **made;
+  HttpRequest r;
+  r.method = "GET";
+  r.target = "/v1/questions";
+  r.remote = "192.0.2.7";
+  r.headers["authorization"] = "Bearer scr_guess";
+  EXPECT_EQ(api.Handle(r).status, 401);
+  EXPECT_EQ(api.Handle(r).status, 401);
+  HttpResponse refused = api.Handle(r);
+  EXPECT_EQ(refused.status, 429);
+  ASSERT_EQ(refused.headers.size(), 1u);
+  EXPECT_EQ(refused.headers[0].first, "Retry-After");
+  r.headers["authorization"] = "Bearer " + token_;  // even a valid token waits
+  EXPECT_EQ(api.Handle(r).status, 429);
+  r.remote = "192.0.2.8";
+  EXPECT_EQ(api.Handle(r).status, 200);
+}
+
+TEST_F(ApiTest, ReadyzAfterAFailedTurnWriteIs503AndNamesNoFile) {
+  auto api = MakeApi(bundle_);
+  const json created =
+      json::parse(Call(*api, "POST", "/v1/sessions", {{"participant_ref", "p"}}).body);
+  const std::string id = created["session_id"];
+  const json turn = {{"turn", 1},
+                     {"question_id", created["next_question"]["question"]["id"]},
+                     {"response_text", "fine"}};
+  store_->fail_appends = true;  // as SQLITE_FULL on a turn while a one-row probe fits
+  EXPECT_EQ(Call(*api, "POST", "/v1/sessions/" + id + "/turns", turn).status, 503);
+  HttpRequest probe;
+  probe.method = "GET";
+  probe.target = "/readyz";
+  const HttpResponse ready = api->Handle(probe);
+  EXPECT_EQ(ready.status, 503);
+  EXPECT_THAT(ready.body, ::testing::Not(HasSubstr("disk full")));
+  store_->fail_appends = false;
+  EXPECT_EQ(Call(*api, "POST", "/v1/sessions/" + id + "/turns", turn).status, 200);
+  EXPECT_EQ(api->Handle(probe).status, 200);
+  store_->fail_writes = true;
+  const HttpResponse unwritable = api->Handle(probe);
+  EXPECT_EQ(unwritable.status, 503);
+  EXPECT_THAT(unwritable.body, ::testing::Not(HasSubstr("disk full")));
+  store_->fail_writes = false;
 }
 
 }  // namespace

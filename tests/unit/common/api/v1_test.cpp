@@ -206,5 +206,59 @@ TEST(ApiV1WriteTest, RequestBodiesReadBackAsTheSameRequest) {
   EXPECT_EQ(end->reason, "eof");
 }
 
+std::string RequestError(const Result<CreateSessionRequest>& r) {
+  return r.ok() ? "ok" : r.status().message();
+}
+
+// Issue 14, section 0: what nlohmann's DOM parser lets through (duplicate
+// keys, last wins), throws outside parse_error (a number out of range), or
+// words with the input's bytes (invalid UTF-8).
+TEST(ApiV1RequestTest, RefusesWhatTheJsonParserLetsThroughWithPlainMessages) {
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest(R"({"participant_ref":"x","max_turns":1e400})",
+                                                   "application/json")),
+            "field 'max_turns' is out of range at byte 40");
+  EXPECT_EQ(
+      RequestError(ParseCreateSessionRequest(R"({"participant_ref":"x","max_turns":-1e400})", "")),
+      "field 'max_turns' is out of range at byte 41");
+  auto end = ParseEndSessionRequest(R"({"reason":1e999})", "");
+  ASSERT_FALSE(end.ok());
+  EXPECT_EQ(end.status().message(), "field 'reason' is out of range at byte 15");
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest("1e400", "")),
+            "a number is out of range at byte 5");
+  auto dup = ParseTurnRequest(R"({"turn":5,"turn":1,"question_id":"q"})", "");
+  ASSERT_FALSE(dup.ok());
+  EXPECT_EQ(dup.status().message(), "duplicate field 'turn'");
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest(R"({"participant_ref":{"a":1,"a":2}})", "")),
+            "duplicate field 'a'");
+  for (const char* bad : {"\xff", "\xc0\xaf", "\xed\xa0\x80", "\xe2\x82"}) {
+    const std::string value = std::string(R"({"participant_ref":"ab)") + bad + "\"}";
+    EXPECT_EQ(RequestError(ParseCreateSessionRequest(value, ""))
+                  .rfind("invalid UTF-8 in a string at byte ", 0),
+              0u)
+        << RequestError(ParseCreateSessionRequest(value, ""));
+    const std::string key = std::string("{\"a") + bad + R"(":1})";
+    EXPECT_EQ(RequestError(ParseCreateSessionRequest(key, "")).rfind("invalid UTF-8", 0), 0u);
+  }
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest("{not json", "")), "malformed JSON at byte 3");
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest("{}", "text/\xff\n")),
+            "Content-Type must be application/json, got 'text/\\xff\\x0a'");
+  // A body without any of these parses.
+  EXPECT_EQ(RequestError(ParseCreateSessionRequest(R"({"participant_ref":"p","max_turns":3})", "")),
+            "ok");
+}
+
+TEST(ApiV1WriteTest, AProblemQuotingBytesThatAreNotUtf8StillWrites) {
+  ProblemBody p;
+  p.detail =
+      "no session a\xff"
+      "b";
+  std::string text;
+  ASSERT_NO_THROW(text = ToJson(p));
+  EXPECT_NE(text.find("no session a\xef\xbf\xbd"
+                      "b"),
+            std::string::npos)
+      << text;  // U+FFFD
+}
+
 }  // namespace
 }  // namespace screener::api

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 
 #include "models/trainer/bundle_writer.h"
 #include "tests/unit/server/faulty_store.h"
@@ -87,6 +89,119 @@ TEST_F(ScreeningServiceTest, AuthenticatesBearerTokensOnly) {
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.status().reason(), reason::kTokenInvalid);
   EXPECT_FALSE(caller_.admin);
+}
+
+// RFC 7235: the scheme is case-insensitive; 1*SP before the token (tabs and
+// several spaces tolerated).
+TEST_F(ScreeningServiceTest, TheBearerSchemeIsCaseInsensitiveAndMaySpaceOut) {
+  for (const std::string& header :
+       {"bearer " + token_, "BEARER " + token_, "Bearer  " + token_, "bEaReR \t " + token_}) {
+    auto caller = service_->Authenticate(header);
+    ASSERT_TRUE(caller.ok()) << header << ": " << caller.status().ToString();
+    EXPECT_EQ(caller->token_id, caller_.token_id);
+  }
+  for (const std::string& header :
+       {"Bearer" + token_, "Bearerx " + token_, std::string("Bearer   "), std::string("Bearer"),
+        "Basic " + token_}) {
+    auto caller = service_->Authenticate(header);
+    ASSERT_FALSE(caller.ok()) << header;
+    EXPECT_EQ(caller.status().reason(), reason::kTokenMissing) << header;
+  }
+}
+
+TEST_F(ScreeningServiceTest, FailedAuthenticationsAreLimitedPerAddress) {
+  ServiceOptions o;
+  o.failed_auth_burst = 3;
+  o.failed_auth_per_second = 0.5;
+  auto svc = ScreeningService::Create(bundle_, catalogue_, store_.get(), o);
+  ASSERT_TRUE(svc.ok());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE((*svc)->AdmitAuthentication("10.0.0.1").admitted) << i;
+    EXPECT_EQ((*svc)->Authenticate("Bearer scr_guess", "10.0.0.1").status().reason(),
+              reason::kTokenInvalid);
+  }
+  const Admission refused = (*svc)->AdmitAuthentication("10.0.0.1");
+  EXPECT_FALSE(refused.admitted);
+  EXPECT_GE(refused.retry_after_s, 1);
+  EXPECT_TRUE((*svc)->AdmitAuthentication("10.0.0.2").admitted);  // per address
+  // A missing token is no guess, and a valid one does not count.
+  EXPECT_FALSE((*svc)->Authenticate("", "10.0.0.2").ok());
+  EXPECT_TRUE((*svc)->Authenticate("Bearer " + token_, "10.0.0.2").ok());
+  EXPECT_TRUE((*svc)->AdmitAuthentication("10.0.0.2").admitted);
+}
+
+// schema/openapi.yaml's maxLength counts characters, not bytes.
+TEST_F(ScreeningServiceTest, TextLimitsCountCharactersNotBytes) {
+  std::string e200, e201;
+  for (int i = 0; i < 200; ++i) e200 += "\xc3\xa9";  // U+00E9, 2 bytes
+  e201 = e200 + "\xc3\xa9";
+  api::CreateSessionRequest r;
+  r.participant_ref = e200;
+  auto created = service_->CreateSession(caller_, r);
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  r.participant_ref = e201;
+  EXPECT_THAT(service_->CreateSession(caller_, r).status().message(),
+              HasSubstr("'participant_ref' must be 1-200 characters"));
+  api::TurnRequest turn = Answer(1, created->next_question);
+  turn.response_text.clear();
+  for (int i = 0; i < 10000; ++i) turn.response_text += "\xc3\xa9";  // 20,000 bytes
+  auto posted = service_->PostTurn(caller_, created->summary.session_id, turn);
+  EXPECT_TRUE(posted.ok()) << posted.status().ToString();
+  turn.turn = 2;
+  turn.question_id = posted->body.next_question.question.id;
+  turn.response_text = std::string(16385, 'a');
+  EXPECT_THAT(service_->PostTurn(caller_, created->summary.session_id, turn).status().message(),
+              HasSubstr("'response_text' must be 0-16384 characters"));
+  turn.response_text = std::string(16384, 'a');
+  EXPECT_TRUE(service_->PostTurn(caller_, created->summary.session_id, turn).ok());
+  api::EndSessionRequest end{e201};
+  EXPECT_THAT(service_->EndSession(caller_, created->summary.session_id, end).status().message(),
+              HasSubstr("'reason' must be 1-200 characters"));
+  end.reason = e200;
+  EXPECT_TRUE(service_->EndSession(caller_, created->summary.session_id, end).ok());
+}
+
+// Its own probe is one small row, which may fit where a turn does not.
+TEST_F(ScreeningServiceTest, ReadinessRemembersARecentFailedWrite) {
+  const api::SessionCreatedBody s = NewSession();
+  EXPECT_TRUE(service_->Ready().ok());
+  store_->fail_appends = true;  // the probe still succeeds
+  EXPECT_EQ(
+      service_->PostTurn(caller_, s.summary.session_id, Answer(1, s.next_question)).status().code(),
+      StatusCode::kUnavailable);
+  const Status ready = service_->Ready();
+  EXPECT_EQ(ready.code(), StatusCode::kUnavailable);
+  EXPECT_THAT(ready.message(), HasSubstr("failed a write"));
+  store_->fail_appends = false;
+  EXPECT_TRUE(service_->PostTurn(caller_, s.summary.session_id, Answer(1, s.next_question)).ok());
+  EXPECT_TRUE(service_->Ready().ok());
+  // A refusal of the content is no write failure.
+  api::CreateSessionRequest bad;
+  EXPECT_FALSE(service_->CreateSession(caller_, bad).ok());
+  EXPECT_TRUE(service_->Ready().ok());
+}
+
+TEST_F(ScreeningServiceTest, AFailedWriteIsForgottenByReadinessAfterItsWindow) {
+  ServiceOptions o;
+  o.write_failure_ready_ms = 1;
+  auto svc = ScreeningService::Create(bundle_, catalogue_, store_.get(), o);
+  ASSERT_TRUE(svc.ok());
+  store_->fail_writes = true;
+  api::CreateSessionRequest r;
+  r.participant_ref = "p";
+  EXPECT_FALSE((*svc)->CreateSession(caller_, r).ok());
+  store_->fail_writes = false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE((*svc)->Ready().ok());
+}
+
+// The probe's error names the database file; /readyz needs no token.
+TEST_F(ScreeningServiceTest, ReadinessNamesNoStoreDetail) {
+  store_->fail_writes = true;
+  const Status ready = service_->Ready();
+  EXPECT_EQ(ready.code(), StatusCode::kUnavailable);
+  EXPECT_THAT(ready.message(), ::testing::Not(HasSubstr("disk full (test)")));
+  store_->fail_writes = false;
 }
 
 TEST_F(ScreeningServiceTest, RateLimitRefusesOverTheBurstWithARetryTime) {
