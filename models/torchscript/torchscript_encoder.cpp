@@ -108,6 +108,102 @@ std::string CheckForwardSchema(const torch::jit::Method& forward) {
   return "";
 }
 
+// The tensor forward returned, or why `output` is not one.
+Result<torch::Tensor> OutputTensor(const torch::jit::IValue& output,
+                                   const std::string& batch_desc) {
+  if (output.isTensor()) return output.toTensor();
+  std::string msg = "forward returned " + output.tagKind() +
+                    ", expected Tensor[float, B x dim] (batch " + batch_desc + ")";
+  if (output.isTuple() || output.isList() || output.isGenericDict()) {
+    msg += "; export a wrapper whose forward returns only the pooled embedding";
+  }
+  return Status::InvalidArgument(msg);
+}
+
+// Checks that forward's output `t` is a 2-D floating tensor of `rows` rows and
+// `dim` columns (dim = 0: any positive number); `got` describes it.
+Status CheckOutputShape(const torch::Tensor& t, std::size_t rows, std::size_t dim,
+                        const std::string& got) {
+  if (t.dim() != 2) return Status::InvalidArgument(got + "; expected 2-D [B x dim]");
+  if (t.size(0) != static_cast<std::int64_t>(rows)) {
+    return Status::InvalidArgument(got + "; expected " + std::to_string(rows) +
+                                   " rows (one per text)");
+  }
+  if (!t.is_floating_point()) {
+    return Status::InvalidArgument(got + "; expected a floating-point tensor");
+  }
+  if (t.size(1) == 0) return Status::InvalidArgument(got + "; expected dim > 0");
+  if (dim != 0 && t.size(1) != static_cast<std::int64_t>(dim)) {
+    return Status::InvalidArgument(got + "; expected dim " + std::to_string(dim) + " (as at load)");
+  }
+  return Status::Ok();
+}
+
+// Checks that every value of the contiguous float32 2-D tensor `t` is finite.
+Status CheckOutputFinite(const torch::Tensor& t, const std::string& got) {
+  const float* data = t.data_ptr<float>();
+  const std::size_t cols = static_cast<std::size_t>(t.size(1));
+  const std::size_t count = static_cast<std::size_t>(t.size(0)) * cols;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!std::isfinite(data[k])) {
+      return Status::InvalidArgument(got + "; value [" + std::to_string(k / cols) + ", " +
+                                     std::to_string(k % cols) + "] is " + std::to_string(data[k]) +
+                                     " (expected finite values)");
+    }
+  }
+  return Status::Ok();
+}
+
+Status CheckLoadOptions(const TorchscriptOptions& options) {
+  if (options.max_len < 2) {
+    return Status::InvalidArgument("torchscript: max_len must be at least 2, got " +
+                                   std::to_string(options.max_len));
+  }
+  if (options.batch_size < 1) {
+    return Status::InvalidArgument("torchscript: batch_size must be at least 1");
+  }
+  if (options.num_threads < 0) {
+    return Status::InvalidArgument("torchscript: num_threads must be >= 0, got " +
+                                   std::to_string(options.num_threads));
+  }
+  return Status::Ok();
+}
+
+// The encoder id: both files' hashes and the tokenisation options.
+std::string EncoderId(const std::string& module_bytes, const std::string& vocab_bytes,
+                      const TorchscriptOptions& options) {
+  return "torchscript/v1/" + Sha256Hex(module_bytes).substr(0, kIdHashChars) + "/" +
+         Sha256Hex(vocab_bytes).substr(0, kIdHashChars) +
+         "/len=" + std::to_string(options.max_len) + (options.do_lower_case ? "" : "/cased");
+}
+
+WordpiecePadding PaddingOf(const TorchscriptOptions& options) {
+  return options.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest;
+}
+
+Status ModuleError(const std::string& module_path, const std::string& problem) {
+  return Status::InvalidArgument(module_path + ": " + problem);
+}
+
+// Loads the TorchScript module in *module_bytes (CPU, eval mode; the bytes
+// are released once loaded) and checks its forward schema.
+Status LoadModule(const std::string& module_path, std::string* module_bytes,
+                  torch::jit::Module* module) {
+  try {
+    *module = torch::jit::load(std::make_shared<BytesReadAdapter>(*module_bytes),
+                               torch::Device(torch::kCPU));
+    std::string().swap(*module_bytes);  // the weights now live in the module
+    module->eval();
+    const auto forward = module->find_method("forward");
+    if (!forward) return ModuleError(module_path, "TorchScript module has no forward method");
+    const std::string schema_problem = CheckForwardSchema(*forward);
+    if (!schema_problem.empty()) return ModuleError(module_path, schema_problem);
+  } catch (const std::exception& e) {
+    return ModuleError(module_path, "not a loadable TorchScript module: " + TorchErrorSummary(e));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 // libtorch state, kept out of the public header.
@@ -137,41 +233,13 @@ Result<torch::Tensor> TorchscriptEncoder::Model::Forward(const WordpieceBatch& b
       if (serialize_forward) lock.lock();
       output = module.forward(std::move(inputs));
     }
-    if (!output.isTensor()) {
-      std::string msg = "forward returned " + output.tagKind() +
-                        ", expected Tensor[float, B x dim] (batch " + batch_desc + ")";
-      if (output.isTuple() || output.isList() || output.isGenericDict()) {
-        msg += "; export a wrapper whose forward returns only the pooled embedding";
-      }
-      return Status::InvalidArgument(msg);
-    }
-    torch::Tensor t = output.toTensor();
+    SCREENER_ASSIGN_OR_RETURN(torch::Tensor t, OutputTensor(output, batch_desc));
     const std::string got = "forward returned " + std::string(c10::toString(t.scalar_type())) +
                             " tensor of shape " + ShapeString(t) + " for a batch of " + batch_desc +
                             " ids";
-    if (t.dim() != 2) return Status::InvalidArgument(got + "; expected 2-D [B x dim]");
-    if (t.size(0) != static_cast<std::int64_t>(batch.rows)) {
-      return Status::InvalidArgument(got + "; expected " + std::to_string(batch.rows) +
-                                     " rows (one per text)");
-    }
-    if (!t.is_floating_point()) {
-      return Status::InvalidArgument(got + "; expected a floating-point tensor");
-    }
-    if (t.size(1) == 0) return Status::InvalidArgument(got + "; expected dim > 0");
-    if (dim != 0 && t.size(1) != static_cast<std::int64_t>(dim)) {
-      return Status::InvalidArgument(got + "; expected dim " + std::to_string(dim) +
-                                     " (as at load)");
-    }
+    SCREENER_RETURN_IF_ERROR(CheckOutputShape(t, batch.rows, dim, got));
     t = t.to(torch::kCPU, torch::kFloat).contiguous();
-    const float* data = t.data_ptr<float>();
-    const std::size_t cols = static_cast<std::size_t>(t.size(1));
-    for (std::size_t k = 0; k < batch.rows * cols; ++k) {
-      if (!std::isfinite(data[k])) {
-        return Status::InvalidArgument(got + "; value [" + std::to_string(k / cols) + ", " +
-                                       std::to_string(k % cols) + "] is " +
-                                       std::to_string(data[k]) + " (expected finite values)");
-      }
-    }
+    SCREENER_RETURN_IF_ERROR(CheckOutputFinite(t, got));
     return t;
   } catch (const std::exception& e) {
     return Status::InvalidArgument("forward failed on a batch of " + batch_desc +
@@ -191,25 +259,11 @@ TorchscriptEncoder::~TorchscriptEncoder() = default;
 Result<std::unique_ptr<TorchscriptEncoder>> TorchscriptEncoder::Load(const std::string& module_path,
                                                                      const std::string& vocab_path,
                                                                      TorchscriptOptions options) {
-  if (options.max_len < 2) {
-    return Status::InvalidArgument("torchscript: max_len must be at least 2, got " +
-                                   std::to_string(options.max_len));
-  }
-  if (options.batch_size < 1) {
-    return Status::InvalidArgument("torchscript: batch_size must be at least 1");
-  }
-  if (options.num_threads < 0) {
-    return Status::InvalidArgument("torchscript: num_threads must be >= 0, got " +
-                                   std::to_string(options.num_threads));
-  }
-
+  SCREENER_RETURN_IF_ERROR(CheckLoadOptions(options));
   // Hash, tokenise and load from the same bytes (no re-read between them).
   SCREENER_ASSIGN_OR_RETURN(std::string module_bytes, ReadFile(module_path));
   SCREENER_ASSIGN_OR_RETURN(const std::string vocab_bytes, ReadFile(vocab_path));
-  const std::string id = "torchscript/v1/" + Sha256Hex(module_bytes).substr(0, kIdHashChars) + "/" +
-                         Sha256Hex(vocab_bytes).substr(0, kIdHashChars) +
-                         "/len=" + std::to_string(options.max_len) +
-                         (options.do_lower_case ? "" : "/cased");
+  const std::string id = EncoderId(module_bytes, vocab_bytes, options);
   WordpieceOptions wordpiece_options;
   wordpiece_options.do_lower_case = options.do_lower_case;
   SCREENER_ASSIGN_OR_RETURN(
@@ -221,63 +275,51 @@ Result<std::unique_ptr<TorchscriptEncoder>> TorchscriptEncoder::Load(const std::
 
   auto model = std::make_unique<Model>();
   model->serialize_forward = options.serialize_forward;
-  const auto error = [&](const std::string& problem) {
-    return Status::InvalidArgument(module_path + ": " + problem);
-  };
-  try {
-    model->module = torch::jit::load(std::make_shared<BytesReadAdapter>(module_bytes),
-                                     torch::Device(torch::kCPU));
-    std::string().swap(module_bytes);  // the weights now live in the module
-    model->module.eval();
-    const auto forward = model->module.find_method("forward");
-    if (!forward) return error("TorchScript module has no forward method");
-    const std::string schema_problem = CheckForwardSchema(*forward);
-    if (!schema_problem.empty()) return error(schema_problem);
-  } catch (const std::exception& e) {
-    return error("not a loadable TorchScript module: " + TorchErrorSummary(e));
-  }
+  SCREENER_RETURN_IF_ERROR(LoadModule(module_path, &module_bytes, &model->module));
 
   std::unique_ptr<TorchscriptEncoder> encoder(
       new TorchscriptEncoder(std::move(model), std::move(tokenizer), options, module_path));
-
-  // Probe 1: the empty text, one row; learns dim.
   WordpieceEncoding empty;
-  SCREENER_RETURN_IF_ERROR(encoder->tokenizer_.Encode("", options.max_len, &empty));
-  const WordpiecePadding padding =
-      options.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest;
+  SCREENER_RETURN_IF_ERROR(encoder->ProbeEmptyText(&empty));
+  SCREENER_RETURN_IF_ERROR(encoder->ProbeLongestText(empty));
+  encoder->id_ = id;
+  return encoder;
+}
+
+Status TorchscriptEncoder::ProbeEmptyText(WordpieceEncoding* empty) {
+  SCREENER_RETURN_IF_ERROR(tokenizer_.Encode("", options_.max_len, empty));
   WordpieceBatch batch;
-  encoder->tokenizer_.PackBatch({&empty}, options.max_len, padding, &batch);
-  {
-    Result<torch::Tensor> out = encoder->model_->Forward(batch, 0);
-    if (!out.ok()) return error("load probe (1 row, \"[CLS] [SEP]\"): " + out.status().message());
-    encoder->dim_ = static_cast<std::size_t>(out->size(1));
+  tokenizer_.PackBatch({empty}, options_.max_len, PaddingOf(options_), &batch);
+  Result<torch::Tensor> out = model_->Forward(batch, 0);
+  if (!out.ok()) {
+    return ModuleError(module_path_,
+                       "load probe (1 row, \"[CLS] [SEP]\"): " + out.status().message());
   }
-  // Probe 2: max_len ids of the highest vocab id, after the empty text as a
-  // second, shorter row (alone when batch_size is 1).
-  {
-    const std::int64_t highest_id = static_cast<std::int64_t>(encoder->tokenizer_.vocab_size()) - 1;
-    WordpieceEncoding full;
-    full.input_ids.assign(options.max_len, highest_id);
-    full.input_ids.front() = encoder->tokenizer_.cls_id();
-    full.input_ids.back() = encoder->tokenizer_.sep_id();
-    full.attention_mask.assign(full.input_ids.size(), 1);
-    std::vector<const WordpieceEncoding*> rows = {&full};
-    if (options.batch_size > 1) rows.insert(rows.begin(), &empty);
-    encoder->tokenizer_.PackBatch(rows, options.max_len, padding, &batch);
-    Result<torch::Tensor> out = encoder->model_->Forward(batch, encoder->dim_);
-    if (!out.ok()) {
-      return error(
-          "load probe (" + std::to_string(rows.size()) + " row(s), the last of max_len " +
-          std::to_string(options.max_len) + " ids, highest vocab id " + std::to_string(highest_id) +
-          "): " + out.status().message() +
+  dim_ = static_cast<std::size_t>(out->size(1));
+  return Status::Ok();
+}
+
+Status TorchscriptEncoder::ProbeLongestText(const WordpieceEncoding& empty) const {
+  const std::int64_t highest_id = static_cast<std::int64_t>(tokenizer_.vocab_size()) - 1;
+  WordpieceEncoding full;
+  full.input_ids.assign(options_.max_len, highest_id);
+  full.input_ids.front() = tokenizer_.cls_id();
+  full.input_ids.back() = tokenizer_.sep_id();
+  full.attention_mask.assign(full.input_ids.size(), 1);
+  std::vector<const WordpieceEncoding*> rows = {&full};
+  if (options_.batch_size > 1) rows.insert(rows.begin(), &empty);
+  WordpieceBatch batch;
+  tokenizer_.PackBatch(rows, options_.max_len, PaddingOf(options_), &batch);
+  Result<torch::Tensor> out = model_->Forward(batch, dim_);
+  if (out.ok()) return Status::Ok();
+  return ModuleError(
+      module_path_,
+      "load probe (" + std::to_string(rows.size()) + " row(s), the last of max_len " +
+          std::to_string(options_.max_len) + " ids, highest vocab id " +
+          std::to_string(highest_id) + "): " + out.status().message() +
           " (does the vocab belong to this model? is max_len within the model's limit?" +
           (rows.size() > 1 ? " a module that only accepts batch size 1 needs batch_size 1" : "") +
           ")");
-    }
-  }
-
-  encoder->id_ = id;
-  return encoder;
 }
 
 Status TorchscriptEncoder::RunBatch(const WordpieceBatch& batch, float* out) const {
@@ -292,9 +334,7 @@ Status TorchscriptEncoder::Encode(std::string_view text, float* out) const {
   WordpieceEncoding encoding;
   SCREENER_RETURN_IF_ERROR(tokenizer_.Encode(text, options_.max_len, &encoding));
   WordpieceBatch batch;
-  tokenizer_.PackBatch(
-      {&encoding}, options_.max_len,
-      options_.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest, &batch);
+  tokenizer_.PackBatch({&encoding}, options_.max_len, PaddingOf(options_), &batch);
   return RunBatch(batch, out);
 }
 
@@ -312,8 +352,7 @@ Status TorchscriptEncoder::EncodeBatch(const std::vector<std::string_view>& text
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return encodings[a].input_ids.size() > encodings[b].input_ids.size();
   });
-  const WordpiecePadding padding =
-      options_.pad_to_max_len ? WordpiecePadding::kMaxLength : WordpiecePadding::kLongest;
+  const WordpiecePadding padding = PaddingOf(options_);
   std::vector<const WordpieceEncoding*> rows;
   std::vector<float> batch_out;
   WordpieceBatch batch;

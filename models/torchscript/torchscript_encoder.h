@@ -118,6 +118,11 @@ class TorchscriptEncoder : public Encoder {
                      TorchscriptOptions options, std::string module_path);
   // Runs forward on one padded batch; writes batch.rows x dim_ floats.
   Status RunBatch(const WordpieceBatch& batch, float* out) const;
+  // Load probe 1: the empty text (encoded into *empty), one row; sets dim_.
+  Status ProbeEmptyText(WordpieceEncoding* empty);
+  // Load probe 2: max_len ids of the highest vocab id, after `empty` as a
+  // second, shorter row (alone when batch_size is 1).
+  Status ProbeLongestText(const WordpieceEncoding& empty) const;
 
   std::unique_ptr<Model> model_;
   WordpieceTokenizer tokenizer_;
