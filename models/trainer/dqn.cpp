@@ -46,6 +46,57 @@ struct QNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(QNet);
 
+// The transitions of one update as tensors (one row per sampled transition).
+struct Minibatch {
+  torch::Tensor state, next_state;
+  torch::Tensor next_mask;  // 1 where the action is allowed in next_state
+  torch::Tensor action;     // int64, one column
+  torch::Tensor reward;     // scaled by options.reward_scale
+  torch::Tensor terminal;   // 1 for the last transition of an episode
+};
+
+// Copies transitions `idx` of `buffer` into a Minibatch.
+Minibatch GatherMinibatch(const ReplayBuffer& buffer, const std::vector<std::size_t>& idx,
+                          std::size_t state_dim, std::size_t num_actions,
+                          const DqnOptions& options) {
+  const auto b = static_cast<std::int64_t>(options.batch_size);
+  const auto sd = static_cast<std::int64_t>(state_dim);
+  const auto na = static_cast<std::int64_t>(num_actions);
+  Minibatch mb{torch::empty({b, sd}), torch::empty({b, sd}),
+               torch::empty({b, na}), torch::empty({b, 1}, torch::kInt64),
+               torch::empty({b}),     torch::empty({b})};
+  float* sp = mb.state.data_ptr<float>();
+  float* s2p = mb.next_state.data_ptr<float>();
+  float* mp = mb.next_mask.data_ptr<float>();
+  auto* ap = mb.action.data_ptr<std::int64_t>();
+  float* rp = mb.reward.data_ptr<float>();
+  float* tp = mb.terminal.data_ptr<float>();
+  for (std::int64_t k = 0; k < b; ++k) {
+    const Transition& t = buffer.at(idx[static_cast<std::size_t>(k)]);
+    std::memcpy(sp + k * sd, t.state.data(), state_dim * sizeof(float));
+    std::memcpy(s2p + k * sd, t.next_state.data(), state_dim * sizeof(float));
+    for (std::int64_t a = 0; a < na; ++a) mp[k * na + a] = t.next_mask[a] ? 1.0f : 0.0f;
+    ap[k] = static_cast<std::int64_t>(t.action);
+    rp[k] = static_cast<float>(t.reward * options.reward_scale);
+    tp[k] = t.terminal ? 1.0f : 0.0f;
+  }
+  return mb;
+}
+
+// The TD targets r + gamma * max over allowed a' of q2(s', a'), or r alone for
+// terminal transitions; `q2` is the target network's output on next_state.
+torch::Tensor TdTargets(const torch::Tensor& q2, const Minibatch& mb, const DqnOptions& options) {
+  torch::Tensor best;
+  if (options.masking == MaskingMode::kAdditive) {
+    best = std::get<0>(
+        q2.masked_fill(mb.next_mask == 0, -std::numeric_limits<float>::infinity()).max(1));
+  } else {
+    best = std::get<0>((q2 * mb.next_mask).max(1));
+  }
+  best = torch::where(mb.terminal > 0, torch::zeros_like(best), best);
+  return mb.reward + static_cast<float>(options.gamma) * best;
+}
+
 }  // namespace
 
 Status ValidateDqnOptions(const DqnOptions& o) {
@@ -160,45 +211,16 @@ std::size_t DqnTrainer::Act(const float* state, const unsigned char* mask, doubl
 
 Result<double> DqnTrainer::Update(const ReplayBuffer& buffer, Rng* rng) {
   Impl& m = *impl_;
-  const auto b = static_cast<std::int64_t>(m.options.batch_size);
-  const auto sd = static_cast<std::int64_t>(m.state_dim);
-  const auto na = static_cast<std::int64_t>(m.num_actions);
-  const std::vector<std::size_t> idx = buffer.Sample(static_cast<std::size_t>(b), rng);
+  const std::vector<std::size_t> idx =
+      buffer.Sample(static_cast<std::size_t>(m.options.batch_size), rng);
   try {
-    torch::Tensor s = torch::empty({b, sd}), s2 = torch::empty({b, sd});
-    torch::Tensor mask2 = torch::empty({b, na});
-    torch::Tensor act = torch::empty({b, 1}, torch::kInt64);
-    torch::Tensor rew = torch::empty({b}), term = torch::empty({b});
-    float* sp = s.data_ptr<float>();
-    float* s2p = s2.data_ptr<float>();
-    float* mp = mask2.data_ptr<float>();
-    auto* ap = act.data_ptr<std::int64_t>();
-    float* rp = rew.data_ptr<float>();
-    float* tp = term.data_ptr<float>();
-    for (std::int64_t k = 0; k < b; ++k) {
-      const Transition& t = buffer.at(idx[static_cast<std::size_t>(k)]);
-      std::memcpy(sp + k * sd, t.state.data(), m.state_dim * sizeof(float));
-      std::memcpy(s2p + k * sd, t.next_state.data(), m.state_dim * sizeof(float));
-      for (std::int64_t a = 0; a < na; ++a) mp[k * na + a] = t.next_mask[a] ? 1.0f : 0.0f;
-      ap[k] = static_cast<std::int64_t>(t.action);
-      rp[k] = static_cast<float>(t.reward * m.options.reward_scale);
-      tp[k] = t.terminal ? 1.0f : 0.0f;
-    }
+    const Minibatch mb = GatherMinibatch(buffer, idx, m.state_dim, m.num_actions, m.options);
     torch::Tensor y;
     {
       torch::NoGradGuard no_grad;
-      torch::Tensor q2 = m.target->forward(s2);
-      torch::Tensor best;
-      if (m.options.masking == MaskingMode::kAdditive) {
-        best =
-            std::get<0>(q2.masked_fill(mask2 == 0, -std::numeric_limits<float>::infinity()).max(1));
-      } else {
-        best = std::get<0>((q2 * mask2).max(1));
-      }
-      best = torch::where(term > 0, torch::zeros_like(best), best);
-      y = rew + static_cast<float>(m.options.gamma) * best;
+      y = TdTargets(m.target->forward(mb.next_state), mb, m.options);
     }
-    torch::Tensor q = m.online->forward(s).gather(1, act).squeeze(1);
+    torch::Tensor q = m.online->forward(mb.state).gather(1, mb.action).squeeze(1);
     torch::Tensor loss = m.options.huber ? torch::smooth_l1_loss(q, y) : torch::mse_loss(q, y);
     const double value = loss.item<double>();
     if (!std::isfinite(value)) return Status::Internal("DQN: loss became non-finite");
