@@ -106,6 +106,26 @@ bool IsInterrogative(std::string_view raw, const std::vector<std::string_view>& 
   return false;
 }
 
+// The normalised slot values of `catalogue` in first-seen order, each with
+// its placeholder tokens ("<hobby>", or "<activity>|<hobby>" for a value of
+// several slot types).
+void CollectSlotValues(const QuestionCatalogue& catalogue,
+                       std::unordered_map<std::string, std::string>* value_placeholders,
+                       std::vector<std::string>* value_order) {
+  for (const SlotType& st : catalogue.slot_types()) {
+    for (const std::string& v : st.values) {
+      std::string norm = Normalise(v);
+      if (norm.empty()) continue;
+      auto [it, inserted] = value_placeholders->emplace(norm, "<" + st.name + ">");
+      if (inserted) {
+        value_order->push_back(norm);
+      } else if (it->second.find("<" + st.name + ">") == std::string::npos) {
+        it->second += "|<" + st.name + ">";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view QuestionMapper::TopicOf(Category category) {
@@ -145,21 +165,19 @@ std::string_view QuestionMapper::TopicOfQuestion(std::size_t question) const {
 
 QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMapperOptions options)
     : catalogue_(&catalogue), options_(options) {
-  // Slot lexicon, longest values first so the longest match wins.
+  BuildSlotLexicon();
+  BuildSlotTopics();
+  const std::vector<std::vector<std::uint64_t>> doc_features = BuildDocuments();
+  BuildVocabulary(doc_features);
+  BuildPostings(doc_features);
+  if (options_.cache_capacity > 0)
+    cache_.reserve(std::min<std::size_t>(options_.cache_capacity, 1 << 16));
+}
+
+void QuestionMapper::BuildSlotLexicon() {
   std::unordered_map<std::string, std::string> value_placeholders;
   std::vector<std::string> value_order;
-  for (const SlotType& st : catalogue.slot_types()) {
-    for (const std::string& v : st.values) {
-      std::string norm = Normalise(v);
-      if (norm.empty()) continue;
-      auto [it, inserted] = value_placeholders.emplace(norm, "<" + st.name + ">");
-      if (inserted) {
-        value_order.push_back(norm);
-      } else if (it->second.find("<" + st.name + ">") == std::string::npos) {
-        it->second += "|<" + st.name + ">";
-      }
-    }
-  }
+  CollectSlotValues(*catalogue_, &value_placeholders, &value_order);
   std::vector<std::string_view> toks;
   for (const std::string& v : value_order) {
     Tokens(v, &toks);
@@ -169,36 +187,36 @@ QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMappe
     sv.placeholders = value_placeholders[v];
     slot_values_[sv.tokens.front()].push_back(std::move(sv));
   }
+  // Longest values first so the longest match wins.
   for (auto& [_, list] : slot_values_)
     std::stable_sort(list.begin(), list.end(), [](const SlotValue& a, const SlotValue& b) {
       return a.tokens.size() > b.tokens.size();
     });
+}
 
-  // The topic each slot signals: that of the category whose entries use it most.
-  {
-    std::unordered_map<std::string, std::unordered_map<std::string_view, int>> uses;
-    for (std::size_t q = 0; q < catalogue.size(); ++q) {
-      std::string_view topic = TopicOfQuestion(q);
-      if (topic.empty()) continue;
-      for (const std::string& slot : catalogue.question(q).slots) ++uses["<" + slot + ">"][topic];
-    }
-    for (const auto& [placeholder, counts] : uses) {
-      std::string_view best;
-      int best_n = 0;
-      for (const auto& [topic, n] : counts)
-        if (n > best_n || (n == best_n && topic < best)) {
-          best = topic;
-          best_n = n;
-        }
-      slot_topic_[placeholder] = best;
-    }
+void QuestionMapper::BuildSlotTopics() {
+  std::unordered_map<std::string, std::unordered_map<std::string_view, int>> uses;
+  for (std::size_t q = 0; q < catalogue_->size(); ++q) {
+    std::string_view topic = TopicOfQuestion(q);
+    if (topic.empty()) continue;
+    for (const std::string& slot : catalogue_->question(q).slots) ++uses["<" + slot + ">"][topic];
   }
+  for (const auto& [placeholder, counts] : uses) {
+    std::string_view best;
+    int best_n = 0;
+    for (const auto& [topic, n] : counts)
+      if (n > best_n || (n == best_n && topic < best)) {
+        best = topic;
+        best_n = n;
+      }
+    slot_topic_[placeholder] = best;
+  }
+}
 
-  // Documents: canonical text and paraphrases of every entry. The text of an
-  // unspecified entry is a tag, not an utterance: only its examples count.
+std::vector<std::vector<std::uint64_t>> QuestionMapper::BuildDocuments() {
   std::vector<std::vector<std::uint64_t>> doc_features;
-  for (std::size_t q = 0; q < catalogue.size(); ++q) {
-    const Question& question = catalogue.question(q);
+  for (std::size_t q = 0; q < catalogue_->size(); ++q) {
+    const Question& question = catalogue_->question(q);
     std::vector<std::string> texts = question.paraphrases;
     if (question.category != Category::kUnspecified) texts.insert(texts.begin(), question.text);
     for (const std::string& t : texts) {
@@ -210,7 +228,10 @@ QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMappe
       doc_topic_.push_back(TopicOfQuestion(q));
     }
   }
-  // Document frequencies and vocabulary.
+  return doc_features;
+}
+
+void QuestionMapper::BuildVocabulary(const std::vector<std::vector<std::uint64_t>>& doc_features) {
   std::unordered_map<std::uint64_t, std::uint32_t> df;
   for (const auto& f : doc_features) {
     for (std::size_t i = 0; i < f.size(); ++i)
@@ -223,7 +244,9 @@ QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMappe
   }
   unseen_idf_ = static_cast<float>(std::log(1.0 + n_docs) + 1.0);
   real_docs_ = doc_features.size();
-  // L2-normalised TF-IDF document vectors into CSR postings by column.
+}
+
+void QuestionMapper::BuildPostings(const std::vector<std::vector<std::uint64_t>>& doc_features) {
   std::vector<std::vector<std::pair<std::uint32_t, float>>> columns(idf_.size());
   for (std::uint32_t d = 0; d < doc_features.size(); ++d) {
     const auto& f = doc_features[d];
@@ -249,8 +272,6 @@ QuestionMapper::QuestionMapper(const QuestionCatalogue& catalogue, QuestionMappe
     }
     posting_start_.push_back(static_cast<std::uint32_t>(posting_doc_.size()));
   }
-  if (options_.cache_capacity > 0)
-    cache_.reserve(std::min<std::size_t>(options_.cache_capacity, 1 << 16));
 }
 
 std::string QuestionMapper::Delexicalise(std::string_view utterance) const {
@@ -342,7 +363,25 @@ QuestionMapper::Nearest QuestionMapper::NearestEntry(std::string_view utterance)
   if (delex.empty()) return {FallbackFor("general"), 0.0, {}, 0.0};  // no words at all
   Features(utterance, delex, &features);
   std::sort(features.begin(), features.end());
-  scores.assign(doc_topic_.size(), 0.0f);
+  const double qnorm = ScoreDocuments(features, &scores);
+  Nearest best;
+  if (qnorm <= 0) {
+    best.question = FallbackFor("general");
+    return best;
+  }
+  std::size_t best_doc = 0;
+  for (std::size_t d = 1; d < real_docs_; ++d)
+    if (scores[d] > scores[best_doc]) best_doc = d;
+  const double inv_norm = 1.0 / std::sqrt(qnorm);
+  best.question = doc_question_.empty() ? 0 : doc_question_[best_doc];
+  best.score = scores.empty() ? 0.0 : scores[best_doc] * inv_norm;
+  VoteTopic(delex, scores, inv_norm, &best);
+  return best;
+}
+
+double QuestionMapper::ScoreDocuments(const std::vector<std::uint64_t>& features,
+                                      std::vector<float>* scores) const {
+  scores->assign(doc_topic_.size(), 0.0f);
   double qnorm = 0;
   for (std::size_t i = 0; i < features.size();) {
     std::size_t j = i;
@@ -356,54 +395,55 @@ QuestionMapper::Nearest QuestionMapper::NearestEntry(std::string_view utterance)
       const float w = tf * idf_[col];
       qnorm += static_cast<double>(w) * w;
       for (std::uint32_t p = posting_start_[col]; p < posting_start_[col + 1]; ++p)
-        scores[posting_doc_[p]] += w * posting_weight_[p];
+        (*scores)[posting_doc_[p]] += w * posting_weight_[p];
     }
     i = j;
   }
-  Nearest best;
-  if (qnorm <= 0) {
-    best.question = FallbackFor("general");
-    return best;
-  }
-  std::size_t best_doc = 0;
-  for (std::size_t d = 1; d < real_docs_; ++d)
-    if (scores[d] > scores[best_doc]) best_doc = d;
-  const double inv_norm = 1.0 / std::sqrt(qnorm);
-  best.question = doc_question_.empty() ? 0 : doc_question_[best_doc];
-  best.score = scores.empty() ? 0.0 : scores[best_doc] * inv_norm;
-  // Topic vote: the summed similarity of the kTopicVoters nearest documents
-  // that set a topic, plus kSlotVote for every slot value of that topic in the
-  // utterance ("knitting" -> <hobby>).
-  constexpr std::size_t kTopicVoters = 5;
+  return qnorm;
+}
+
+void QuestionMapper::VoteTopic(const std::string& delex, const std::vector<float>& scores,
+                               double inv_norm, Nearest* best) const {
   thread_local std::vector<std::uint32_t> order;
-  order.clear();
-  for (std::uint32_t d = 0; d < real_docs_; ++d)
-    if (!doc_topic_[d].empty() && scores[d] > 0) order.push_back(d);
-  const std::size_t k = std::min(kTopicVoters, order.size());
-  std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                    [&](std::uint32_t a, std::uint32_t b) { return scores[a] > scores[b]; });
+  const std::size_t k = NearestTopicSetters(scores, &order);
   thread_local std::vector<std::string_view> slot_votes;
-  slot_votes.clear();
-  for (std::size_t p = delex.find('<'); p != std::string::npos; p = delex.find('<', p + 1)) {
-    std::size_t e = delex.find('>', p);
-    if (e == std::string::npos) break;
-    auto it = slot_topic_.find(delex.substr(p, e - p + 1));
-    if (it != slot_topic_.end()) slot_votes.push_back(it->second);
-  }
+  SlotTopics(delex, &slot_votes);
   auto vote = [&](std::string_view topic) {
     double sum = 0;
     for (std::size_t j = 0; j < k; ++j)
       if (doc_topic_[order[j]] == topic) sum += scores[order[j]] * inv_norm;
     for (std::string_view t : slot_votes)
       if (t == topic) sum += kSlotVote;
-    if (sum > best.topic_score) {
-      best.topic_score = sum;
-      best.topic = topic;
+    if (sum > best->topic_score) {
+      best->topic_score = sum;
+      best->topic = topic;
     }
   };
   for (std::size_t i = 0; i < k; ++i) vote(doc_topic_[order[i]]);
   for (std::string_view t : slot_votes) vote(t);
-  return best;
+}
+
+std::size_t QuestionMapper::NearestTopicSetters(const std::vector<float>& scores,
+                                                std::vector<std::uint32_t>* order) const {
+  constexpr std::size_t kTopicVoters = 5;
+  order->clear();
+  for (std::uint32_t d = 0; d < real_docs_; ++d)
+    if (!doc_topic_[d].empty() && scores[d] > 0) order->push_back(d);
+  const std::size_t k = std::min(kTopicVoters, order->size());
+  std::partial_sort(order->begin(), order->begin() + k, order->end(),
+                    [&](std::uint32_t a, std::uint32_t b) { return scores[a] > scores[b]; });
+  return k;
+}
+
+void QuestionMapper::SlotTopics(const std::string& delex,
+                                std::vector<std::string_view>* topics) const {
+  topics->clear();
+  for (std::size_t p = delex.find('<'); p != std::string::npos; p = delex.find('<', p + 1)) {
+    std::size_t e = delex.find('>', p);
+    if (e == std::string::npos) break;
+    auto it = slot_topic_.find(delex.substr(p, e - p + 1));
+    if (it != slot_topic_.end()) topics->push_back(it->second);
+  }
 }
 
 std::size_t QuestionMapper::FallbackFor(std::string_view topic) const {

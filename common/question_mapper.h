@@ -82,6 +82,36 @@ class QuestionMapper {
     double topic_score = 0.0;
   };
   Nearest NearestEntry(std::string_view utterance) const;
+  // Index building, in the order the constructor runs them.
+  // Slot lexicon (slot_values_), longest values first for each first token.
+  void BuildSlotLexicon();
+  // The topic each slot signals (slot_topic_): that of the category whose
+  // entries use it most.
+  void BuildSlotTopics();
+  // Documents: canonical text and paraphrases of every entry (doc_question_,
+  // doc_topic_); returns the sorted features of each. The text of an
+  // unspecified entry is a tag, not an utterance: only its examples count.
+  std::vector<std::vector<std::uint64_t>> BuildDocuments();
+  // Document frequencies and vocabulary (vocab_, idf_, unseen_idf_, real_docs_).
+  void BuildVocabulary(const std::vector<std::vector<std::uint64_t>>& doc_features);
+  // L2-normalised TF-IDF document vectors into CSR postings by column.
+  void BuildPostings(const std::vector<std::vector<std::uint64_t>>& doc_features);
+  // Lookup stages of NearestEntry().
+  // Sets (*scores)[d] to the dot product of the query's TF-IDF vector with
+  // document d's (the query not normalised); returns the query's squared norm.
+  double ScoreDocuments(const std::vector<std::uint64_t>& features,
+                        std::vector<float>* scores) const;
+  // Topic vote: the summed similarity of the kTopicVoters nearest documents
+  // that set a topic, plus kSlotVote for every slot value of that topic in the
+  // utterance ("knitting" -> <hobby>); sets best->topic and topic_score.
+  void VoteTopic(const std::string& delex, const std::vector<float>& scores, double inv_norm,
+                 Nearest* best) const;
+  // The documents that set a topic and score above 0, the best k first in
+  // *order; returns k (at most kTopicVoters).
+  std::size_t NearestTopicSetters(const std::vector<float>& scores,
+                                  std::vector<std::uint32_t>* order) const;
+  // The topics the placeholders of `delex` signal, in order.
+  void SlotTopics(const std::string& delex, std::vector<std::string_view>* topics) const;
   QuestionMapping Resolve(const Nearest& nearest, std::string_view context_topic) const;
   // Appends hashed features of `raw` given its normalised, delexicalised form.
   void Features(std::string_view raw, std::string_view delexicalised,
