@@ -295,6 +295,40 @@ bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
   return FinishFastLine(s, seen, speaker, out);
 }
 
+// Checks that the labels file `text` read from `path` is non-empty UTF-8.
+Status CheckLabelsText(const std::string& path, const std::string& text) {
+  if (text.empty()) return Status::InvalidArgument(path + ": empty labels file");
+  std::size_t bad = 0;
+  if (!IsValidUtf8(text, &bad))
+    return Status::InvalidArgument(path + ": invalid UTF-8 at byte " + std::to_string(bad));
+  return Status::Ok();
+}
+
+// Checks the first line of labels.csv (a UTF-8 byte-order mark allowed);
+// `where` is "path:1: ".
+Status CheckLabelsHeader(std::string_view line, const std::string& where) {
+  if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+  if (line != "participant,label")
+    return Status::InvalidArgument(where + "header must be \"participant,label\"");
+  return Status::Ok();
+}
+
+// Adds data row `line` ("participant,label") to *labels; returns the problem
+// with the row ("" when added).
+std::string AddLabelRow(std::string_view line, std::map<std::string, Label>* labels) {
+  std::size_t comma = line.find(',');
+  if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
+    return "expected two columns \"participant,label\"";
+  std::string participant(line.substr(0, comma));
+  std::string_view label = line.substr(comma + 1);
+  if (participant.empty()) return "empty participant id";
+  if (label.empty()) return "missing label for participant " + participant;
+  auto parsed = ParseLabel(label);
+  if (!parsed) return "unknown label \"" + std::string(label) + "\" (expected MCI or NL)";
+  if (!labels->emplace(participant, *parsed).second) return "duplicate participant " + participant;
+  return "";
+}
+
 }  // namespace
 
 Result<TranscriptLine> ParseTranscriptLine(std::string_view line) {
@@ -341,10 +375,7 @@ Result<std::map<std::string, Label>> ReadLabels(
     const std::string& path, std::vector<std::pair<std::size_t, std::string>>* skipped_rows) {
   SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   std::map<std::string, Label> labels;
-  if (text.empty()) return Status::InvalidArgument(path + ": empty labels file");
-  std::size_t bad = 0;
-  if (!IsValidUtf8(text, &bad))
-    return Status::InvalidArgument(path + ": invalid UTF-8 at byte " + std::to_string(bad));
+  SCREENER_RETURN_IF_ERROR(CheckLabelsText(path, text));
   std::size_t pos = 0, line_no = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -355,48 +386,15 @@ Result<std::map<std::string, Label>> ReadLabels(
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     if (line_no == 1) {
-      if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
-      if (line != "participant,label")
-        return Status::InvalidArgument(where + "header must be \"participant,label\"");
+      SCREENER_RETURN_IF_ERROR(CheckLabelsHeader(line, where));
       continue;
     }
     if (line.empty()) continue;
     // A bad row fails the read, or is recorded and skipped.
-    auto bad_row = [&](const std::string& problem) -> bool {
-      if (!skipped_rows) return false;
-      skipped_rows->emplace_back(line_no, problem);
-      return true;
-    };
-    std::size_t comma = line.find(',');
-    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos) {
-      const std::string problem = "expected two columns \"participant,label\"";
-      if (bad_row(problem)) continue;
-      return Status::InvalidArgument(where + problem);
-    }
-    std::string participant(line.substr(0, comma));
-    std::string_view label = line.substr(comma + 1);
-    if (participant.empty()) {
-      const std::string problem = "empty participant id";
-      if (bad_row(problem)) continue;
-      return Status::InvalidArgument(where + problem);
-    }
-    if (label.empty()) {
-      const std::string problem = "missing label for participant " + participant;
-      if (bad_row(problem)) continue;
-      return Status::InvalidArgument(where + problem);
-    }
-    auto parsed = ParseLabel(label);
-    if (!parsed) {
-      const std::string problem =
-          "unknown label \"" + std::string(label) + "\" (expected MCI or NL)";
-      if (bad_row(problem)) continue;
-      return Status::InvalidArgument(where + problem);
-    }
-    if (!labels.emplace(participant, *parsed).second) {
-      const std::string problem = "duplicate participant " + participant;
-      if (bad_row(problem)) continue;
-      return Status::InvalidArgument(where + problem);
-    }
+    const std::string problem = AddLabelRow(line, &labels);
+    if (problem.empty()) continue;
+    if (!skipped_rows) return Status::InvalidArgument(where + problem);
+    skipped_rows->emplace_back(line_no, problem);
   }
   if (labels.empty() && (!skipped_rows || skipped_rows->empty()))
     return Status::InvalidArgument(path + ": no labels after the header");

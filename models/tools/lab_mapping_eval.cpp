@@ -8,18 +8,20 @@
 namespace screener {
 namespace {
 
-int RunMappingEval(const std::string& labelled, const std::string& catalogue, double threshold,
-                   bool sweep, bool json) {
-  auto cat = LoadCatalogue(catalogue);
-  if (!cat.ok()) return Fail(cat.status());
-  auto text = ReadFile(labelled);
-  if (!text.ok()) return Fail(text.status());
-  std::vector<std::pair<std::string, std::size_t>> items;
+// A labelled utterance: its text and the catalogue index of its question.
+using LabelledItem = std::pair<std::string, std::size_t>;
+
+// Reads the JSONL of {"text", "question_id"} at `labelled`; errors name
+// `path:line`.
+Result<std::vector<LabelledItem>> ReadLabelledItems(const std::string& labelled,
+                                                    const QuestionCatalogue& cat) {
+  SCREENER_ASSIGN_OR_RETURN(const std::string text, ReadFile(labelled));
+  std::vector<LabelledItem> items;
   std::size_t pos = 0, line_no = 0;
-  while (pos < text->size()) {
-    std::size_t end = text->find('\n', pos);
-    if (end == std::string::npos) end = text->size();
-    std::string line = text->substr(pos, end - pos);
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
     pos = end + 1;
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -27,13 +29,45 @@ int RunMappingEval(const std::string& labelled, const std::string& catalogue, do
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("text") || !j.contains("question_id") ||
         !j["text"].is_string() || !j["question_id"].is_string())
-      return Fail(
-          Status::InvalidArgument(where + "expected {\"text\": ..., \"question_id\": ...}"));
-    auto q = cat->IndexOf(j["question_id"].get<std::string>());
-    if (!q) return Fail(Status::InvalidArgument(where + "unknown question_id"));
+      return Status::InvalidArgument(where + "expected {\"text\": ..., \"question_id\": ...}");
+    auto q = cat.IndexOf(j["question_id"].get<std::string>());
+    if (!q) return Status::InvalidArgument(where + "unknown question_id");
     items.emplace_back(j["text"].get<std::string>(), *q);
   }
-  if (items.empty()) return Fail(Status::InvalidArgument(labelled + ": no items"));
+  if (items.empty()) return Status::InvalidArgument(labelled + ": no items");
+  return items;
+}
+
+// Top-1 accuracy of the mapper at one threshold, overall and on the
+// unspecified entries.
+struct MappingScore {
+  int correct = 0;
+  int unspecified = 0;
+  int unspecified_correct = 0;
+};
+
+MappingScore ScoreMapping(const QuestionCatalogue& cat, const std::vector<LabelledItem>& items,
+                          double threshold) {
+  QuestionMapperOptions mo;
+  mo.threshold = threshold;
+  QuestionMapper mapper(cat, mo);
+  MappingScore score;
+  for (const auto& [t, q] : items) {
+    bool unspec = cat.question(q).category == Category::kUnspecified;
+    bool ok = mapper.Map(t).question == q;
+    score.correct += ok;
+    score.unspecified += unspec;
+    score.unspecified_correct += ok && unspec;
+  }
+  return score;
+}
+
+int RunMappingEval(const std::string& labelled, const std::string& catalogue, double threshold,
+                   bool sweep, bool json) {
+  auto cat = LoadCatalogue(catalogue);
+  if (!cat.ok()) return Fail(cat.status());
+  auto items = ReadLabelledItems(labelled, *cat);
+  if (!items.ok()) return Fail(items.status());
   std::vector<double> thresholds = {threshold};
   if (sweep) {
     thresholds.clear();
@@ -41,26 +75,16 @@ int RunMappingEval(const std::string& labelled, const std::string& catalogue, do
   }
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (double th : thresholds) {
-    QuestionMapperOptions mo;
-    mo.threshold = th;
-    QuestionMapper mapper(*cat, mo);
-    int correct = 0, correct_unspec = 0, n_unspec = 0;
-    for (const auto& [t, q] : items) {
-      bool unspec = cat->question(q).category == Category::kUnspecified;
-      bool ok = mapper.Map(t).question == q;
-      correct += ok;
-      n_unspec += unspec;
-      correct_unspec += ok && unspec;
-    }
-    const double acc = double(correct) / items.size();
+    const MappingScore score = ScoreMapping(*cat, *items, th);
+    const double acc = double(score.correct) / items->size();
     rows.push_back({{"threshold", th},
-                    {"items", items.size()},
+                    {"items", items->size()},
                     {"top1_accuracy", acc},
-                    {"unspecified_items", n_unspec},
-                    {"unspecified_correct", correct_unspec}});
+                    {"unspecified_items", score.unspecified},
+                    {"unspecified_correct", score.unspecified_correct}});
     if (!json)
       std::printf("threshold %.2f: top-1 accuracy %.4f (%d/%zu); unspecified %d/%d\n", th, acc,
-                  correct, items.size(), correct_unspec, n_unspec);
+                  score.correct, items->size(), score.unspecified_correct, score.unspecified);
   }
   if (json) std::cout << rows.dump(2) << "\n";
   return kExitOk;
