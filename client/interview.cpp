@@ -55,53 +55,67 @@ std::optional<std::string> ReadAnswer(std::istream& in, std::ostream& talk, bool
   }
 }
 
-}  // namespace
+bool Interrupted(const InterviewOptions& options) {
+  return options.interrupted != nullptr && *options.interrupted != 0;
+}
 
-Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
-                    std::ostream& out, std::ostream& err) {
-  std::ostream& talk = options.json ? err : out;
+// Creates the live session and tells the participant how to answer.
+Result<api::SessionCreatedBody> CreateLiveSession(ScreeningApi& api,
+                                                  const InterviewOptions& options,
+                                                  std::ostream& talk) {
   api::CreateSessionRequest request;
   request.participant_ref = options.participant_ref;
   request.mode = "live";
   request.max_turns = options.max_turns;
   SCREENER_ASSIGN_OR_RETURN(api::SessionCreatedBody created, api.CreateSession(request));
-  const std::string id = created.summary.session_id;
-  talk << "session " << id << " (live, up to " << created.summary.max_turns
+  talk << "session " << created.summary.session_id << " (live, up to " << created.summary.max_turns
        << " questions after the greeting). Answer each question on one line; Ctrl-D or Ctrl-C ends "
           "it.\n";
+  return created;
+}
 
-  api::NextQuestionBody next = created.next_question;
+// Where an interview stands between questions.
+struct InterviewProgress {
+  api::NextQuestionBody next;  // the question to ask
   std::optional<api::PredictionBody> prediction;
-  std::string last_question;
-  bool eof = false;
-  auto interrupted = [&] { return options.interrupted != nullptr && *options.interrupted != 0; };
-  for (int guard = 0; !next.done && !interrupted(); ++guard) {
+  std::string last_question;  // id of the last question answered
+  bool eof = false;           // the input ended
+};
+
+// Asks questions and posts the answers until the server is done, the input
+// ends or the user interrupts. A failed post or a server that never finishes
+// ends the session and returns the error.
+Status AskQuestions(ScreeningApi& api, const InterviewOptions& options, const std::string& id,
+                    std::istream& in, std::ostream& talk, InterviewProgress* progress) {
+  api::NextQuestionBody& next = progress->next;
+  for (int guard = 0; !next.done && !Interrupted(options); ++guard) {
     if (guard >= kMaxTurnsGuard) {
       (void)api.EndSession(id, "client error");
       return Status::Internal("the server never finished session " + id);
     }
     talk << "\n[" << next.turn << "] " << next.question.text << "\n";
     std::optional<std::string> answer = ReadAnswer(in, talk, options.prompt);
-    if (interrupted()) break;  // Ctrl-C while reading: the read failed with EINTR
+    if (Interrupted(options)) break;  // Ctrl-C while reading: the read failed with EINTR
     if (!answer) {
-      eof = true;
+      progress->eof = true;
       break;
     }
     auto result = api.PostTurn(id, {next.turn, next.question.id, *answer});
     if (!result.ok()) {
-      (void)api.EndSession(id, interrupted() ? "interrupted" : "client error");
-      if (interrupted()) return Status::Cancelled("interrupted: session " + id + " ended");
+      (void)api.EndSession(id, Interrupted(options) ? "interrupted" : "client error");
+      if (Interrupted(options)) return Status::Cancelled("interrupted: session " + id + " ended");
       return result.status();
     }
-    last_question = next.question.id;
-    prediction = result->prediction;
+    progress->last_question = next.question.id;
+    progress->prediction = result->prediction;
     talk << PredictionLine(result->prediction) << "\n";
     next = result->next_question;
   }
-  const bool stopped = interrupted();
-  const std::string reason = stopped ? "interrupted" : eof ? "eof" : DoneReason(last_question);
-  SCREENER_ASSIGN_OR_RETURN(api::SessionEndedBody ended, api.EndSession(id, reason));
-  if (ended.prediction) prediction = ended.prediction;
+  return Status::Ok();
+}
+
+void PrintEnd(const std::string& id, const std::string& reason,
+              const std::optional<api::PredictionBody>& prediction, std::ostream& talk) {
   talk << "\nsession " << id << " ended (" << reason << ")";
   if (prediction && !prediction->label.empty()) {
     talk << ": " << PredictionSummary(*prediction);
@@ -109,17 +123,40 @@ Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::ist
     talk << ": no answers, no prediction";
   }
   talk << "\n";
-  if (options.json) {
-    nlohmann::ordered_json j;
-    j["session_id"] = id;
-    j["participant_ref"] = options.participant_ref;
-    j["end_reason"] = reason;
-    j["status"] = ended.summary.status;
-    // The prediction exactly as the server writes it (api::ToJson).
-    j["prediction"] = prediction ? nlohmann::ordered_json::parse(api::ToJson(*prediction))
-                                 : nlohmann::ordered_json(nullptr);
-    out << j.dump(2) << "\n";
-  }
+}
+
+void WriteInterviewJson(const std::string& id, const InterviewOptions& options,
+                        const std::string& reason, const api::SessionEndedBody& ended,
+                        const std::optional<api::PredictionBody>& prediction, std::ostream& out) {
+  nlohmann::ordered_json j;
+  j["session_id"] = id;
+  j["participant_ref"] = options.participant_ref;
+  j["end_reason"] = reason;
+  j["status"] = ended.summary.status;
+  // The prediction exactly as the server writes it (api::ToJson).
+  j["prediction"] = prediction ? nlohmann::ordered_json::parse(api::ToJson(*prediction))
+                               : nlohmann::ordered_json(nullptr);
+  out << j.dump(2) << "\n";
+}
+
+}  // namespace
+
+Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
+                    std::ostream& out, std::ostream& err) {
+  std::ostream& talk = options.json ? err : out;
+  SCREENER_ASSIGN_OR_RETURN(api::SessionCreatedBody created, CreateLiveSession(api, options, talk));
+  const std::string id = created.summary.session_id;
+  InterviewProgress progress;
+  progress.next = created.next_question;
+  SCREENER_RETURN_IF_ERROR(AskQuestions(api, options, id, in, talk, &progress));
+  const bool stopped = Interrupted(options);
+  const std::string reason = stopped        ? "interrupted"
+                             : progress.eof ? "eof"
+                                            : DoneReason(progress.last_question);
+  SCREENER_ASSIGN_OR_RETURN(api::SessionEndedBody ended, api.EndSession(id, reason));
+  if (ended.prediction) progress.prediction = ended.prediction;
+  PrintEnd(id, reason, progress.prediction, talk);
+  if (options.json) WriteInterviewJson(id, options, reason, ended, progress.prediction, out);
   if (stopped) return Status::Cancelled("interrupted: session " + id + " ended");
   return Status::Ok();
 }

@@ -49,12 +49,9 @@ void CompareVectors(const std::vector<float>& stored, const std::vector<float>& 
 
 std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
 
-}  // namespace
-
-ReplaySessionReport ReplaySession(const Bundle& bundle, const QuestionCatalogue& catalogue,
-                                  const SessionRecord& session,
-                                  const std::vector<TurnRecord>& turns,
-                                  const ReplayOptions& options) {
+// The report of `session` before any turn is replayed.
+ReplaySessionReport SessionHeader(const SessionRecord& session,
+                                  const std::vector<TurnRecord>& turns) {
   ReplaySessionReport r;
   r.session_id = session.id;
   r.mode = session.mode;
@@ -62,64 +59,104 @@ ReplaySessionReport ReplaySession(const Bundle& bundle, const QuestionCatalogue&
   r.end_reason = session.end_reason;
   r.bundle_id = session.bundle_id;
   r.stored_turns = static_cast<int>(turns.size());
+  return r;
+}
+
+// Starts the bundle's screening with the session's settings; nullopt, with
+// r->not_replayed saying why, when it cannot.
+std::optional<ScreeningSession> StartReplay(const Bundle& bundle,
+                                            const QuestionCatalogue& catalogue,
+                                            const SessionRecord& session, ReplaySessionReport* r) {
   ScreeningOptions so;
   so.max_turns = session.max_turns;
   if (session.mode == "simulated") {
     so.simulator = bundle.FindParticipant(session.simulator);
     if (so.simulator < 0) {
-      r.not_replayed = "simulator '" + session.simulator + "' is not a participant of bundle " +
-                       bundle.bundle_id;
-      return r;
+      r->not_replayed = "simulator '" + session.simulator + "' is not a participant of bundle " +
+                        bundle.bundle_id;
+      return std::nullopt;
     }
   }
   auto engine = ScreeningSession::Start(bundle, catalogue, so);
   if (!engine.ok()) {
-    r.not_replayed = engine.status().message();
-    return r;
+    r->not_replayed = engine.status().message();
+    return std::nullopt;
   }
+  return std::move(engine).value();
+}
+
+void Diverge(ReplaySessionReport* r, int turn, std::string reason) {
+  r->diverged_at = turn;
+  r->diverged_reason = std::move(reason);
+}
+
+// The response vector to apply for stored turn `t`: the stored one for a
+// simulated session, else the answer re-encoded (compared with the stored
+// one); nullopt when the answer cannot be encoded (the replay diverges).
+std::optional<std::vector<float>> TurnVector(const ScreeningSession& engine, const TurnRecord& t,
+                                             const ReplayOptions& options, ReplaySessionReport* r) {
+  if (engine.simulated()) return t.response_vector;
+  auto encoded = engine.ResponseVector(t.response_text);
+  if (!encoded.ok()) {
+    AddDifference(r, t.turn, "response_vector",
+                  std::to_string(t.response_vector.size()) + " values",
+                  "error: " + encoded.status().message());
+    Diverge(r, t.turn, "the stored answer cannot be encoded: " + encoded.status().message());
+    return std::nullopt;
+  }
+  CompareVectors(t.response_vector, *encoded, t.turn, options.vector_tolerance, r);
+  return std::move(encoded).value();
+}
+
+// Compares the recomputed prediction after stored turn `t` with the stored one.
+void ComparePrediction(const ScreeningPrediction& p, const TurnRecord& t,
+                       const ReplayOptions& options, ReplaySessionReport* r) {
+  if (!(std::fabs(p.p_mci - t.p_mci) <= options.p_tolerance))
+    AddDifference(r, t.turn, "p_mci", FormatNumber(t.p_mci), FormatNumber(p.p_mci));
+  if (p.tau != t.tau) AddDifference(r, t.turn, "tau", std::to_string(t.tau), std::to_string(p.tau));
+  r->prediction = ReplayPrediction{p.p_mci, p.label, p.answers, p.early_stop};
+}
+
+// Replays stored turn `t` through `engine`; false when the replay diverges
+// there (r says why) and stops.
+bool ReplayTurn(const QuestionCatalogue& catalogue, const TurnRecord& t,
+                const ReplayOptions& options, ScreeningSession* engine, ReplaySessionReport* r) {
+  const NextQuestion next = engine->Next();
+  if (next.done) {
+    Diverge(r, t.turn,
+            "the bundle's screening had finished before stored turn " + std::to_string(t.turn));
+    return false;
+  }
+  const std::string& asked = catalogue.question(next.question).id;
+  if (asked != t.question_id) AddDifference(r, t.turn, "question", t.question_id, asked);
+  const std::optional<std::size_t> stored_question = catalogue.IndexOf(t.question_id);
+  if (!stored_question) {
+    Diverge(r, t.turn, "stored question " + t.question_id + " is not in the catalogue");
+    return false;
+  }
+  const std::optional<std::vector<float>> vector = TurnVector(*engine, t, options, r);
+  if (!vector) return false;
+  const Status applied = engine->Apply(*stored_question, *vector);
+  if (!applied.ok()) {
+    Diverge(r, t.turn, applied.message());
+    return false;
+  }
+  ++r->replayed_turns;
+  ComparePrediction(engine->prediction(), t, options, r);
+  return true;
+}
+
+}  // namespace
+
+ReplaySessionReport ReplaySession(const Bundle& bundle, const QuestionCatalogue& catalogue,
+                                  const SessionRecord& session,
+                                  const std::vector<TurnRecord>& turns,
+                                  const ReplayOptions& options) {
+  ReplaySessionReport r = SessionHeader(session, turns);
+  auto engine = StartReplay(bundle, catalogue, session, &r);
+  if (!engine) return r;
   for (const TurnRecord& t : turns) {
-    const NextQuestion next = engine->Next();
-    if (next.done) {
-      r.diverged_at = t.turn;
-      r.diverged_reason =
-          "the bundle's screening had finished before stored turn " + std::to_string(t.turn);
-      break;
-    }
-    const std::string& asked = catalogue.question(next.question).id;
-    if (asked != t.question_id) AddDifference(&r, t.turn, "question", t.question_id, asked);
-    const std::optional<std::size_t> stored_question = catalogue.IndexOf(t.question_id);
-    if (!stored_question) {
-      r.diverged_at = t.turn;
-      r.diverged_reason = "stored question " + t.question_id + " is not in the catalogue";
-      break;
-    }
-    std::vector<float> vector = t.response_vector;
-    if (!engine->simulated()) {
-      auto encoded = engine->ResponseVector(t.response_text);
-      if (!encoded.ok()) {
-        AddDifference(&r, t.turn, "response_vector",
-                      std::to_string(t.response_vector.size()) + " values",
-                      "error: " + encoded.status().message());
-        r.diverged_at = t.turn;
-        r.diverged_reason = "the stored answer cannot be encoded: " + encoded.status().message();
-        break;
-      }
-      CompareVectors(t.response_vector, *encoded, t.turn, options.vector_tolerance, &r);
-      vector = std::move(encoded).value();
-    }
-    const Status applied = engine->Apply(*stored_question, vector);
-    if (!applied.ok()) {
-      r.diverged_at = t.turn;
-      r.diverged_reason = applied.message();
-      break;
-    }
-    ++r.replayed_turns;
-    const ScreeningPrediction p = engine->prediction();
-    if (!(std::fabs(p.p_mci - t.p_mci) <= options.p_tolerance))
-      AddDifference(&r, t.turn, "p_mci", FormatNumber(t.p_mci), FormatNumber(p.p_mci));
-    if (p.tau != t.tau)
-      AddDifference(&r, t.turn, "tau", std::to_string(t.tau), std::to_string(p.tau));
-    r.prediction = ReplayPrediction{p.p_mci, p.label, p.answers, p.early_stop};
+    if (!ReplayTurn(catalogue, t, options, &*engine, &r)) break;
   }
   return r;
 }
