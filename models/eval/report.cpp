@@ -23,63 +23,97 @@ std::string Provenance(const BaselinesResult& r) {
          " MCI), corpus " + r.transcripts_sha256.substr(0, 12);
 }
 
-// Grouped bar chart: groups = encoders, bars = classifiers, with sd whiskers.
-std::string AucChart(const std::vector<BaselineRow>& rows) {
-  std::vector<std::string> encoders, classifiers;
+// Layout of the grouped AUC bar chart: groups = encoders, bars = classifiers.
+struct AucBars {
+  static constexpr int kBar = 18, kGap = 28, kLeft = 50, kTop = 20, kHeight = 240;
+  std::vector<std::string> encoders, classifiers;  // in first-seen order
   std::map<std::pair<std::string, std::string>, const BaselineRow*> by;
+  int group_w = 0, width = 0;
+
+  int Y(double v) const { return kTop + static_cast<int>((1.0 - v) * kHeight); }
+};
+
+AucBars LayOutAucBars(const std::vector<BaselineRow>& rows) {
+  AucBars c;
   for (const BaselineRow& r : rows) {
-    if (std::find(encoders.begin(), encoders.end(), r.encoder) == encoders.end())
-      encoders.push_back(r.encoder);
-    if (std::find(classifiers.begin(), classifiers.end(), r.classifier) == classifiers.end())
-      classifiers.push_back(r.classifier);
-    by[{r.encoder, r.classifier}] = &r;
+    if (std::find(c.encoders.begin(), c.encoders.end(), r.encoder) == c.encoders.end())
+      c.encoders.push_back(r.encoder);
+    if (std::find(c.classifiers.begin(), c.classifiers.end(), r.classifier) == c.classifiers.end())
+      c.classifiers.push_back(r.classifier);
+    c.by[{r.encoder, r.classifier}] = &r;
   }
-  const int bar = 18, gap = 28, left = 50, top = 20, height = 240;
-  const int group_w = static_cast<int>(classifiers.size()) * bar + gap;
-  const int width = left + static_cast<int>(encoders.size()) * group_w + 160;
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) +
-                    "\" height=\"" + std::to_string(height + 60) +
-                    "\" role=\"img\" aria-label=\"AUC by encoder and classifier\">\n";
-  auto y_of = [&](double v) { return top + static_cast<int>((1.0 - v) * height); };
+  c.group_w = static_cast<int>(c.classifiers.size()) * AucBars::kBar + AucBars::kGap;
+  c.width = AucBars::kLeft + static_cast<int>(c.encoders.size()) * c.group_w + 160;
+  return c;
+}
+
+// Horizontal grid lines every 0.2 with their labels, and the chance line at 0.5.
+std::string AucGrid(const AucBars& c) {
+  const int left = AucBars::kLeft;
+  std::string svg;
   for (int t = 0; t <= 10; t += 2) {
     const double v = t / 10.0;
-    svg += "<line x1=\"" + std::to_string(left) + "\" x2=\"" + std::to_string(width - 150) +
-           "\" y1=\"" + std::to_string(y_of(v)) + "\" y2=\"" + std::to_string(y_of(v)) +
+    svg += "<line x1=\"" + std::to_string(left) + "\" x2=\"" + std::to_string(c.width - 150) +
+           "\" y1=\"" + std::to_string(c.Y(v)) + "\" y2=\"" + std::to_string(c.Y(v)) +
            "\" stroke=\"#ddd\"/><text x=\"" + std::to_string(left - 6) + "\" y=\"" +
-           std::to_string(y_of(v) + 4) + "\" text-anchor=\"end\" font-size=\"11\">" +
+           std::to_string(c.Y(v) + 4) + "\" text-anchor=\"end\" font-size=\"11\">" +
            Fmt("%.1f", v, 0) + "</text>\n";
   }
-  svg += "<line x1=\"" + std::to_string(left) + "\" x2=\"" + std::to_string(width - 150) +
-         "\" y1=\"" + std::to_string(y_of(0.5)) + "\" y2=\"" + std::to_string(y_of(0.5)) +
+  svg += "<line x1=\"" + std::to_string(left) + "\" x2=\"" + std::to_string(c.width - 150) +
+         "\" y1=\"" + std::to_string(c.Y(0.5)) + "\" y2=\"" + std::to_string(c.Y(0.5)) +
          "\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n";
-  for (std::size_t e = 0; e < encoders.size(); ++e) {
-    const int gx = left + gap / 2 + static_cast<int>(e) * group_w;
-    for (std::size_t c = 0; c < classifiers.size(); ++c) {
-      auto it = by.find({encoders[e], classifiers[c]});
-      if (it == by.end()) continue;
-      const double m = it->second->mean.value[0], sd = it->second->sd.value[0];
-      const int x = gx + static_cast<int>(c) * bar;
-      svg += "<rect x=\"" + std::to_string(x) + "\" y=\"" + std::to_string(y_of(m)) +
-             "\" width=\"" + std::to_string(bar - 3) + "\" height=\"" +
-             std::to_string(y_of(0.0) - y_of(m)) + "\" fill=\"" + kPalette[c % 8] + "\"><title>" +
-             HtmlEscape(encoders[e] + " / " + classifiers[c]) + Fmt(": AUC %.3f +/- %.3f", m, sd) +
-             "</title></rect>\n";
-      const int cx = x + (bar - 3) / 2;
-      svg += "<line x1=\"" + std::to_string(cx) + "\" x2=\"" + std::to_string(cx) + "\" y1=\"" +
-             std::to_string(y_of(std::min(1.0, m + sd))) + "\" y2=\"" +
-             std::to_string(y_of(std::max(0.0, m - sd))) + "\" stroke=\"#333\"/>\n";
-    }
-    svg += "<text x=\"" + std::to_string(gx + static_cast<int>(classifiers.size()) * bar / 2) +
-           "\" y=\"" + std::to_string(height + top + 18) +
-           "\" text-anchor=\"middle\" font-size=\"12\">" + HtmlEscape(encoders[e]) + "</text>\n";
+  return svg;
+}
+
+// The bars (with sd whiskers) of encoder `e` and its name below them.
+std::string AucGroup(const AucBars& c, std::size_t e) {
+  const int bar = AucBars::kBar;
+  const int gx = AucBars::kLeft + AucBars::kGap / 2 + static_cast<int>(e) * c.group_w;
+  std::string svg;
+  for (std::size_t k = 0; k < c.classifiers.size(); ++k) {
+    auto it = c.by.find({c.encoders[e], c.classifiers[k]});
+    if (it == c.by.end()) continue;
+    const double m = it->second->mean.value[0], sd = it->second->sd.value[0];
+    const int x = gx + static_cast<int>(k) * bar;
+    svg += "<rect x=\"" + std::to_string(x) + "\" y=\"" + std::to_string(c.Y(m)) + "\" width=\"" +
+           std::to_string(bar - 3) + "\" height=\"" + std::to_string(c.Y(0.0) - c.Y(m)) +
+           "\" fill=\"" + kPalette[k % 8] + "\"><title>" +
+           HtmlEscape(c.encoders[e] + " / " + c.classifiers[k]) +
+           Fmt(": AUC %.3f +/- %.3f", m, sd) + "</title></rect>\n";
+    const int cx = x + (bar - 3) / 2;
+    svg += "<line x1=\"" + std::to_string(cx) + "\" x2=\"" + std::to_string(cx) + "\" y1=\"" +
+           std::to_string(c.Y(std::min(1.0, m + sd))) + "\" y2=\"" +
+           std::to_string(c.Y(std::max(0.0, m - sd))) + "\" stroke=\"#333\"/>\n";
   }
-  for (std::size_t c = 0; c < classifiers.size(); ++c) {
-    const int ly = top + 10 + static_cast<int>(c) * 18;
-    svg += "<rect x=\"" + std::to_string(width - 140) + "\" y=\"" + std::to_string(ly - 10) +
-           "\" width=\"12\" height=\"12\" fill=\"" + kPalette[c % 8] + "\"/><text x=\"" +
-           std::to_string(width - 122) + "\" y=\"" + std::to_string(ly) + "\" font-size=\"12\">" +
-           HtmlEscape(classifiers[c]) + "</text>\n";
+  svg += "<text x=\"" + std::to_string(gx + static_cast<int>(c.classifiers.size()) * bar / 2) +
+         "\" y=\"" + std::to_string(AucBars::kHeight + AucBars::kTop + 18) +
+         "\" text-anchor=\"middle\" font-size=\"12\">" + HtmlEscape(c.encoders[e]) + "</text>\n";
+  return svg;
+}
+
+// One coloured swatch and name per classifier, right of the bars.
+std::string AucLegend(const AucBars& c) {
+  std::string svg;
+  for (std::size_t k = 0; k < c.classifiers.size(); ++k) {
+    const int ly = AucBars::kTop + 10 + static_cast<int>(k) * 18;
+    svg += "<rect x=\"" + std::to_string(c.width - 140) + "\" y=\"" + std::to_string(ly - 10) +
+           "\" width=\"12\" height=\"12\" fill=\"" + kPalette[k % 8] + "\"/><text x=\"" +
+           std::to_string(c.width - 122) + "\" y=\"" + std::to_string(ly) + "\" font-size=\"12\">" +
+           HtmlEscape(c.classifiers[k]) + "</text>\n";
   }
+  return svg;
+}
+
+// Grouped bar chart: groups = encoders, bars = classifiers, with sd whiskers.
+std::string AucChart(const std::vector<BaselineRow>& rows) {
+  const AucBars c = LayOutAucBars(rows);
+  const int top = AucBars::kTop, height = AucBars::kHeight;
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(c.width) +
+                    "\" height=\"" + std::to_string(height + 60) +
+                    "\" role=\"img\" aria-label=\"AUC by encoder and classifier\">\n";
+  svg += AucGrid(c);
+  for (std::size_t e = 0; e < c.encoders.size(); ++e) svg += AucGroup(c, e);
+  svg += AucLegend(c);
   svg += "<text x=\"12\" y=\"" + std::to_string(top + height / 2) +
          "\" font-size=\"12\" transform=\"rotate(-90 12 " + std::to_string(top + height / 2) +
          ")\" text-anchor=\"middle\">AUC (mean, whisker = sd)</text>\n</svg>\n";

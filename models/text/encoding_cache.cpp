@@ -176,6 +176,25 @@ std::string HeaderMismatchReason(const std::string& bytes, const std::string& id
   return why;
 }
 
+// The texts of one EncodeAll() call that the cache does not hold.
+struct Misses {
+  std::vector<std::size_t> first;                 // miss ordinal -> text index
+  std::vector<Key> keys;                          // miss ordinal -> key
+  std::vector<std::pair<std::size_t, Key>> late;  // repeats of a missing text
+};
+
+// Validates the missing texts up front so the error names the caller's index
+// (EncodeBatch sees only a chunk); cached texts were valid when encoded.
+Status CheckMissesUtf8(const std::vector<std::string>& texts, const Misses& misses) {
+  for (std::size_t i : misses.first) {
+    std::size_t bad = 0;
+    if (!IsValidUtf8(texts[i], &bad))
+      return Status::InvalidArgument("text " + std::to_string(i) + ": invalid UTF-8 at byte " +
+                                     std::to_string(bad));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 struct EncodingCache::State {
@@ -200,6 +219,18 @@ struct EncodingCache::State {
     std::memcpy(rows.data() + at, v, dim * sizeof(float));
   }
   const float* Row(std::size_t r) const { return rows.data() + r * dim; }
+
+  // Copies the cached vectors of `texts` to rows of `out` (each a hit, counted
+  // in *done); returns the distinct missing texts and their repeats.
+  Misses CopyHits(const std::vector<std::string>& texts, float* out, std::size_t* done);
+
+  // Encodes misses [b, e) in one EncodeBatch() call, adds them and copies them
+  // to their rows of `out` (each a miss, counted in *done).
+  Status EncodeMisses(const std::vector<std::string>& texts, const Misses& m, std::size_t b,
+                      std::size_t e, float* out, std::size_t* done);
+
+  // Copies the now cached vectors of the repeats of missing texts to `out`.
+  void CopyRepeats(const Misses& m, float* out, std::size_t* done);
   std::string RecordBytes(std::size_t r) const {
     std::string rec(reinterpret_cast<const char*>(keys[r].data()), kKeyBytes);
     rec.append(reinterpret_cast<const char*>(Row(r)), dim * sizeof(float));
@@ -321,71 +352,76 @@ Result<EncodingCache> EncodingCache::Open(const std::string& dir, const Encoder&
   return EncodingCache(std::move(st));
 }
 
+Misses EncodingCache::State::CopyHits(const std::vector<std::string>& texts, float* out,
+                                      std::size_t* done) {
+  Misses m;
+  std::unordered_map<Key, std::size_t, KeyHash> missing;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const Key k = TextKey(texts[i]);
+    if (auto it = index.find(k); it != index.end()) {
+      std::copy_n(Row(it->second), dim, out + i * dim);
+      ++hits;
+      ++*done;
+    } else if (missing.contains(k)) {
+      m.late.emplace_back(i, k);
+    } else {
+      missing.emplace(k, m.first.size());
+      m.first.push_back(i);
+      m.keys.push_back(k);
+    }
+  }
+  return m;
+}
+
+Status EncodingCache::State::EncodeMisses(const std::vector<std::string>& texts, const Misses& m,
+                                          std::size_t b, std::size_t e, float* out,
+                                          std::size_t* done) {
+  std::vector<std::string_view> views;
+  for (std::size_t i = b; i < e; ++i) views.emplace_back(texts[m.first[i]]);
+  std::vector<float> batch;
+  Status s = encoder->EncodeBatch(views, &batch);
+  if (!s.ok())
+    return s.WithContext("encoding texts " + std::to_string(m.first[b]) + ".." +
+                         std::to_string(m.first[e - 1]));
+  if (batch.size() != views.size() * dim)
+    return Status::Internal("encoding cache: encoder " + encoder->id() + " returned " +
+                            std::to_string(batch.size()) + " floats for " +
+                            std::to_string(views.size()) + " texts of dimension " +
+                            std::to_string(dim));
+  for (std::size_t i = b; i < e; ++i) {
+    const float* v = batch.data() + (i - b) * dim;
+    Add(m.keys[i], v);
+    std::copy_n(v, dim, out + m.first[i] * dim);
+    ++misses;
+    ++*done;
+  }
+  return Status::Ok();
+}
+
+void EncodingCache::State::CopyRepeats(const Misses& m, float* out, std::size_t* done) {
+  for (const auto& [i, k] : m.late) {
+    std::copy_n(Row(index.at(k)), dim, out + i * dim);
+    ++hits;
+    ++*done;
+  }
+}
+
 Status EncodingCache::EncodeAll(const std::vector<std::string>& texts, std::vector<float>* out,
                                 const ProgressFn& progress) {
   State& st = *state_;
-  const std::size_t d = st.dim, n = texts.size();
-  out->assign(n * d, 0.0f);
-  // Distinct missing texts, and which texts wait for each.
-  std::vector<std::size_t> first;                 // miss ordinal -> text index
-  std::vector<Key> miss_keys;                     // miss ordinal -> key
-  std::vector<std::pair<std::size_t, Key>> late;  // repeats of a missing text
-  std::unordered_map<Key, std::size_t, KeyHash> missing;
+  const std::size_t n = texts.size();
+  out->assign(n * st.dim, 0.0f);
   std::size_t done = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Key k = TextKey(texts[i]);
-    if (auto it = st.index.find(k); it != st.index.end()) {
-      std::copy_n(st.Row(it->second), d, out->data() + i * d);
-      ++st.hits;
-      ++done;
-    } else if (missing.contains(k)) {
-      late.emplace_back(i, k);
-    } else {
-      missing.emplace(k, first.size());
-      first.push_back(i);
-      miss_keys.push_back(k);
-    }
-  }
+  const Misses missing = st.CopyHits(texts, out->data(), &done);
   if (progress) progress(done, n);
-  // Validate up front so the error names the caller's index (EncodeBatch sees
-  // only a chunk); cached texts were valid when encoded.
-  for (std::size_t i : first) {
-    std::size_t bad = 0;
-    if (!IsValidUtf8(texts[i], &bad))
-      return Status::InvalidArgument("text " + std::to_string(i) + ": invalid UTF-8 at byte " +
-                                     std::to_string(bad));
+  SCREENER_RETURN_IF_ERROR(CheckMissesUtf8(texts, missing));
+  for (std::size_t b = 0; b < missing.first.size(); b += kEncodeChunk) {
+    const std::size_t e = std::min(missing.first.size(), b + kEncodeChunk);
+    SCREENER_RETURN_IF_ERROR(st.EncodeMisses(texts, missing, b, e, out->data(), &done));
+    if (progress && e < missing.first.size()) progress(done, n);
   }
-
-  std::vector<std::string_view> views;
-  std::vector<float> batch;
-  for (std::size_t b = 0; b < first.size(); b += kEncodeChunk) {
-    const std::size_t e = std::min(first.size(), b + kEncodeChunk);
-    views.clear();
-    for (std::size_t m = b; m < e; ++m) views.emplace_back(texts[first[m]]);
-    Status s = st.encoder->EncodeBatch(views, &batch);
-    if (!s.ok())
-      return s.WithContext("encoding texts " + std::to_string(first[b]) + ".." +
-                           std::to_string(first[e - 1]));
-    if (batch.size() != views.size() * d)
-      return Status::Internal("encoding cache: encoder " + st.encoder->id() + " returned " +
-                              std::to_string(batch.size()) + " floats for " +
-                              std::to_string(views.size()) + " texts of dimension " +
-                              std::to_string(d));
-    for (std::size_t m = b; m < e; ++m) {
-      const float* v = batch.data() + (m - b) * d;
-      st.Add(miss_keys[m], v);
-      std::copy_n(v, d, out->data() + first[m] * d);
-      ++st.misses;
-      ++done;
-    }
-    if (progress && e < first.size()) progress(done, n);
-  }
-  for (const auto& [i, k] : late) {
-    std::copy_n(st.Row(st.index.at(k)), d, out->data() + i * d);
-    ++st.hits;
-    ++done;
-  }
-  if (progress && !first.empty()) progress(done, n);
+  st.CopyRepeats(missing, out->data(), &done);
+  if (progress && !missing.first.empty()) progress(done, n);
   return Status::Ok();
 }
 
