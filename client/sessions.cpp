@@ -26,6 +26,46 @@ std::string FormatTime(std::int64_t ms) {
 
 std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
 
+// The sessions to export: all of the store's (--all), or the given IDs
+// without repeats, in order.
+Result<std::vector<std::string>> SessionsToExport(ScreeningApi& api, const ExportOptions& options) {
+  std::vector<std::string> ids;
+  if (options.all) {
+    SCREENER_ASSIGN_OR_RETURN(std::vector<api::SessionListItemBody> sessions, api.ListSessions());
+    for (const api::SessionListItemBody& s : sessions) ids.push_back(s.session_id);
+  } else {
+    std::set<std::string> seen;
+    for (const std::string& id : options.session_ids)
+      if (seen.insert(id).second) ids.push_back(id);
+  }
+  if (ids.empty()) return Status::InvalidArgument("no sessions to export (give IDs or --all)");
+  return ids;
+}
+
+// Why session `d` has no transcript to export ("" when it has one).
+std::string ExportSkipReason(const api::SessionDetailBody& d) {
+  if (d.summary.mode != "live") return "simulated: no text";
+  if (d.transcript.empty()) return "no turns";
+  return "";
+}
+
+void PrintExported(const ExportOptions& options, int exported, long long lines,
+                   const ordered_json& skipped, std::ostream& out) {
+  if (options.json) {
+    out << ordered_json{{"out", options.out_path},
+                        {"sessions", exported},
+                        {"lines", lines},
+                        {"skipped", skipped}}
+               .dump(2)
+        << "\n";
+  } else {
+    out << "exported " << exported << " session" << (exported == 1 ? "" : "s") << " (" << lines
+        << " lines) to " << options.out_path;
+    if (!skipped.empty()) out << "; skipped " << skipped.size();
+    out << "\n";
+  }
+}
+
 }  // namespace
 
 Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {
@@ -113,28 +153,14 @@ std::vector<TranscriptLine> SessionTranscriptLines(const api::SessionDetailBody&
 Status RunSessionsExport(ScreeningApi& api, const ExportOptions& options, std::ostream& out,
                          std::ostream& err) {
   if (options.out_path.empty()) return Status::InvalidArgument("--out FILE is required");
-  std::vector<std::string> ids;
-  if (options.all) {
-    SCREENER_ASSIGN_OR_RETURN(std::vector<api::SessionListItemBody> sessions, api.ListSessions());
-    for (const api::SessionListItemBody& s : sessions) ids.push_back(s.session_id);
-  } else {
-    std::set<std::string> seen;
-    for (const std::string& id : options.session_ids)
-      if (seen.insert(id).second) ids.push_back(id);
-  }
-  if (ids.empty()) return Status::InvalidArgument("no sessions to export (give IDs or --all)");
+  SCREENER_ASSIGN_OR_RETURN(const std::vector<std::string> ids, SessionsToExport(api, options));
   std::string text;
   int exported = 0;
   long long lines = 0;
   ordered_json skipped = ordered_json::array();
   for (const std::string& id : ids) {
     SCREENER_ASSIGN_OR_RETURN(api::SessionDetailBody d, api.GetSession(id));
-    std::string why;
-    if (d.summary.mode != "live") {
-      why = "simulated: no text";
-    } else if (d.transcript.empty()) {
-      why = "no turns";
-    }
+    const std::string why = ExportSkipReason(d);
     if (!why.empty()) {
       err << "note: skipping session " << id << " (" << why << ")\n";
       skipped.push_back({{"session_id", id}, {"reason", why}});
@@ -151,19 +177,7 @@ Status RunSessionsExport(ScreeningApi& api, const ExportOptions& options, std::o
     return Status::InvalidArgument("nothing to export: none of the " + std::to_string(ids.size()) +
                                    " selected sessions is a live session with turns");
   SCREENER_RETURN_IF_ERROR(WriteFileAtomically(options.out_path, text));
-  if (options.json) {
-    out << ordered_json{{"out", options.out_path},
-                        {"sessions", exported},
-                        {"lines", lines},
-                        {"skipped", skipped}}
-               .dump(2)
-        << "\n";
-  } else {
-    out << "exported " << exported << " session" << (exported == 1 ? "" : "s") << " (" << lines
-        << " lines) to " << options.out_path;
-    if (!skipped.empty()) out << "; skipped " << skipped.size();
-    out << "\n";
-  }
+  PrintExported(options, exported, lines, skipped, out);
   return Status::Ok();
 }
 
