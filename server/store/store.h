@@ -84,7 +84,7 @@ struct TokenRecord {
 struct SessionRecord {
   std::string id;  // chosen by the caller: 1..128 bytes, unguessable
   std::int64_t token_id = 0;
-  std::string participant_ref;  // pseudonymous reference, <= 200 bytes, may be empty
+  std::string participant_ref;  // pseudonymous reference, <= 200 characters, may be empty
   std::string mode;             // "live" | "simulated"
   std::string simulator;        // empty for live sessions; required for simulated ones
   int max_turns = 0;            // >= 1: agent questions after the greeting (turn 1)
