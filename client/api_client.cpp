@@ -58,6 +58,10 @@ Result<api::ModelBody> HttpScreeningApi::GetModel() {
   return Call("GET", "/v1/model", "", &api::ParseModelBody);
 }
 
+Result<api::QuestionListBody> HttpScreeningApi::GetQuestions() {
+  return Call("GET", "/v1/questions", "", &api::ParseQuestionListBody);
+}
+
 Result<api::SessionCreatedBody> HttpScreeningApi::CreateSession(
     const api::CreateSessionRequest& request) {
   return Call("POST", "/v1/sessions", api::ToJson(request), &api::ParseSessionCreatedBody);

@@ -50,6 +50,8 @@ class ScreeningApi {
   virtual ~ScreeningApi() = default;
   // GET /v1/model.
   virtual Result<api::ModelBody> GetModel() = 0;
+  // GET /v1/questions: the catalogue.
+  virtual Result<api::QuestionListBody> GetQuestions() = 0;
   // POST /v1/sessions.
   virtual Result<api::SessionCreatedBody> CreateSession(
       const api::CreateSessionRequest& request) = 0;
@@ -77,6 +79,7 @@ class HttpScreeningApi final : public ScreeningApi {
  public:
   explicit HttpScreeningApi(std::unique_ptr<HttpClient> http);
   Result<api::ModelBody> GetModel() override;
+  Result<api::QuestionListBody> GetQuestions() override;
   Result<api::SessionCreatedBody> CreateSession(const api::CreateSessionRequest& request) override;
   Result<api::NextQuestionBody> GetNextQuestion(const std::string& session_id) override;
   Result<api::TurnResultBody> PostTurn(const std::string& session_id,

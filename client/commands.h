@@ -97,7 +97,11 @@ struct InterviewOptions {
 // when the server says done (reason "goodbye" or "budget") or at the end of
 // `in` (Ctrl-D; reason "eof") or on Ctrl-C (`interrupted`; reason
 // "interrupted", kCancelled), always with POST end, so the session is closed
-// cleanly.
+// cleanly. The interviewer may ask another question than the suggestion:
+// "/find WORDS" lists catalogue questions, "/ask QUESTION_ID" asks one (sent
+// with chosen_by "clinician"; one the server cannot ask now is reported and
+// the suggestion asked again), "/skip" asks the policy's second candidate,
+// "/suggested" goes back; a line starting "//" is an answer starting "/".
 Status RunInterview(ScreeningApi& api, const InterviewOptions& options, std::istream& in,
                     std::ostream& out, std::ostream& err);
 

@@ -170,10 +170,14 @@ Status ResponseStatus(const HttpResponse& response, std::string_view what) {
   if (s == 401 || s == 403)
     return Status::FailedPrecondition("the server refused the token (" + summary + ")");
   const std::string message = std::string(what) + ": " + summary;
-  if (s == 400 || s == 413 || s == 422) return Status::InvalidArgument(message);
-  if (s == 404) return Status::NotFound(message);
-  if (s >= 500) return Status::IOError(message);
-  return Status::FailedPrecondition(message);
+  // The problem type's last segment ("question-not-askable") as reason().
+  const std::string type = problem ? problem->type : "";
+  const std::string why =
+      type.find('/') == std::string::npos ? "" : type.substr(type.rfind('/') + 1);
+  if (s == 400 || s == 413 || s == 422) return Status::InvalidArgument(message).WithReason(why);
+  if (s == 404) return Status::NotFound(message).WithReason(why);
+  if (s >= 500) return Status::IOError(message).WithReason(why);
+  return Status::FailedPrecondition(message).WithReason(why);
 }
 
 // ---------------------------------------------------------------- HttpClient

@@ -82,7 +82,9 @@ struct HttpResponse {
 //   404               kNotFound
 //   409, 429, other 4xx  kFailedPrecondition
 //   5xx               kIOError (the server failed)
-// Never kUnavailable (reserved for "unreachable", see above).
+// Never kUnavailable (reserved for "unreachable", see above). reason(): the
+// last path segment of the problem's type ("question-not-askable"), "" for
+// about:blank or no problem body.
 Status ResponseStatus(const HttpResponse& response, std::string_view what);
 
 struct HttpClientOptions {

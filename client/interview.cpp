@@ -1,9 +1,13 @@
 // screener interview: a live screening at the terminal.
+#include <algorithm>
 #include <cstdio>
 #include <istream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "client/commands.h"
 #include "client/prediction_text.h"
@@ -32,26 +36,37 @@ std::string PredictionLine(const api::PredictionBody& p) {
   return line;
 }
 
-// Reads the next non-empty, sendable answer; nullopt at the end of input.
-std::optional<std::string> ReadAnswer(std::istream& in, std::ostream& talk, bool prompt) {
+// Why a typed line is not sent as it is; "" when it is sendable.
+std::string Unsendable(const std::string& answer) {
+  if (answer.empty()) return "an empty answer is not sent: type the answer, or Ctrl-D to stop";
+  if (answer.size() > kMaxAnswerBytes) return "the answer is over 16 KiB: type a shorter one";
+  if (!IsValidUtf8(answer)) return "the answer is not valid UTF-8: type it again";
+  return "";
+}
+
+// One line typed at the prompt: an answer, or a command ("/ask ID",
+// "/find WORDS", "/skip", "/suggested"); "//..." is an answer starting "/".
+struct TypedLine {
+  std::string command;  // "" for an answer
+  std::string text;     // the answer, or the command's argument
+};
+
+// Reads the next answer or command; nullopt at the end of input.
+std::optional<TypedLine> ReadTyped(std::istream& in, std::ostream& talk, bool prompt) {
   std::string line;
   for (;;) {
     if (prompt) talk << "> " << std::flush;
     if (!std::getline(in, line)) return std::nullopt;
-    std::string answer = Trim(line);
-    if (answer.empty()) {
-      talk << "  (an empty answer is not sent: type the answer, or Ctrl-D to stop)\n";
-      continue;
+    std::string typed = Trim(line);
+    if (typed.size() > 1 && typed[0] == '/' && typed[1] != '/') {
+      const std::size_t space = typed.find(' ');
+      return TypedLine{typed.substr(1, space == std::string::npos ? space : space - 1),
+                       space == std::string::npos ? "" : Trim(typed.substr(space))};
     }
-    if (answer.size() > kMaxAnswerBytes) {
-      talk << "  (the answer is over 16 KiB: type a shorter one)\n";
-      continue;
-    }
-    if (!IsValidUtf8(answer)) {
-      talk << "  (the answer is not valid UTF-8: type it again)\n";
-      continue;
-    }
-    return answer;
+    if (typed.rfind("//", 0) == 0) typed.erase(0, 1);
+    const std::string why = Unsendable(typed);
+    if (why.empty()) return TypedLine{"", typed};
+    talk << "  (" << why << ")\n";
   }
 }
 
@@ -76,40 +91,140 @@ Result<api::SessionCreatedBody> CreateLiveSession(ScreeningApi& api,
 
 // Where an interview stands between questions.
 struct InterviewProgress {
-  api::NextQuestionBody next;  // the question to ask
+  api::NextQuestionBody next;                // the served policy's suggestion
+  std::optional<api::QuestionBody> chosen;   // the clinician's question instead, if any
+  std::vector<api::QuestionBody> catalogue;  // fetched on the first /ask or /find
   std::optional<api::PredictionBody> prediction;
   std::string last_question;  // id of the last question answered
   bool eof = false;           // the input ended
 };
+
+const api::QuestionBody& Asking(const InterviewProgress& p) {
+  return p.chosen ? *p.chosen : p.next.question;
+}
+
+void ShowQuestion(const InterviewProgress& p, std::ostream& talk) {
+  talk << "\n[" << p.next.turn << "] " << Asking(p).text << (p.chosen ? "   (your choice)" : "")
+       << "\n";
+}
+
+Status LoadCatalogue(ScreeningApi& api, InterviewProgress* p) {
+  if (!p->catalogue.empty()) return Status::Ok();
+  SCREENER_ASSIGN_OR_RETURN(api::QuestionListBody list, api.GetQuestions());
+  p->catalogue = std::move(list.questions);
+  return Status::Ok();
+}
+
+// "/find WORDS": the catalogue questions whose id or text holds every word.
+void FindQuestions(const InterviewProgress& p, const std::string& words, std::ostream& talk) {
+  std::istringstream ws(words);
+  const std::vector<std::string> want{std::istream_iterator<std::string>(ws), {}};
+  int shown = 0;
+  for (const api::QuestionBody& q : p.catalogue) {
+    const std::string hay = q.id + " " + q.text;
+    if (!std::all_of(want.begin(), want.end(),
+                     [&](const std::string& w) { return hay.find(w) != std::string::npos; }))
+      continue;
+    if (++shown <= 15) talk << "  " << q.id << "  " << q.text << "\n";
+  }
+  if (shown > 15) talk << "  ... and " << (shown - 15) << " more: add a word\n";
+  if (shown == 0) talk << "  (no question matches '" << words << "')\n";
+}
+
+// Runs an interviewer command; the question to ask may change.
+Status RunCommand(ScreeningApi& api, const TypedLine& line, InterviewProgress* p,
+                  std::ostream& talk) {
+  if (line.command == "suggested") {
+    p->chosen.reset();
+  } else if (line.command == "skip") {
+    if (p->next.candidates.size() < 2) {
+      talk << "  (no other candidate to skip to; /find and /ask pick any question)\n";
+      return Status::Ok();
+    }
+    SCREENER_RETURN_IF_ERROR(LoadCatalogue(api, p));
+    for (const api::QuestionBody& q : p->catalogue)
+      if (q.id == p->next.candidates[1].id) p->chosen = q;
+  } else if (line.command == "find" || line.command == "ask") {
+    SCREENER_RETURN_IF_ERROR(LoadCatalogue(api, p));
+    if (line.command == "find") {
+      FindQuestions(*p, line.text, talk);
+      return Status::Ok();
+    }
+    const auto q = std::find_if(p->catalogue.begin(), p->catalogue.end(),
+                                [&](const api::QuestionBody& x) { return x.id == line.text; });
+    if (q == p->catalogue.end()) {
+      talk << "  (no question '" << line.text << "' in the catalogue: /find WORDS lists ids)\n";
+      return Status::Ok();
+    }
+    p->chosen = *q;
+  } else {
+    talk << "  (commands: /ask QUESTION_ID, /find WORDS, /skip, /suggested; start an answer "
+            "with // to send a leading /)\n";
+    return Status::Ok();
+  }
+  ShowQuestion(*p, talk);
+  return Status::Ok();
+}
+
+// Posts one answer to the question being asked. A clinician's question the
+// server cannot ask now (409 question-not-askable) is reported and the
+// suggestion asked again; `*refused` says so.
+Result<api::TurnResultBody> PostAnswer(ScreeningApi& api, const std::string& id,
+                                       const std::string& answer, InterviewProgress* p,
+                                       std::ostream& talk, bool* refused) {
+  api::TurnRequest turn{p->next.turn, Asking(*p).id, answer, p->chosen ? "clinician" : "", ""};
+  auto result = api.PostTurn(id, turn);
+  *refused = !result.ok() && p->chosen && result.status().reason() == "question-not-askable";
+  if (*refused) {
+    talk << "  (the server refused that question: " << result.status().message()
+         << "; asking the suggestion: type the answer to it)\n";
+    p->chosen.reset();
+    ShowQuestion(*p, talk);
+  }
+  return result;
+}
+
+// Posts the answer and shows the new prediction and the next question; a
+// failed post ends the session.
+Status PostAndShow(ScreeningApi& api, const std::string& id, const std::string& answer,
+                   const InterviewOptions& options, InterviewProgress* p, std::ostream& talk) {
+  bool refused = false;
+  auto result = PostAnswer(api, id, answer, p, talk, &refused);
+  if (refused) return Status::Ok();
+  if (!result.ok()) {
+    (void)api.EndSession(id, Interrupted(options) ? "interrupted" : "client error");
+    if (Interrupted(options)) return Status::Cancelled("interrupted: session " + id + " ended");
+    return result.status();
+  }
+  p->last_question = Asking(*p).id;
+  p->prediction = result->prediction;
+  p->chosen.reset();
+  p->next = result->next_question;
+  talk << PredictionLine(result->prediction) << "\n";
+  if (!p->next.done) ShowQuestion(*p, talk);
+  return Status::Ok();
+}
 
 // Asks questions and posts the answers until the server is done, the input
 // ends or the user interrupts. A failed post or a server that never finishes
 // ends the session and returns the error.
 Status AskQuestions(ScreeningApi& api, const InterviewOptions& options, const std::string& id,
                     std::istream& in, std::ostream& talk, InterviewProgress* progress) {
-  api::NextQuestionBody& next = progress->next;
-  for (int guard = 0; !next.done && !Interrupted(options); ++guard) {
+  if (!progress->next.done) ShowQuestion(*progress, talk);
+  for (int guard = 0; !progress->next.done && !Interrupted(options); ++guard) {
     if (guard >= kMaxTurnsGuard) {
       (void)api.EndSession(id, "client error");
       return Status::Internal("the server never finished session " + id);
     }
-    talk << "\n[" << next.turn << "] " << next.question.text << "\n";
-    std::optional<std::string> answer = ReadAnswer(in, talk, options.prompt);
+    std::optional<TypedLine> line = ReadTyped(in, talk, options.prompt);
     if (Interrupted(options)) break;  // Ctrl-C while reading: the read failed with EINTR
-    if (!answer) {
+    if (!line) {
       progress->eof = true;
       break;
     }
-    auto result = api.PostTurn(id, {next.turn, next.question.id, *answer});
-    if (!result.ok()) {
-      (void)api.EndSession(id, Interrupted(options) ? "interrupted" : "client error");
-      if (Interrupted(options)) return Status::Cancelled("interrupted: session " + id + " ended");
-      return result.status();
-    }
-    progress->last_question = next.question.id;
-    progress->prediction = result->prediction;
-    talk << PredictionLine(result->prediction) << "\n";
-    next = result->next_question;
+    Status step = line->command.empty() ? PostAndShow(api, id, line->text, options, progress, talk)
+                                        : RunCommand(api, *line, progress, talk);
+    if (!step.ok()) return step;
   }
   return Status::Ok();
 }

@@ -218,6 +218,7 @@ Result<TurnResultBody> ParseTurnResultBody(std::string_view json);
 Result<SessionEndedBody> ParseSessionEndedBody(std::string_view json);
 Result<SessionListBody> ParseSessionListBody(std::string_view json);
 Result<ModelBody> ParseModelBody(std::string_view json);
+Result<QuestionListBody> ParseQuestionListBody(std::string_view json);
 
 // --- Bodies the server reads ------------------------------------------------
 

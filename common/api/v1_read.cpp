@@ -287,6 +287,15 @@ Result<SessionListBody> ParseSessionListBody(std::string_view text) {
   return l;
 }
 
+Result<QuestionListBody> ParseQuestionListBody(std::string_view text) {
+  SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "QuestionList"));
+  const FieldReader r(j, "QuestionList");
+  SCREENER_RETURN_IF_ERROR(r.Check());
+  QuestionListBody l;
+  SCREENER_RETURN_IF_ERROR(ReadEach(r, "questions", true, &ReadQuestion, &l.questions));
+  return l;
+}
+
 Result<ModelBody> ParseModelBody(std::string_view text) {
   SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "the bundle manifest"));
   const FieldReader r(j, "manifest");

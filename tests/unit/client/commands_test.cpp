@@ -85,12 +85,26 @@ class FakeApi : public ScreeningApi {
     if (!fail_posts.ok()) return fail_posts;
     Session& s = sessions.at(id);
     const api::NextQuestionBody n = Next(s);
-    if (n.done || n.turn != turn.turn || n.question.id != turn.question_id)
+    const bool picked = turn.chosen_by == "clinician";
+    if (n.done || n.turn != turn.turn || (!picked && n.question.id != turn.question_id))
       return Status::FailedPrecondition("409 Conflict");
+    if (picked && (turn.question_id != "q.pick" || n.turn == 1))
+      return Status::FailedPrecondition("409 Conflict: cannot ask " + turn.question_id)
+          .WithReason("question-not-askable");
     posted_texts.push_back(turn.response_text);
-    s.turns.push_back({n.turn, turn.question_id, n.question.text, turn.response_text, s.p, n.turn});
+    s.turns.push_back({n.turn, turn.question_id, n.question.text, turn.response_text, s.p, n.turn,
+                       picked ? "clinician" : "agent"});
     s.summary.turns = s.turns.size();
     return api::TurnResultBody{turn.turn, Prediction(s), Next(s)};
+  }
+  // The catalogue: the script, a question a clinician may pick, and one the
+  // fake refuses (never askable).
+  Result<api::QuestionListBody> GetQuestions() override {
+    api::QuestionListBody l;
+    for (const std::string& id : kScript) l.questions.push_back({id, "text of " + id, "x"});
+    l.questions.push_back({"q.pick", "do you have any pets?", "pets"});
+    l.questions.push_back({"q.never", "a question never askable", "x"});
+    return l;
   }
   Result<api::SessionEndedBody> EndSession(const std::string& id,
                                            const std::string& reason) override {
@@ -176,6 +190,32 @@ TEST(InterviewTest, EndsWithGoodbyeOrBudgetWhenTheServerIsDone) {
     EXPECT_EQ(j["prediction"]["turns"], 2);
     EXPECT_NE(err.str().find("text of q.a"), std::string::npos);
   }
+}
+
+TEST(InterviewTest, TheInterviewerMayFindAndAskAnotherQuestion) {
+  FakeApi api;
+  std::istringstream in(
+      "fine\n/find pets\n/ask q.nosuch\n/ask q.never\nno pets\n/ask q.pick\n"
+      "a dog called rex\n/hello\n//slash answer\n");
+  std::ostringstream out, err;
+  ASSERT_TRUE(RunInterview(api, {}, in, out, err).ok());
+  const FakeApi::Session& s = api.sessions.at("s1");
+  ASSERT_EQ(s.turns.size(), 3u) << out.str();
+  EXPECT_EQ(s.turns[0].chosen_by, "agent");
+  EXPECT_NE(out.str().find("q.pick  do you have any pets?"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("no question 'q.nosuch' in the catalogue"), std::string::npos);
+  // The refused question is reported, its answer not recorded, the session
+  // goes on.
+  EXPECT_NE(out.str().find("the server refused that question"), std::string::npos);
+  EXPECT_EQ(std::count(api.posted_texts.begin(), api.posted_texts.end(), "no pets"), 0);
+  EXPECT_EQ(s.turns[1].question_id, "q.pick");
+  EXPECT_EQ(s.turns[1].chosen_by, "clinician");
+  EXPECT_EQ(s.turns[1].response_text, "a dog called rex");
+  EXPECT_EQ(s.turns[2].question_id, "q.b");  // the agent goes on after the pick
+  EXPECT_EQ(s.turns[2].chosen_by, "agent");
+  EXPECT_NE(out.str().find("(your choice)"), std::string::npos);
+  EXPECT_NE(out.str().find("commands: /ask QUESTION_ID"), std::string::npos);
+  EXPECT_EQ(api.posted_texts.back(), "/slash answer");
 }
 
 TEST(InterviewTest, EmptyInputStillClosesTheSession) {
