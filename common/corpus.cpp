@@ -658,6 +658,26 @@ Status AttachCorpusLabels(const std::string& dir, Corpus* corpus) {
 
 }  // namespace
 
+namespace {
+
+// The import report's "source" (absent report or field: "unrecorded").
+Status ReadCorpusSource(const std::string& dir, Corpus* corpus) {
+  const std::string path = dir + "/import-report.json";
+  if (!std::filesystem::exists(path)) return Status::Ok();
+  SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return Status::InvalidArgument(path + ": not a JSON object");
+  const auto it = j.find("source");
+  if (it == j.end()) return Status::Ok();
+  const std::string s = it->is_string() ? it->get<std::string>() : "";
+  if (s != "synthetic" && s != "real" && s != "unrecorded")
+    return Status::InvalidArgument(path + ": \"source\" must be synthetic, real or unrecorded");
+  corpus->source = s;
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<Corpus> LoadCorpus(const std::string& dir, const QuestionCatalogue& catalogue) {
   const std::string path = dir + "/transcripts.jsonl";
   SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
@@ -681,6 +701,7 @@ Result<Corpus> LoadCorpus(const std::string& dir, const QuestionCatalogue& catal
   }
   if (corpus.participants.empty()) return Status::InvalidArgument(path + ": no transcript lines");
   SCREENER_RETURN_IF_ERROR(AttachCorpusLabels(dir, &corpus));
+  SCREENER_RETURN_IF_ERROR(ReadCorpusSource(dir, &corpus));
   return corpus;
 }
 

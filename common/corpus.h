@@ -106,11 +106,16 @@ struct Corpus {
   std::vector<CorpusParticipant> participants;  // in order of first appearance
   std::string transcripts_sha256;               // of transcripts.jsonl bytes
   bool has_labels = false;                      // labels.csv was present
+  // "synthetic" | "real" | "unrecorded": the `source` of the corpus's
+  // import-report.json (ImportOptions::source); "unrecorded" without one.
+  std::string source = "unrecorded";
 };
 
 // Loads `dir`/transcripts.jsonl (every interviewer line must carry a
 // question_id known to `catalogue`, as `screener-lab import` writes) and
-// `dir`/labels.csv when present. Errors name file:line.
+// `dir`/labels.csv when present, and the source from
+// `dir`/import-report.json when present. Errors name file:line; a report that
+// is not a JSON object or whose source is not one of the three is an error.
 Result<Corpus> LoadCorpus(const std::string& dir, const QuestionCatalogue& catalogue);
 
 }  // namespace screener

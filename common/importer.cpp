@@ -484,6 +484,7 @@ std::string ImportReport::ToJson(const ImportOptions& options,
   j["format"] = "screener-import-report";
   j["version"] = 1;
   j["catalogue_sha256"] = catalogue.content_hash();
+  j["source"] = options.source;
   j["mapper"] = {{"threshold", options.mapper.threshold},
                  {"topic_threshold", options.mapper.topic_threshold}};
   j["counts"] = {{"files", files},

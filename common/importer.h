@@ -44,6 +44,11 @@ struct ImportOptions {
   // empty: the stem itself. The conversation id is always the stem.
   std::string participant_pattern;
   bool skip_bad = false;
+  // What the transcripts are, as the importer's user says: "synthetic" (made
+  // by a generator such as screener-lab synth), "real" (people's
+  // conversations) or "unrecorded" (not said). Written to the report, read
+  // back by LoadCorpus and carried into bundle manifests; never guessed.
+  std::string source = "unrecorded";
   QuestionMapperOptions mapper;
   ChatCleanOptions chat;
 };

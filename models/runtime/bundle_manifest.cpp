@@ -106,6 +106,7 @@ void ReadCorpusAndEncoder(const JsonNode& d, BundleManifest* m) {
   const JsonNode corpus = d.At("corpus");
   m->corpus_dir = corpus.At("dir").String();
   m->transcripts_sha256 = corpus.At("transcripts_sha256").String();
+  if (corpus.Has("source")) m->corpus_source = corpus.At("source").String();
   m->participant_count = corpus.At("participants").Unsigned();
   m->mci = corpus.At("mci").Integer();
   m->catalogue_sha256 = d.At("catalogue_sha256").String();
@@ -170,7 +171,8 @@ std::string BundleManifest::ToJson() const {
   m["corpus"] = {{"dir", corpus_dir},
                  {"transcripts_sha256", transcripts_sha256},
                  {"participants", participant_count},
-                 {"mci", mci}};
+                 {"mci", mci},
+                 {"source", corpus_source}};
   m["catalogue_sha256"] = catalogue_sha256;
   m["encoder"] = {{"kind", encoder_kind}, {"id", encoder_id}, {"dim", encoder_dim}};
   m["classifier"] = classifier;

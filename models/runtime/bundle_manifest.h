@@ -76,6 +76,7 @@ struct BundleManifest {
   std::uint64_t seed = 0;
   // Corpus.
   std::string corpus_dir, transcripts_sha256;
+  std::string corpus_source = "unrecorded";  // Corpus::source; absent in older manifests
   std::size_t participant_count = 0;
   long long mci = 0;
   std::string catalogue_sha256;

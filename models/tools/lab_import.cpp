@@ -10,7 +10,7 @@ namespace {
 
 struct ImportArgs {
   std::vector<std::string> inputs;
-  std::string out, labels, speakers, pattern, catalogue;
+  std::string out, labels, speakers, pattern, catalogue, source = "unrecorded";
   bool skip_bad = false, verbatim = false, json = false;
   double threshold = QuestionMapperOptions{}.threshold;
 };
@@ -23,6 +23,7 @@ int RunImport(const ImportArgs& a) {
   o.labels_path = a.labels;
   o.participant_pattern = a.pattern;
   o.skip_bad = a.skip_bad;
+  o.source = a.source;
   o.chat.verbatim = a.verbatim;
   o.mapper.threshold = a.threshold;
   if (!a.speakers.empty()) {
@@ -78,6 +79,10 @@ LabCommand AddImportCommand(CLI::App* app, const std::string* catalogue) {
                   "regex whose first group of a CHAT file stem is the participant id");
   imp->add_option("--threshold", ia->threshold, "question-mapping similarity threshold")
       ->check(CLI::Range(0.0, 1.0));
+  imp->add_option("--source", ia->source,
+                  "what the transcripts are: synthetic, real or unrecorded (default); recorded in "
+                  "the report and in bundles trained on the corpus")
+      ->check(CLI::IsMember({"synthetic", "real", "unrecorded"}));
   imp->add_flag("--skip-bad", ia->skip_bad, "skip bad lines and report them instead of failing");
   imp->add_flag("--verbatim", ia->verbatim, "CHAT: keep retraced words and original forms");
   imp->add_flag("--json", ia->json, "print the import report as JSON");

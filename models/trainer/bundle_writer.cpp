@@ -223,6 +223,7 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->seed = po.seed;
   m->corpus_dir = corpus_dir;
   m->transcripts_sha256 = corpus_in.transcripts_sha256;
+  m->corpus_source = corpus_in.source;
   m->participant_count = t.corpus.participants.size();
   m->mci = std::count_if(t.corpus.participants.begin(), t.corpus.participants.end(),
                          [](const auto& p) { return p.label == 1; });

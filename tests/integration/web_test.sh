@@ -21,7 +21,7 @@ for need in node /usr/bin/chromium "$SRC/client/web/node_modules/playwright-core
 done
 "$BIN/screener-lab" synth --participants 10 --mci-fraction 0.4 --seed 3 --out "$TMP/raw" >/dev/null
 "$BIN/screener-lab" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/labels.csv" \
-  --out "$TMP/c" >/dev/null
+  --source synthetic --out "$TMP/c" >/dev/null
 "$BIN/screener-lab" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --episodes 2 \
   --simulator-hidden 16 --dqn-hidden 16 --quiet >/dev/null
 rm -rf "$ART"

@@ -95,7 +95,7 @@ export interface PolicyScore {
 export interface Model {
   bundle_id: string;
   created?: string;
-  corpus?: { dir?: string; participants?: number; mci?: number };
+  corpus?: { dir?: string; participants?: number; mci?: number; source?: "synthetic" | "real" | "unrecorded" };
   participants?: { id: string; label?: string }[];
   environment?: { max_turns?: number };
   stop_rule?: { confidence?: number; min_answers?: number };

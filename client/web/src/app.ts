@@ -9,7 +9,7 @@ import { askable, categoryLabel, grouped } from "./catalogue.js";
 import { renderChart, type ChartPoint } from "./chart.js";
 import { clinicianKey, DraftStore, type Draft } from "./drafts.js";
 import { IdleTimer } from "./idle.js";
-import { explain } from "./messages.js";
+import { explain, sourceText } from "./messages.js";
 import { hasPlaceholder, wordQuestion } from "./slots.js";
 import { exportLines } from "./transcript.js";
 
@@ -117,7 +117,8 @@ function renderModel(m: Model): void {
   const dl = $("model-facts");
   dl.replaceChildren();
   const c = m.corpus ?? {};
-  fact(dl, "Trained on", `${c.participants ?? "?"} people (${c.mci ?? "?"} with MCI), corpus "${c.dir ?? "?"}"; whether it is synthetic or real is not recorded in the model`);
+  fact(dl, "Trained on", `${c.participants ?? "?"} people (${c.mci ?? "?"} with MCI), corpus "${c.dir ?? "?"}"`);
+  fact(dl, "Training data", sourceText(c.source));
   const p = m.policy ?? {};
   const served = (p.scores ?? []).find((s) => s.policy === p.served);
   fact(dl, "Question policy", `${p.served ?? "?"}, chosen on held-out folds (${p.protocol ?? "?"} protocol)`);

@@ -49,3 +49,10 @@ function conflict(e: ApiError): string {
       return `The server refused this: ${e.detail}.`;
   }
 }
+
+// What a bundle's training corpus is, from its manifest's corpus.source.
+export function sourceText(source: string | undefined): string {
+  if (source === "synthetic") return "synthetic conversations (generated, not real people): figures show that the method works, not how it screens real patients";
+  if (source === "real") return "real transcripts";
+  return "not recorded (the corpus was imported without --source)";
+}

@@ -219,6 +219,27 @@ TEST(LoadCorpus, PairsQuestionsWithResponses) {
   EXPECT_FALSE(corpus->participants[1].label.has_value());
 }
 
+TEST(LoadCorpus, ReadsTheSourceTheImportRecorded) {
+  auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
+  ASSERT_TRUE(cat.ok());
+  testing::TempDir dir;
+  WriteText(
+      dir.File("transcripts.jsonl"),
+      FormatTranscriptLine({"P1", "P1-C1", 1, Speaker::kInterviewer, "hi", cat->question(0).id}) +
+          "\n");
+  EXPECT_EQ(LoadCorpus(dir.path(), *cat)->source, "unrecorded");  // no report
+  WriteText(dir.File("import-report.json"), R"({"format":"screener-import-report"})");
+  EXPECT_EQ(LoadCorpus(dir.path(), *cat)->source, "unrecorded");  // a report without it
+  WriteText(dir.File("import-report.json"), R"({"source":"synthetic"})");
+  EXPECT_EQ(LoadCorpus(dir.path(), *cat)->source, "synthetic");
+  WriteText(dir.File("import-report.json"), R"({"source":"probably real"})");
+  auto bad = LoadCorpus(dir.path(), *cat);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("import-report.json: \"source\" must be"));
+  WriteText(dir.File("import-report.json"), "[1,2");
+  EXPECT_FALSE(LoadCorpus(dir.path(), *cat).ok());
+}
+
 TEST(LoadCorpus, RefusesUnmappedInterviewerLines) {
   auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
   ASSERT_TRUE(cat.ok());

@@ -322,6 +322,7 @@ async function main() {
     await wrongToken(page);
     await signIn(page, token);
     check("the right token signs in", await visible(page, "#view-home"));
+    check("the model card says the training data is synthetic", /synthetic conversations/.test(await page.textContent("#model-facts")));
     await shot(page, "home");
     await axeCheck(page, "home");
     await simulatedScreening(page);

@@ -4,7 +4,7 @@ import { ApiError, type SessionDetail } from "../../src/api.js";
 import { askable, grouped } from "../../src/catalogue.js";
 import { project } from "../../src/chart.js";
 import { IdleTimer, type Clock } from "../../src/idle.js";
-import { explain } from "../../src/messages.js";
+import { explain, sourceText } from "../../src/messages.js";
 import { exportLines } from "../../src/transcript.js";
 
 const qs = [
@@ -60,4 +60,11 @@ test("the idle timer fires once after the limit without activity", () => {
   now = 211_000; tick!();
   assert.equal(fired, 1);
   assert.equal(tick, null, "stopped after firing");
+});
+
+test("the training data is named as the manifest records it, never guessed", () => {
+  assert.match(sourceText("synthetic"), /^synthetic/);
+  assert.equal(sourceText("real"), "real transcripts");
+  assert.match(sourceText(undefined), /not recorded/);
+  assert.match(sourceText("unrecorded"), /not recorded/);
 });
