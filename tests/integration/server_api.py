@@ -300,8 +300,37 @@ check("admin sees every session", s == 200 and b["session_id"] == sid)
 schema_ok("session detail", b, "SessionDetail")
 check("transcript has turn 1", len(b["transcript"]) == 1 and b["transcript"][0]["turn"] == 1)
 
+# A clinician's question instead of the suggestion: stored with who chose it
+# and the text asked; the same question again is not askable.
+s, qs, _ = call(srv, "GET", "/v1/questions", token=A)
+s, n, _ = call(srv, "GET", f"/v1/sessions/{sid}/next-question", token=A)
+masked = set(n.get("masked_categories", [])) | {"greetings", "goodbye"}
+pick = next(q for q in qs["questions"]
+            if q["category"] not in masked and q["id"] != n["question"]["id"])
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 2, "question_id": pick["id"], "chosen_by": "clinician",
+                     "question_text": "asked in my own words", "response_text": "we had a dog"})
+check("a clinician's question is accepted", s == 200, str(b))
+schema_ok("turn after a clinician's question", b, "TurnResult")
+check("the agent goes on from there", b["next_question"]["done"]
+      or b["next_question"]["question"]["id"] != pick["id"])
+s, d, _ = call(srv, "GET", f"/v1/sessions/{sid}", token=A)
+schema_ok("session detail with a clinician's question", d, "SessionDetail")
+check("the transcript says who chose and what was asked",
+      d["transcript"][1]["chosen_by"] == "clinician"
+      and d["transcript"][1]["question_text"] == "asked in my own words"
+      and d["transcript"][0]["chosen_by"] == "agent", str(d["transcript"]))
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 3, "question_id": pick["id"], "chosen_by": "clinician",
+                     "response_text": "again"})
+problem("a question already asked", s, b, 409, "question-not-askable")
+s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+               body={"turn": 3, "question_id": pick["id"], "chosen_by": "nurse",
+                     "response_text": "x"})
+problem("an unknown chooser", s, b, 400)
+
 # Finish the live session.
-turn = 2
+turn = 3
 while True:
     s, n, _ = call(srv, "GET", f"/v1/sessions/{sid}/next-question", token=A)
     if n["done"]:
@@ -326,6 +355,8 @@ problem("end twice", s, b, 409, "session-ended")
 with sqlite3.connect(DB) as db:
     row = db.execute("SELECT episode_json FROM episodes WHERE session_id=?", (sid,)).fetchone()
 check("episode stored", row is not None and json.loads(row[0])["session_id"] == sid)
+check("the episode says who chose each question",
+      [t["chosen_by"] for t in json.loads(row[0])["turns"]][:2] == ["agent", "clinician"])
 
 # ---------------------------------------------------------------- simulated sessions, pagination
 sim_ids = []

@@ -223,15 +223,20 @@ async function restartMidSession(page, server, port) {
   check("the retry succeeds after the restart", (await page.textContent("#iv-progress")) !== before && (await page.inputValue("#answer")) === "");
 }
 
+async function answerToTheEnd(page) {
+  for (let i = 0; await page.isVisible("#view-interview"); ++i) await answer(page, kAnswers[i % kAnswers.length]);
+}
+
+// A fresh scripted live session of 35 questions: the time from "submit" to
+// the next question shown, for every turn.
 async function latency(page) {
+  check("the latency session starts", await startLive(page, "latency-35", 35));
   await page.evaluate(() => (globalThis.screenerTimings.length = 0));
-  for (let i = 0; ; ++i) {
-    if (!(await page.isVisible("#view-interview"))) break;
-    await answer(page, kAnswers[i % kAnswers.length]);
-  }
+  await answerToTheEnd(page);
   const ms = await page.evaluate(() => [...globalThis.screenerTimings]);
   const p50 = percentile(ms, 0.5);
   const p95 = percentile(ms, 0.95);
+  check("the latency session asked 35 questions after the greeting", ms.length === 35, `${ms.length} timed turns`);
   check("submit-to-next-question p95 under 100 ms", p95 < 100, `p50 ${p50.toFixed(1)} ms, p95 ${p95.toFixed(1)} ms over ${ms.length}`);
   return { turns: ms.length, p50_ms: p50, p95_ms: p95 };
 }
@@ -328,8 +333,9 @@ async function main() {
     await simulatedScreening(page);
     const picked = await liveScreening(page);
     await restartMidSession(page, server, port);
-    measures.latency = await latency(page);
+    await answerToTheEnd(page);
     await summaryAndExport(page, picked);
+    measures.latency = await latency(page);
     await keyboardOnly(page);
     await zoomAndTablet(browser, origin, token);
     check("no request to any host but the server", foreign.length === 0, foreign.slice(0, 3).join(", "));
