@@ -90,11 +90,15 @@ NextQuestion ScreeningSession::Next() const {
   return n;
 }
 
+Status ScreeningSession::CheckIndex(std::size_t question) const {
+  if (question < catalogue_->size()) return Status::Ok();
+  return Status::InvalidArgument("question index " + std::to_string(question) +
+                                 " is outside the catalogue");
+}
+
 Status ScreeningSession::CheckAskable(std::size_t question) const {
   if (done()) return Status::FailedPrecondition("the screening is finished");
-  if (question >= catalogue_->size())
-    return Status::InvalidArgument("question index " + std::to_string(question) +
-                                   " is outside the catalogue");
+  SCREENER_RETURN_IF_ERROR(CheckIndex(question));
   const NextQuestion n = Next();
   if (question == n.question) return Status::Ok();
   const std::string id = catalogue_->question(question).id;
@@ -123,9 +127,7 @@ Result<std::vector<float>> ScreeningSession::ResponseVector(std::size_t question
   std::vector<float> v(dim);
   if (simulated()) {
     if (done()) return Status::FailedPrecondition("the screening is finished");
-    if (question >= catalogue_->size())
-      return Status::InvalidArgument("question index " + std::to_string(question) +
-                                     " is outside the catalogue");
+    SCREENER_RETURN_IF_ERROR(CheckIndex(question));
     bundle_->participants[static_cast<std::size_t>(options_.simulator)].simulator.Predict(question,
                                                                                           v.data());
     return v;

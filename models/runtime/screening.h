@@ -158,7 +158,8 @@ class ScreeningSession {
   ScreeningOptions options_;
   ScreeningPrediction PredictionOf(const EvidenceState& state, int streak, int tau) const;
   NextQuestion Choose() const;
-  std::optional<EvidenceState> state_;  // the answers so far (always set after Start)
+  Status CheckIndex(std::size_t question) const;  // kInvalidArgument outside the catalogue
+  std::optional<EvidenceState> state_;            // the answers so far (always set after Start)
   std::vector<std::size_t> asked_;
   int answered_ = 0;
   int streak_ = 0, tau_ = 0;

@@ -115,6 +115,38 @@ TEST_F(ScreeningTest, LiveSessionStartsWithTheGreetingAndEndsWithinTheBudget) {
             StatusCode::kFailedPrecondition);
 }
 
+TEST_F(ScreeningTest, AnotherAskableQuestionIsAnsweredAndTheNextChosenFromThere) {
+  ScreeningOptions o;
+  o.simulator = 0;
+  auto s = ScreeningSession::Start(*bundle_, *catalogue_, o);
+  ASSERT_TRUE(s.ok());
+  const std::size_t dim = bundle_->encoder->dim();
+  ASSERT_TRUE(s->Apply(s->Next().question, *s->ResponseVector("")).ok());
+  const std::size_t suggested = s->Next().question;
+  const std::vector<unsigned char> allowed = [&] {
+    std::vector<unsigned char> m(catalogue_->size(), 0);
+    for (std::size_t q = 0; q < m.size(); ++q) m[q] = s->CheckAskable(q).ok() ? 1 : 0;
+    return m;
+  }();
+  std::size_t other = catalogue_->size();
+  for (std::size_t q = 0; q < allowed.size() && other == catalogue_->size(); ++q)
+    if (allowed[q] && q != suggested) other = q;
+  ASSERT_LT(other, catalogue_->size());
+  // The simulator answers the question asked, not the suggestion.
+  std::vector<float> expected(dim);
+  bundle_->participants[0].simulator.Predict(other, expected.data());
+  auto v = s->ResponseVector(other, "");
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(*v, expected);
+  ASSERT_TRUE(s->Apply(other, *v).ok());
+  EXPECT_EQ(s->asked().back(), other);
+  EXPECT_NE(s->Next().question, other);  // never asked twice
+  EXPECT_EQ(s->CheckAskable(other).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s->CheckAskable(catalogue_->goodbye_index()).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s->CheckAskable(catalogue_->size()).code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(s->CheckAskable(s->Next().question).ok());
+}
+
 TEST_F(ScreeningTest, RejectsAnAnswerToAnotherQuestionAndBadInput) {
   auto s = ScreeningSession::Start(*bundle_, *catalogue_, {});
   ASSERT_TRUE(s.ok());
