@@ -4,6 +4,10 @@ project(screener VERSION 0.1.0 LANGUAGES CXX)
 # Options ---------------------------------------------------------------------
 option(SCREENER_BUILD_TESTS "Build unit and integration tests" ON)
 option(SCREENER_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench" ON)
+# The fuzz build (scripts/fuzz, docs/reliability.md): clang only, every object
+# with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage;
+# builds only the libraries without libtorch and the harnesses in tests/fuzz.
+option(SCREENER_FUZZ "Build only the libFuzzer harnesses (tests/fuzz); needs clang" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,6 +18,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(SCREENER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SCREENER_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(SCREENER_BUILD_TESTS OFF)
+  set(SCREENER_BUILD_BENCHMARKS OFF)
+  # Any UB report aborts, so libFuzzer keeps the input as a crash.
+  add_compile_options(-g -fno-omit-frame-pointer -fsanitize=address,undefined
+                      -fno-sanitize-recover=all -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where the product's data files live (catalogue, migrations, schemas).
 set(SCREENER_SCHEMA_DIR ${CMAKE_SOURCE_DIR}/schema)
@@ -49,6 +64,11 @@ find_package(SQLite3 REQUIRED)
 add_subdirectory(common)
 add_subdirectory(models)
 add_subdirectory(server)
+if(SCREENER_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(client)
 
 if(SCREENER_BUILD_TESTS)

@@ -305,7 +305,7 @@ bool FastParseTranscriptLine(std::string_view s, TranscriptLine* out) {
 }
 
 // Checks that the labels file `text` read from `path` is non-empty UTF-8.
-Status CheckLabelsText(const std::string& path, const std::string& text) {
+Status CheckLabelsText(const std::string& path, std::string_view text) {
   if (text.empty()) return Status::InvalidArgument(path + ": empty labels file");
   std::size_t bad = 0;
   if (!IsValidUtf8(text, &bad))
@@ -384,20 +384,20 @@ std::string FormatTranscriptLine(const TranscriptLine& line) {
   return out;
 }
 
-Result<std::map<std::string, Label>> ReadLabels(
-    const std::string& path, std::vector<std::pair<std::size_t, std::string>>* skipped_rows) {
-  SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+Result<std::map<std::string, Label>> ParseLabels(
+    std::string_view text, const std::string& source,
+    std::vector<std::pair<std::size_t, std::string>>* skipped_rows) {
   std::map<std::string, Label> labels;
-  SCREENER_RETURN_IF_ERROR(CheckLabelsText(path, text));
+  SCREENER_RETURN_IF_ERROR(CheckLabelsText(source, text));
   std::size_t pos = 0, line_no = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + pos, end - pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
     pos = end + 1;
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    const std::string where = source + ":" + std::to_string(line_no) + ": ";
     if (line_no == 1) {
       SCREENER_RETURN_IF_ERROR(CheckLabelsHeader(line, where));
       continue;
@@ -410,8 +410,14 @@ Result<std::map<std::string, Label>> ReadLabels(
     skipped_rows->emplace_back(line_no, problem);
   }
   if (labels.empty() && (!skipped_rows || skipped_rows->empty()))
-    return Status::InvalidArgument(path + ": no labels after the header");
+    return Status::InvalidArgument(source + ": no labels after the header");
   return labels;
+}
+
+Result<std::map<std::string, Label>> ReadLabels(
+    const std::string& path, std::vector<std::pair<std::size_t, std::string>>* skipped_rows) {
+  SCREENER_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  return ParseLabels(text, path, skipped_rows);
 }
 
 std::string FormatLabels(const std::map<std::string, Label>& labels) {

@@ -60,6 +60,11 @@ std::string FormatTranscriptLine(const TranscriptLine& line);
 Result<std::map<std::string, Label>> ReadLabels(
     const std::string& path,
     std::vector<std::pair<std::size_t, std::string>>* skipped_rows = nullptr);
+// As ReadLabels, on the file's contents; `source` (a path) names them in
+// errors ("source:line: problem").
+Result<std::map<std::string, Label>> ParseLabels(
+    std::string_view text, const std::string& source,
+    std::vector<std::pair<std::size_t, std::string>>* skipped_rows = nullptr);
 // CSV text of labels (header + one row per participant, sorted by id).
 std::string FormatLabels(const std::map<std::string, Label>& labels);
 

@@ -1,6 +1,14 @@
 # The models layers (docs/architecture.md). libtorch is linked only by
 # torchscript, learn, trainer, eval and tools; text, cohort, agent and
 # runtime are plain C++ (what the server and the client link).
+if(SCREENER_FUZZ)
+  # The fuzz build links no libtorch: only the plain C++ layers the server uses.
+  find_library(FASTTEXT_LIBRARY NAMES fasttext REQUIRED)
+  add_subdirectory(text)
+  add_subdirectory(agent)
+  add_subdirectory(runtime)
+  return()
+endif()
 find_package(Torch REQUIRED)
 find_library(LIBLINEAR_LIBRARY NAMES linear REQUIRED)
 find_library(FASTTEXT_LIBRARY NAMES fasttext REQUIRED)
