@@ -169,6 +169,18 @@ TEST(Labels, ErrorsNameFileAndLine) {
   }
 }
 
+TEST(Labels, ParsesTextAsReadLabelsReadsTheFile) {
+  std::vector<std::pair<std::size_t, std::string>> skipped;
+  auto labels = ParseLabels("participant,label\nP1,MCI\nP1,NL\nP2,NL\n", "mem", &skipped);
+  ASSERT_TRUE(labels.ok()) << labels.status().ToString();
+  EXPECT_EQ(labels->size(), 2u);
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].first, 3u);
+  auto strict = ParseLabels("participant,label\nP1,AD\n", "mem");
+  ASSERT_FALSE(strict.ok());
+  EXPECT_THAT(strict.status().message(), HasSubstr("mem:2: unknown label"));
+}
+
 TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporaries) {
   testing::TempDir dir;
   ASSERT_TRUE(WriteFileAtomically(dir.File("a.txt"), "first").ok());
