@@ -71,7 +71,7 @@ Status ParseCatalogueDocument(std::string_view json_text, const std::string& src
                               nlohmann::json* doc) {
   try {
     *doc = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     return CatalogueError(src, std::string("not valid JSON: ") + e.what());
   }
   if (!doc->is_object()) return CatalogueError(src, "top level must be an object");

@@ -318,7 +318,7 @@ Status ParseCategoriesDocument(std::string_view json_text, const std::string& sr
     nlohmann::json doc;
     try {
       doc = nlohmann::json::parse(json_text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range (1e400)
       return fail(std::string("not valid JSON: ") + e.what());
     }
     std::string err = CheckCategoriesHeader(doc);

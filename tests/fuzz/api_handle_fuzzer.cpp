@@ -2,7 +2,7 @@
 // headers, body) through server/api.h Api::Handle (route table, JSON, the
 // screening service) over a temp-file SQLite store (under /dev/shm when
 // present) and a tiny bundle ($SCREENER_FUZZ_BUNDLE, default
-// tests/fuzz/bundle, written by scripts/fuzz with screener-lab).
+// tests/fuzz/bundle, written by `scripts/fuzz --bundle`).
 //
 // Input: "METHOD TARGET\n", then "name: value\n" header lines up to an empty
 // line, then the body. In header values "$TOKEN" is a clinician's token and
@@ -102,7 +102,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
                        "catalogue");
   w->bundle = OrDie(LoadBundle(bundle_dir ? bundle_dir : SCREENER_SOURCE_DIR "/tests/fuzz/bundle",
                                w->catalogue),
-                    "bundle (scripts/fuzz writes it)");
+                    "bundle (scripts/fuzz --bundle rewrites it)");
   StoreOptions so;
   so.synchronous_full = false;
   w->store = OrDie(Store::Open(w->dir + "/db.sqlite", so), "store");

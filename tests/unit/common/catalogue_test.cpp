@@ -147,6 +147,16 @@ TEST(CatalogueValidation, RejectsMalformedJson) {
   EXPECT_THAT(cat.status().message(), HasSubstr("broken.json: not valid JSON"));
 }
 
+// Found by tests/fuzz/catalogue_fuzzer.cpp: nlohmann-json throws out_of_range,
+// not parse_error, for a number beyond double; it escaped as an exception.
+TEST(CatalogueValidation, RejectsAnOutOfRangeNumberAsInvalidJson) {
+  auto cat = QuestionCatalogue::FromJson("{\"format\": \"screener-questions\", \"version\": 1e400}",
+                                         "huge.json");
+  ASSERT_FALSE(cat.ok());
+  EXPECT_EQ(cat.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(cat.status().message(), HasSubstr("huge.json: not valid JSON"));
+}
+
 TEST(CatalogueLoad, MissingFileIsNotFound) {
   auto cat = QuestionCatalogue::Load("/nonexistent/questions.json");
   ASSERT_FALSE(cat.ok());
