@@ -60,7 +60,9 @@ class Reader {
  private:
   bool Raw(void* dst, std::size_t n) {
     if (!ok_ || bytes_.size() - pos_ < n) return ok_ = false;
-    std::memcpy(dst, bytes_.data() + pos_, n);
+    // An empty vector's data() may be null, and memcpy(nullptr, ..., 0) is
+    // undefined (found by tests/fuzz/binary_readers_fuzzer.cpp).
+    if (n > 0) std::memcpy(dst, bytes_.data() + pos_, n);
     pos_ += n;
     return true;
   }

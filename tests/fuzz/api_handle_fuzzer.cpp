@@ -98,11 +98,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   std::filesystem::create_directories(w->dir);
   std::atexit([] { std::filesystem::remove_all(g_world->dir); });
   const char* bundle_dir = std::getenv("SCREENER_FUZZ_BUNDLE");
-  w->catalogue = OrDie(QuestionCatalogue::Load(SCREENER_SOURCE_DIR "/schema/questions.json"),
-                       "catalogue");
-  w->bundle = OrDie(LoadBundle(bundle_dir ? bundle_dir : SCREENER_SOURCE_DIR "/tests/fuzz/bundle",
-                               w->catalogue),
-                    "bundle (scripts/fuzz --bundle rewrites it)");
+  w->catalogue =
+      OrDie(QuestionCatalogue::Load(SCREENER_SOURCE_DIR "/schema/questions.json"), "catalogue");
+  w->bundle = OrDie(
+      LoadBundle(bundle_dir ? bundle_dir : SCREENER_SOURCE_DIR "/tests/fuzz/bundle", w->catalogue),
+      "bundle (scripts/fuzz --bundle rewrites it)");
   StoreOptions so;
   so.synchronous_full = false;
   w->store = OrDie(Store::Open(w->dir + "/db.sqlite", so), "store");

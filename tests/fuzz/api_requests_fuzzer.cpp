@@ -23,14 +23,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace screener::api;
   if (size == 0) return 0;
   const std::string_view body = screener::fuzz::AsText(data + 1, size - 1);
-  static constexpr std::string_view kTypes[] = {"application/json",
-                                                "application/json; charset=utf-8",
-                                                "APPLICATION/JSON", "text/plain", ""};
+  static constexpr std::string_view kTypes[] = {
+      "application/json", "application/json; charset=utf-8", "APPLICATION/JSON", "text/plain", ""};
   const std::string_view type = kTypes[(data[0] >> 2) % std::size(kTypes)];
   switch (data[0] % 3) {
-    case 0: CheckRoundTrip(ParseCreateSessionRequest, body, type); break;
-    case 1: CheckRoundTrip(ParseTurnRequest, body, type); break;
-    default: CheckRoundTrip(ParseEndSessionRequest, body, type); break;
+    case 0:
+      CheckRoundTrip(ParseCreateSessionRequest, body, type);
+      break;
+    case 1:
+      CheckRoundTrip(ParseTurnRequest, body, type);
+      break;
+    default:
+      CheckRoundTrip(ParseEndSessionRequest, body, type);
+      break;
   }
   return 0;
 }

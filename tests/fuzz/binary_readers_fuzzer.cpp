@@ -78,11 +78,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string_view bytes = fuzz::AsText(data + 1, size - 1);
   switch (data[0] % 5) {
-    case 0: Fuzz<ResponseScaler>(bytes); break;
-    case 1: Fuzz<MciScorer>(bytes); break;
-    case 2: Fuzz<QPolicy>(bytes); break;
-    case 3: Fuzz<UserSimulator>(bytes); break;
-    default: Fuzz<AnswerModel>(bytes); break;
+    case 0:
+      Fuzz<ResponseScaler>(bytes);
+      break;
+    case 1:
+      Fuzz<MciScorer>(bytes);
+      break;
+    case 2:
+      Fuzz<QPolicy>(bytes);
+      break;
+    case 3:
+      Fuzz<UserSimulator>(bytes);
+      break;
+    default:
+      Fuzz<AnswerModel>(bytes);
+      break;
   }
   return 0;
 }

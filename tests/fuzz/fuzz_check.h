@@ -8,12 +8,12 @@
 
 // Aborts (a libFuzzer crash, input kept) when `cond` is false: a harness's
 // property check, beyond the sanitizers' own.
-#define SCREENER_FUZZ_CHECK(cond)                                                  \
-  do {                                                                             \
-    if (!(cond)) {                                                                 \
+#define SCREENER_FUZZ_CHECK(cond)                                                        \
+  do {                                                                                   \
+    if (!(cond)) {                                                                       \
       std::fprintf(stderr, "%s:%d: fuzz check failed: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                \
-    }                                                                              \
+      std::abort();                                                                      \
+    }                                                                                    \
   } while (0)
 
 namespace screener::fuzz {

@@ -13,8 +13,9 @@ using namespace screener;
 
 const WordpieceTokenizer& FixedTokenizer() {
   static const WordpieceTokenizer t = *WordpieceTokenizer::FromTokens(
-      {"[PAD]", "[UNK]", "[CLS]", "[SEP]", "un", "##aff", "##able", "the", "boy", "cookie",
-       "##s", ",", ".", "!", "'", "s", "il", "cafe", "é", "ł", "a", "##a", "中"});
+      {"[PAD]", "[UNK]",  "[CLS]", "[SEP]", "un", "##aff", "##able", "the",
+       "boy",   "cookie", "##s",   ",",     ".",  "!",     "'",      "s",
+       "il",    "cafe",   "é",     "ł",     "a",  "##a",   "中"});
   return t;
 }
 
