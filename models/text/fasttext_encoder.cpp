@@ -132,8 +132,15 @@ Status ReadFasttextArgs(ByteCursor& c, std::size_t total, FasttextArgsFields* ou
   return Status::Ok();
 }
 
+// Counts at or above this break libfasttext's Huffman tree (its sentinel).
+constexpr std::int64_t kMaxFasttextCount = 1000000000000000LL;
+
 // Dictionary::save: consistent sizes, not pruned, words then labels, each
-// with a positive count. Sets `nwords`.
+// with a count in [1, kMaxFasttextCount) and sorted by count, most frequent
+// first (as Dictionary::threshold writes them). The hierarchical softmax
+// builds its Huffman tree assuming that order: unsorted counts made
+// HierarchicalSoftmaxLoss::buildTree loop on a cycle until memory ran out
+// (found by tests/fuzz/fasttext_bin_fuzzer.cpp). Sets `nwords`.
 Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t bucket,
                               std::int32_t* nwords) {
   std::int32_t size = 0, nlabels = 0;
@@ -149,6 +156,7 @@ Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t buc
     return UnusableModel("more labels than hash buckets (" + std::to_string(nlabels) + " > " +
                          std::to_string(bucket) + ")");
   if (pruneidx_size >= 0) return UnusableModel("a pruned (quantized) dictionary");
+  std::int64_t previous = kMaxFasttextCount;
   for (std::int32_t i = 0; i < size; ++i) {
     std::string_view word;
     std::int64_t count = 0;
@@ -158,7 +166,13 @@ Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t buc
     const std::int8_t expected = i < *nwords ? 0 : 1;  // words first, then labels
     if (type != expected)
       return UnusableModel("dictionary entry " + std::to_string(i) + " has bad type");
-    if (count < 1) return UnusableModel("dictionary entry " + std::to_string(i) + " has count < 1");
+    if (i == *nwords) previous = kMaxFasttextCount;  // labels are sorted on their own
+    if (count < 1 || count >= kMaxFasttextCount)
+      return UnusableModel("dictionary entry " + std::to_string(i) + " has count out of range");
+    if (count > previous)
+      return UnusableModel("dictionary entry " + std::to_string(i) +
+                           " is not sorted by count (more frequent than the entry before it)");
+    previous = count;
   }
   return Status::Ok();
 }

@@ -276,6 +276,28 @@ TEST_F(FasttextEncoderTest, CorruptFieldsAreRejected) {
   EXPECT_THAT(LoadStatus(p).message(), HasSubstr("non-finite"));
 }
 
+// Found by tests/fuzz/fasttext_bin_fuzzer.cpp: a dictionary whose counts are
+// not sorted (most frequent first) made libfasttext's hierarchical-softmax
+// tree loop until memory ran out; counts >= 1e15 break it too.
+TEST_F(FasttextEncoderTest, UnsortedOrHugeDictionaryCountsAreRejected) {
+  auto bytes = ReadFile(bin_);
+  ASSERT_TRUE(bytes.ok());
+  // Dictionary entries start after magic, version, args (56 bytes) and the
+  // dictionary header (28 bytes): word '\0', int64 count, int8 type.
+  const std::size_t entry0 = 8 + 56 + 28;
+  const std::size_t count0 = bytes->find('\0', entry0) + 1;
+  const std::size_t count1 = bytes->find('\0', count0 + 9) + 1;
+  const std::string p = dir_->File("counts.bin");
+  auto patched = [&](std::size_t offset, std::int64_t value) {
+    std::string b = *bytes;
+    std::memcpy(b.data() + offset, &value, sizeof(value));
+    WriteBytes(p, b);
+    return LoadStatus(p);
+  };
+  EXPECT_THAT(patched(count1, 999999999999999LL).message(), HasSubstr("not sorted by count"));
+  EXPECT_THAT(patched(count0, 1000000000000000LL).message(), HasSubstr("count out of range"));
+}
+
 // ---------------------------------------------------------------- training input
 
 TEST(FasttextEncoderTrain, RejectsBadOptionsAndTexts) {
