@@ -29,9 +29,18 @@ double Entropy(double p) {
   return -p * std::log(p) - (1.0 - p) * std::log(1.0 - p);
 }
 
-bool AllFinite(const std::vector<double>& v) {
+// Bounds far outside any trained model (the trainer floors variances at
+// 1e-6) that keep every score, log-odds and P(MCI) finite for any float
+// answer. Without them, finite but extreme values (a question mean of 1e51
+// over an sd of 1e-309) gave P(MCI) = NaN (found by
+// tests/fuzz/binary_readers_fuzzer.cpp).
+constexpr double kMaxMagnitude = 1e9;
+constexpr double kMinSd = 1e-4;
+constexpr double kMinNoiseVar = 1e-7;
+
+bool AllWithin(const std::vector<double>& v, double lo, double hi) {
   for (double x : v)
-    if (!std::isfinite(x)) return false;
+    if (!(x >= lo && x <= hi)) return false;  // NaN fails too
   return true;
 }
 
@@ -47,17 +56,18 @@ Status CheckSizes(const AnswerModel::Parameters& p) {
 }
 
 Status CheckValues(const AnswerModel::Parameters& p) {
-  for (const auto* v : {&p.question_mean, &p.question_sd, &p.direction, &p.class_mean[0],
-                        &p.class_mean[1], &p.noise_var})
-    if (!AllFinite(*v)) return Status::InvalidArgument("answer model: non-finite parameter");
-  for (double sd : p.question_sd)
-    if (!(sd > 0)) return Status::InvalidArgument("answer model: question sd must be > 0");
-  for (double v : p.noise_var)
-    if (!(v > 0)) return Status::InvalidArgument("answer model: noise variance must be > 0");
-  if (!(p.person_var >= 0) || !std::isfinite(p.person_var))
-    return Status::InvalidArgument("answer model: person variance must be finite and >= 0");
-  for (double x : {p.prior_log_odds, p.calibration_a, p.calibration_b})
-    if (!std::isfinite(x)) return Status::InvalidArgument("answer model: non-finite scalar");
+  constexpr double kMax = kMaxMagnitude;
+  for (const auto* v : {&p.question_mean, &p.direction, &p.class_mean[0], &p.class_mean[1]})
+    if (!AllWithin(*v, -kMax, kMax))
+      return Status::InvalidArgument("answer model: a mean or weight is not finite or beyond 1e9");
+  if (!AllWithin(p.question_sd, kMinSd, kMax))
+    return Status::InvalidArgument("answer model: question sd must be in [1e-4, 1e9]");
+  if (!AllWithin(p.noise_var, kMinNoiseVar, kMax))
+    return Status::InvalidArgument("answer model: noise variance must be in [1e-7, 1e9]");
+  if (!AllWithin({p.person_var}, 0.0, kMax))
+    return Status::InvalidArgument("answer model: person variance must be in [0, 1e9]");
+  if (!AllWithin({p.prior_log_odds, p.calibration_a, p.calibration_b}, -kMax, kMax))
+    return Status::InvalidArgument("answer model: a scalar is not finite or beyond 1e9");
   return Status::Ok();
 }
 

@@ -86,6 +86,33 @@ TEST(AnswerModelTest, SerializeRoundTripsAndRefusesDamage) {
   EXPECT_EQ(AnswerModel::Deserialize("garbage").status().code(), StatusCode::kCorruption);
 }
 
+// Found by tests/fuzz/binary_readers_fuzzer.cpp: finite but extreme
+// parameters (a mean of 1e51 over an sd of 1e-309) overflowed the score and
+// gave P(MCI) = NaN; Create refuses them.
+TEST(AnswerModelTest, CreateRefusesParametersThatOverflow) {
+  AnswerModel::Parameters p = TwoQuestions();
+  p.question_mean[0] = -1.8e51;
+  p.question_sd[0] = 1e-309;
+  EXPECT_EQ(AnswerModel::Create(p).status().code(), StatusCode::kInvalidArgument);
+  p = TwoQuestions();
+  p.noise_var[0] = 1e-300;
+  EXPECT_EQ(AnswerModel::Create(p).status().code(), StatusCode::kInvalidArgument);
+  p = TwoQuestions();
+  p.calibration_a = 1e300;
+  EXPECT_EQ(AnswerModel::Create(p).status().code(), StatusCode::kInvalidArgument);
+  // At the bounds, any float answer still gives a probability.
+  p = TwoQuestions();
+  p.question_mean[0] = -1e9;
+  p.question_sd[0] = 1e-4;
+  p.direction[0] = 1e9;
+  auto m = AnswerModel::Create(p);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  const float huge = 3.4e38f;
+  const double s = m->Score(0, &huge);
+  const double prob = m->ProbabilityMci(m->Add(m->Add({}, 0, s), 0, s));
+  EXPECT_TRUE(prob >= 0.0 && prob <= 1.0) << prob;
+}
+
 TEST(AnswerModelTest, CreateRefusesBadParameters) {
   AnswerModel::Parameters p = TwoQuestions();
   p.noise_var[1] = 0.0;
