@@ -392,7 +392,7 @@ Result<Lexicon> ParseLexicon(std::string_view json_text, std::string_view source
   Json doc;
   try {
     doc = Json::parse(json_text);
-  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e400
+  } catch (const Json::parse_error& e) {
     return Status::InvalidArgument(std::string(source_name) + ": not valid JSON: " + e.what());
   }
   Lexicon lex;

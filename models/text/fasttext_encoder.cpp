@@ -177,13 +177,20 @@ Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t buc
   return Status::Ok();
 }
 
-// Checks that the `floats` weights at `p` (rows of `n`) are finite.
+// Input weights beyond this (trained ones are within about 10) could
+// overflow fastText's float sums and norms: a model with finite but huge
+// weights loaded and then encoded to a non-finite vector (found by
+// tests/fuzz/fasttext_bin_fuzzer.cpp).
+constexpr float kMaxFasttextWeight = 1e6f;
+
+// Checks that the `floats` weights at `p` (rows of `n`) are finite and
+// within kMaxFasttextWeight.
 Status CheckFiniteWeights(const char* name, const char* p, std::uint64_t floats, std::int64_t n) {
   for (std::uint64_t k = 0; k < floats; ++k) {
     float f;
     std::memcpy(&f, p + k * sizeof(float), sizeof(float));
-    if (!std::isfinite(f))
-      return UnusableModel(std::string(name) + " holds a non-finite weight (row " +
+    if (!(std::fabs(f) <= kMaxFasttextWeight))  // NaN fails too
+      return UnusableModel(std::string(name) + " holds a non-finite or huge (> 1e6) weight (row " +
                            std::to_string(k / static_cast<std::uint64_t>(n)) + ")");
   }
   return Status::Ok();

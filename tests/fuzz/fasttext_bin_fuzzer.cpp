@@ -53,7 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto encoder = FasttextEncoder::Load(g_path);
   if (!encoder.ok()) return 0;
   std::vector<float> out((*encoder)->dim());
-  SCREENER_FUZZ_CHECK((*encoder)->Encode("the boy takes a cookie", out.data()).ok());
+  const Status encoded = (*encoder)->Encode("the boy takes a cookie", out.data());
+  if (!encoded.ok()) std::fprintf(stderr, "%s\n", encoded.ToString().c_str());
+  SCREENER_FUZZ_CHECK(encoded.ok());
   for (float v : out) SCREENER_FUZZ_CHECK(std::isfinite(v));
   return 0;
 }

@@ -274,6 +274,12 @@ TEST_F(FasttextEncoderTest, CorruptFieldsAreRejected) {
   std::memcpy(b.data() + last_input_float, &nan, sizeof(nan));
   WriteBytes(p, b);
   EXPECT_THAT(LoadStatus(p).message(), HasSubstr("non-finite"));
+  // Found by tests/fuzz/fasttext_bin_fuzzer.cpp: finite but huge weights
+  // loaded, then encoded to a non-finite vector.
+  const float huge = 1e30f;
+  std::memcpy(b.data() + last_input_float, &huge, sizeof(huge));
+  WriteBytes(p, b);
+  EXPECT_THAT(LoadStatus(p).message(), HasSubstr("huge (> 1e6) weight"));
 }
 
 // Found by tests/fuzz/fasttext_bin_fuzzer.cpp: a dictionary whose counts are
