@@ -132,8 +132,15 @@ Status ReadFasttextArgs(ByteCursor& c, std::size_t total, FasttextArgsFields* ou
   return Status::Ok();
 }
 
+// Counts at or above this break libfasttext's Huffman tree (its sentinel).
+constexpr std::int64_t kMaxFasttextCount = 1000000000000000LL;
+
 // Dictionary::save: consistent sizes, not pruned, words then labels, each
-// with a positive count. Sets `nwords`.
+// with a count in [1, kMaxFasttextCount) and sorted by count, most frequent
+// first (as Dictionary::threshold writes them). The hierarchical softmax
+// builds its Huffman tree assuming that order: unsorted counts made
+// HierarchicalSoftmaxLoss::buildTree loop on a cycle until memory ran out
+// (found by tests/fuzz/fasttext_bin_fuzzer.cpp). Sets `nwords`.
 Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t bucket,
                               std::int32_t* nwords) {
   std::int32_t size = 0, nlabels = 0;
@@ -149,6 +156,7 @@ Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t buc
     return UnusableModel("more labels than hash buckets (" + std::to_string(nlabels) + " > " +
                          std::to_string(bucket) + ")");
   if (pruneidx_size >= 0) return UnusableModel("a pruned (quantized) dictionary");
+  std::int64_t previous = kMaxFasttextCount;
   for (std::int32_t i = 0; i < size; ++i) {
     std::string_view word;
     std::int64_t count = 0;
@@ -158,18 +166,31 @@ Status ReadFasttextDictionary(ByteCursor& c, std::size_t total, std::int32_t buc
     const std::int8_t expected = i < *nwords ? 0 : 1;  // words first, then labels
     if (type != expected)
       return UnusableModel("dictionary entry " + std::to_string(i) + " has bad type");
-    if (count < 1) return UnusableModel("dictionary entry " + std::to_string(i) + " has count < 1");
+    if (i == *nwords) previous = kMaxFasttextCount;  // labels are sorted on their own
+    if (count < 1 || count >= kMaxFasttextCount)
+      return UnusableModel("dictionary entry " + std::to_string(i) + " has count out of range");
+    if (count > previous)
+      return UnusableModel("dictionary entry " + std::to_string(i) +
+                           " is not sorted by count (more frequent than the entry before it)");
+    previous = count;
   }
   return Status::Ok();
 }
 
-// Checks that the `floats` weights at `p` (rows of `n`) are finite.
+// Input weights beyond this (trained ones are within about 10) could
+// overflow fastText's float sums and norms: a model with finite but huge
+// weights loaded and then encoded to a non-finite vector (found by
+// tests/fuzz/fasttext_bin_fuzzer.cpp).
+constexpr float kMaxFasttextWeight = 1e6f;
+
+// Checks that the `floats` weights at `p` (rows of `n`) are finite and
+// within kMaxFasttextWeight.
 Status CheckFiniteWeights(const char* name, const char* p, std::uint64_t floats, std::int64_t n) {
   for (std::uint64_t k = 0; k < floats; ++k) {
     float f;
     std::memcpy(&f, p + k * sizeof(float), sizeof(float));
-    if (!std::isfinite(f))
-      return UnusableModel(std::string(name) + " holds a non-finite weight (row " +
+    if (!(std::fabs(f) <= kMaxFasttextWeight))  // NaN fails too
+      return UnusableModel(std::string(name) + " holds a non-finite or huge (> 1e6) weight (row " +
                            std::to_string(k / static_cast<std::uint64_t>(n)) + ")");
   }
   return Status::Ok();
