@@ -136,7 +136,7 @@ TEST_F(FasttextEncoderTest, EmptyTextIsZeros) {
 
 TEST_F(FasttextEncoderTest, HugeResponseIsFinite) {
   std::string big;
-  while (big.size() < 100 * 1024) big += "the dog and the soup with flour, ";
+  while (big.size() < std::size_t{100} * 1024) big += "the dog and the soup with flour, ";
   for (float x : Enc(*enc_, big)) EXPECT_TRUE(std::isfinite(x));
 }
 
@@ -190,8 +190,10 @@ TEST(FasttextEncoderTrain, SameSeedSameBytesOtherSeedOtherBytes) {
 TEST_F(FasttextEncoderTest, ConcurrentEncodeMatchesSerial) {
   const std::vector<std::string> texts = {"my dog", "the soup", "unseen words here", "bake"};
   std::vector<std::vector<float>> want;
+  want.reserve(texts.size());
   for (const auto& t : texts) want.push_back(Enc(*enc_, t));
   std::vector<std::thread> threads;
+  threads.reserve(4);
   std::vector<int> mismatches(4, 0);
   for (int k = 0; k < 4; ++k)
     threads.emplace_back([&, k] {
