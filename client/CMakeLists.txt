@@ -4,7 +4,7 @@
 # thin main (cli/screener_main.cpp). See client/*.h and docs/client.md.
 screener_library(screener_client
   DEPS screener_api screener_store screener_runtime screener_common nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 Threads::Threads)
+  PRIVATE_DEPS screener_build_info Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 Threads::Threads)
 
 add_executable(screener cli/screener_main.cpp)
 target_link_libraries(screener PRIVATE screener_client)

@@ -16,7 +16,9 @@
 #include "client/commands.h"
 #include "client/http_client.h"
 #include "client/replay.h"
+#include "common/build_info.h"
 #include "common/catalogue.h"
+#include "common/cli_conventions.h"
 #include "common/progress.h"
 #include "models/runtime/bundle.h"
 #include "server/store/store.h"
@@ -235,18 +237,13 @@ int ExitCodeFor(const Status& status) {
 int RunClient(int argc, char** argv) {
   CLI::App app{"screener: command-line client of the Screener MCI screening service"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("screener ") + SCREENER_VERSION);
+  AddCliConventions(&app, VersionLine("screener"));
   ClientArgs a;
   AddSimulate(&app, &a);
   AddInterview(&app, &a);
   AddSessions(&app, &a);
   AddReplay(&app, &a);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
+  if (std::optional<int> rc = ParseCommandLine(&app, "screener", argc, argv)) return *rc;
   if (*a.rep) {
     if (!a.ra.all && a.ra.session.empty()) return Usage("replay: give --session ID or --all");
     return RunReplay(a.ra);

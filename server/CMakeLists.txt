@@ -6,7 +6,7 @@ add_subdirectory(service)
 
 screener_library(screener_server
   DEPS screener_service screener_api screener_store screener_runtime screener_torchscript screener_common
-  PRIVATE_DEPS Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 spdlog::spdlog
+  PRIVATE_DEPS screener_build_info Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 spdlog::spdlog
                nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(screener-server tools/screener_server_main.cpp)

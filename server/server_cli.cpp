@@ -13,10 +13,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
+#include "common/build_info.h"
 #include "common/catalogue.h"
+#include "common/cli_conventions.h"
 #include "models/runtime/bundle.h"
 #include "models/torchscript/any_encoder.h"
 #include "server/api.h"
@@ -47,7 +50,7 @@ struct ServeArgs {
   // (docs/benchmarks.md: 2 threads gave 1,276 turns/s, 4 and 8 about 1,530;
   // 32 no better than 4 in paced runs).
   int threads = 4;
-  std::size_t body_limit = 64 * 1024;
+  std::size_t body_limit = std::size_t{64} * 1024;
   int max_connections = 512, read_timeout_ms = 10000;
   double rate = 200, burst = 400;
   std::string sync = "full";
@@ -159,7 +162,7 @@ Status InstallSignalHandlers() {
 // The HTTP server over `api`, logging one line per request and per
 // transport event.
 Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho, Api* api_ptr,
-                                                     std::shared_ptr<spdlog::logger> log) {
+                                                     const std::shared_ptr<spdlog::logger>& log) {
   auto handler = [api_ptr, log](const HttpRequest& req) {
     const auto t0 = std::chrono::steady_clock::now();
     RequestInfo info;
@@ -180,7 +183,7 @@ Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho
 
 // Watches the signal pipe until `done`; on a signal, shuts `srv` down.
 std::thread StartSignalWatcher(const std::atomic<bool>& done, HttpServer* srv,
-                               std::shared_ptr<spdlog::logger> log) {
+                               const std::shared_ptr<spdlog::logger>& log) {
   return std::thread([&done, srv, log] {
     while (!done) {
       pollfd pfd{g_signal_pipe[0], POLLIN, 0};
@@ -264,6 +267,7 @@ void AddServeOptions(CLI::App& app, ServeArgs* a) {
 struct TokenCommand {
   std::string db, role, label;
   std::int64_t id = 0;
+  bool json = false;
   CLI::App* token = nullptr;
   CLI::App* create = nullptr;
   CLI::App* list = nullptr;
@@ -272,40 +276,71 @@ struct TokenCommand {
 
 void AddTokenCommands(CLI::App& app, TokenCommand* t) {
   t->token = app.add_subcommand("token", "manage bearer tokens");
-  t->create = t->token->add_subcommand("create", "create a token (printed once, last word)");
+  t->create = t->token->add_subcommand(
+      "create", "create a token (printed once: the last word, or the field token of --json)");
   t->create->add_option("--db", t->db, "SQLite session store")->required();
   t->create->add_option("--role", t->role, "clinician or admin")
       ->required()
       ->check(CLI::IsMember({"clinician", "admin"}));
   t->create->add_option("--label", t->label, "who the token is for");
+  t->create->add_flag("--json", t->json, "print {id, role, label, token} as JSON");
   t->list = t->token->add_subcommand("list", "list tokens (never their values)");
   t->list->add_option("--db", t->db, "SQLite session store")->required();
+  t->list->add_flag("--json", t->json, "print {tokens: [...]} as JSON");
   t->revoke = t->token->add_subcommand("revoke", "revoke a token by id");
   t->revoke->add_option("--db", t->db, "SQLite session store")->required();
   t->revoke->add_option("--id", t->id, "token id")->required();
   t->token->require_subcommand(1);
 }
 
+nlohmann::ordered_json TokenJson(const TokenRecord& r) {
+  return {{"id", r.id},
+          {"role", r.role},
+          {"label", r.label},
+          {"status", r.revoked ? "revoked" : "active"},
+          {"created_ms", r.created_ms},
+          {"revoked_ms", r.revoked ? nlohmann::ordered_json(r.revoked_ms) : nullptr}};
+}
+
+int CreateToken(Store& store, const TokenCommand& t) {
+  auto token = store.CreateToken(t.role, t.label);
+  if (!token.ok()) return Fail(token.status().message());
+  (void)store.Audit(std::nullopt, "token.create", "", t.role);
+  auto record = store.FindToken(*token);
+  if (!record.ok() || !record->has_value()) return Fail("the new token is not in the store");
+  if (t.json) {
+    nlohmann::ordered_json j = TokenJson(**record);
+    j["token"] = *token;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "created " << t.role << " token " << (*record)->id
+              << " (store it now; it is not shown again): " << *token << "\n";
+  }
+  return 0;
+}
+
+int ListTokens(Store& store, bool json) {
+  auto ts = store.ListTokens();
+  if (!ts.ok()) return Fail(ts.status().message());
+  if (json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& r : *ts) list.push_back(TokenJson(r));
+    std::cout << nlohmann::ordered_json{{"tokens", list}}.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "ID\tROLE\tSTATUS\tLABEL\n";
+  for (const auto& r : *ts)
+    std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
+              << r.label << "\n";
+  return 0;
+}
+
 // Runs the chosen token subcommand; nullopt if none was chosen.
 std::optional<int> RunTokenCommand(const TokenCommand& t) {
   auto store = Store::Open(t.db);
   if (!store.ok()) return Fail(store.status().message());
-  if (*t.create) {
-    auto token = (*store)->CreateToken(t.role, t.label);
-    if (!token.ok()) return Fail(token.status().message());
-    (void)(*store)->Audit(std::nullopt, "token.create", "", t.role);
-    std::cout << "created " << t.role << " token (store it now; it is not shown again): " << *token
-              << "\n";
-    return 0;
-  }
-  if (*t.list) {
-    auto ts = (*store)->ListTokens();
-    if (!ts.ok()) return Fail(ts.status().message());
-    for (const auto& r : *ts)
-      std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
-                << r.label << "\n";
-    return 0;
-  }
+  if (*t.create) return CreateToken(**store, t);
+  if (*t.list) return ListTokens(**store, t.json);
   if (*t.revoke) {
     Status s = (*store)->RevokeToken(t.id);
     if (!s.ok()) return Fail(s.message());
@@ -319,21 +354,19 @@ std::optional<int> RunTokenCommand(const TokenCommand& t) {
 
 int RunServerCli(int argc, char** argv) {
   CLI::App app{"screener-server: the MCI screening service (HTTP/JSON)"};
+  AddCliConventions(&app, VersionLine("screener-server"));
   ServeArgs a;
   AddServeOptions(app, &a);
   TokenCommand t;
   AddTokenCommands(app, &t);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (std::optional<int> rc = ParseCommandLine(&app, "screener-server", argc, argv)) return *rc;
   if (*t.token) {
     if (std::optional<int> rc = RunTokenCommand(t)) return *rc;
   }
   if (a.bundle.empty() || a.db.empty()) {
-    std::cerr << "screener-server: --bundle and --db are required to serve\n" << app.help();
-    return 2;
+    std::cerr << "screener-server: error: --bundle and --db are required to serve\n"
+              << "Run 'screener-server --help' for more information.\n";
+    return kCliExitUsage;
   }
   return Serve(a);
 }

@@ -2,6 +2,6 @@
 screener_library(screener_lab
   DEPS screener_eval screener_runtime screener_trainer screener_cohort screener_torchscript
        screener_learn screener_text screener_common
-  PRIVATE_DEPS CLI11::CLI11 spdlog::spdlog)
+  PRIVATE_DEPS screener_build_info CLI11::CLI11 spdlog::spdlog)
 add_executable(screener-lab screener_lab_main.cpp)
 target_link_libraries(screener-lab PRIVATE screener_lab)

@@ -13,7 +13,7 @@ struct BaselinesArgs {
   EncoderFlags files;
   SplitOptions splits;
   int threads = 2;
-  bool quiet = false;
+  bool quiet = false, json = false;
 };
 
 int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
@@ -39,7 +39,11 @@ int RunBaselinesCommand(const BaselinesArgs& a, const std::string& catalogue) {
   Status st = WriteFileAtomically(a.out, doc->ToJson());
   if (!st.ok()) return Fail(st);
   std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  if (!a.quiet) std::cout << RenderBaselinesMarkdown(*doc);
+  if (a.json) {
+    std::cout << doc->ToJson();
+  } else if (!a.quiet) {
+    std::cout << RenderBaselinesMarkdown(*doc);
+  }
   return kExitOk;
 }
 
@@ -57,6 +61,7 @@ LabCommand AddBaselinesCommand(CLI::App* app, const std::string* catalogue) {
   bl->add_option("--threads", ba->threads, "worker threads over splits")->check(CLI::Range(1, 64));
   bl->add_option("--cache-dir", ba->cache_dir, "on-disk vector cache for encoders that do not fit");
   bl->add_flag("--quiet", ba->quiet, "no progress and no table on stdout");
+  bl->add_flag("--json", ba->json, "print the results document instead of the table");
   ba->files.Add(bl);
   AddSplitFlags(bl, &ba->splits);
   return {bl, [ba, catalogue] { return RunBaselinesCommand(*ba, *catalogue); }};

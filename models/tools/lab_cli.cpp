@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/build_info.h"
+#include "common/cli_conventions.h"
 #include "models/tools/lab_flags.h"
 
 namespace screener {
@@ -11,6 +13,7 @@ namespace screener {
 int RunLab(int argc, char** argv) {
   CLI::App app{"screener-lab: offline tool of the Screener MCI screening service"};
   app.require_subcommand(1);
+  AddCliConventions(&app, VersionLine("screener-lab"));
   std::string catalogue;
   app.add_option("--catalogue", catalogue, "question catalogue (default: schema/questions.json)");
   // In --help order.
@@ -21,12 +24,7 @@ int RunLab(int argc, char** argv) {
       AddReportCommand(&app, &catalogue),    AddEmbedCommand(&app, &catalogue),
       AddEvaluateCommand(&app, &catalogue),  AddTrainCommand(&app, &catalogue),
       AddVersionCommand(&app, &catalogue)};
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
+  if (std::optional<int> rc = ParseCommandLine(&app, "screener-lab", argc, argv)) return *rc;
   for (const LabCommand& c : commands)
     if (*c.cmd) return c.run();
   return kExitUsage;

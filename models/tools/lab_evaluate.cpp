@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "models/eval/agent_eval.h"
 #include "models/eval/bundle_eval.h"
@@ -18,7 +19,7 @@ namespace {
 
 struct EvaluateArgs {
   std::string corpus, out, html, ks, rl_budgets, protocol, truth, bundle;
-  bool tables = false, no_dqn = false, no_select = false;
+  bool tables = false, no_dqn = false, no_select = false, json = false;
   LiveRespondentOptions live;
   AgentArgs agent;
   SplitOptions splits;
@@ -63,7 +64,11 @@ int RunTables(const EvaluateArgs& a, const Corpus& corpus, const QuestionCatalog
   Status st = WriteFileAtomically(a.out, doc->ToJson());
   if (!st.ok()) return Fail(st);
   std::fprintf(stderr, "wrote %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  if (!a.agent.quiet) std::cout << RenderEvaluationMarkdown(*doc);
+  if (a.json) {
+    std::cout << doc->ToJson();
+  } else if (!a.agent.quiet) {
+    std::cout << RenderEvaluationMarkdown(*doc);
+  }
   return kExitOk;
 }
 
@@ -161,6 +166,7 @@ std::string PathFor(const std::string& path, const std::string& protocol, bool s
 Status WriteDocuments(const EvaluateArgs& a, std::vector<ScreeningEvaluation>* docs,
                       const std::optional<LiveRespondent>& live, const QuestionCatalogue& cat) {
   const bool several = docs->size() > 1;
+  nlohmann::ordered_json by_protocol = nlohmann::ordered_json::object();
   for (ScreeningEvaluation& doc : *docs) {
     if (live && doc.protocol == "live") doc.yield = CheckYield(doc, *live, cat);
     const std::string out = PathFor(a.out, doc.protocol, several);
@@ -169,8 +175,14 @@ Status WriteDocuments(const EvaluateArgs& a, std::vector<ScreeningEvaluation>* d
       SCREENER_RETURN_IF_ERROR(
           WriteFileAtomically(PathFor(a.html, doc.protocol, several), RenderScreeningHtml(doc)));
     std::fprintf(stderr, "wrote %s\n", out.c_str());
-    if (!a.agent.quiet) std::cout << RenderScreeningMarkdown(doc);
+    if (a.json) {
+      by_protocol[doc.protocol] = nlohmann::ordered_json::parse(doc.ToJson());
+    } else if (!a.agent.quiet) {
+      std::cout << RenderScreeningMarkdown(doc);
+    }
   }
+  // --json: the document, or one per protocol keyed by its name.
+  if (a.json) std::cout << (several ? by_protocol : by_protocol.begin().value()).dump(2) << "\n";
   return Status::Ok();
 }
 
@@ -258,6 +270,9 @@ LabCommand AddEvaluateCommand(CLI::App* app, const std::string* catalogue) {
                 "the method's Tables 1, 4, 5 instead (paper protocol, rl_T/pi/pi_real rows)");
   eva->add_option("--rl-budgets", ev->rl_budgets,
                   "--tables: budgets T to train rl_T agents for (default: every k)");
+  eva->add_flag("--json", ev->json,
+                "print the results document instead of the tables (several protocols: an "
+                "object keyed by protocol)");
   ev->agent.Add(eva);
   AddSplitFlags(eva, &ev->splits);
   return {eva, [ev, catalogue] { return RunEvaluateCommand(*ev, *catalogue); }};

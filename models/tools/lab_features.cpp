@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -92,9 +93,35 @@ std::string SplitsJson(const ParticipantTexts& data, const SplitOptions& splits,
   return j.dump(2) + "\n";
 }
 
+// What `features` wrote, printed as text or (--json) as JSON.
+struct FeaturesWritten {
+  std::string out, splits_out, encoder;
+  std::size_t participants = 0, dimensions = 0, splits = 0;
+
+  void Print(bool json) const {
+    if (json) {
+      const nlohmann::ordered_json j = {
+          {"features", out},
+          {"participants", participants},
+          {"dimensions", dimensions},
+          {"encoder", encoder},
+          {"splits_out",
+           splits_out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(splits_out)},
+          {"splits",
+           splits_out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(splits)}};
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), participants,
+                dimensions, encoder.c_str());
+    if (!splits_out.empty()) std::printf("wrote %s: %zu splits\n", splits_out.c_str(), splits);
+  }
+};
+
 int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
                 const EncoderFlags& files, const std::string& out, const std::string& splits_out,
-                const SplitOptions& splits, int fit_split, const std::string& catalogue) {
+                const SplitOptions& splits, int fit_split, const std::string& catalogue,
+                bool json) {
   auto cat = LoadCatalogue(catalogue);
   if (!cat.ok()) return Fail(cat.status());
   auto corpus = LoadLabelledCorpus(corpus_dir, *cat);
@@ -113,14 +140,15 @@ int RunFeatures(const std::string& corpus_dir, const std::string& encoder,
   if (!m.ok()) return Fail(m.status());
   Status st = WriteFileAtomically(out, FeaturesCsv(*data, *enc, *m));
   if (!st.ok()) return Fail(st);
-  std::printf("wrote %s: %zu participants x %zu dimensions of %s\n", out.c_str(), data->ids.size(),
-              m->cols, enc->id().c_str());
-  if (splits_out.empty()) return kExitOk;
-  auto sp = StratifiedShuffleSplits(data->labels, splits);
-  if (!sp.ok()) return Fail(sp.status());
-  st = WriteFileAtomically(splits_out, SplitsJson(*data, splits, *sp));
-  if (!st.ok()) return Fail(st);
-  std::printf("wrote %s: %zu splits\n", splits_out.c_str(), sp->size());
+  FeaturesWritten written{out, splits_out, enc->id(), data->ids.size(), m->cols, 0};
+  if (!splits_out.empty()) {
+    auto sp = StratifiedShuffleSplits(data->labels, splits);
+    if (!sp.ok()) return Fail(sp.status());
+    st = WriteFileAtomically(splits_out, SplitsJson(*data, splits, *sp));
+    if (!st.ok()) return Fail(st);
+    written.splits = sp->size();
+  }
+  written.Print(json);
   return kExitOk;
 }
 
@@ -132,6 +160,7 @@ LabCommand AddFeaturesCommand(CLI::App* app, const std::string* catalogue) {
     EncoderFlags files;
     SplitOptions splits;
     int fit_split = -1;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
   auto* fe = app->add_subcommand("features", "participant-level feature matrix as CSV");
@@ -141,11 +170,12 @@ LabCommand AddFeaturesCommand(CLI::App* app, const std::string* catalogue) {
   fe->add_option("--splits-out", a->splits_out, "also write the split indices (JSON)");
   fe->add_option("--fit-split", a->fit_split,
                  "fit counts/fasttext on the training side of this split only (as baselines does)");
+  fe->add_flag("--json", a->json, "print what was written as JSON");
   a->files.Add(fe);
   AddSplitFlags(fe, &a->splits);
   return {fe, [a, catalogue] {
             return RunFeatures(a->corpus, a->encoder, a->files, a->out, a->splits_out, a->splits,
-                               a->fit_split, *catalogue);
+                               a->fit_split, *catalogue, a->json);
           }};
 }
 

@@ -15,7 +15,7 @@ struct TrainArgs {
   std::uint64_t seed = SplitOptions{}.seed;
   std::string policy;  // --policy: forced; empty: selected
   int select_folds = 3, select_k = 5;
-  bool force = false;
+  bool force = false, json = false;
 };
 
 // The served policy: chosen on held-out folds of the corpus (restricted
@@ -73,7 +73,7 @@ int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {
   bars.Clear();
   if (!manifest.ok()) return Fail(manifest.status());
   std::fprintf(stderr, "wrote bundle %s in %.1f s\n", a.out.c_str(), SecondsSince(t0));
-  if (!a.agent.quiet) std::cout << manifest->ToJson();
+  if (a.json || !a.agent.quiet) std::cout << manifest->ToJson();
   return kExitOk;
 }
 
@@ -94,6 +94,7 @@ LabCommand AddTrainCommand(CLI::App* app, const std::string* catalogue) {
   trn->add_option("--select-k", tr->select_k,
                   "questions after which the selection compares policies")
       ->check(CLI::Range(1, 200));
+  trn->add_flag("--json", tr->json, "print the manifest (JSON) even with --quiet");
   tr->agent.Add(trn);
   return {trn, [tr, catalogue] { return RunTrainCommand(*tr, *catalogue); }};
 }

@@ -21,7 +21,9 @@ run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/lab
 # The screening evaluation: restricted by default on an imported corpus (no
 # truth.json), live with the generator's truth.
 S="$SRC/schema/screening-evaluation.schema.json"
-run 0 "evaluate (restricted)" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/r.json" --profile quick --splits 2 --quiet
+run 0 "evaluate (restricted)" "$LAB" evaluate --corpus "$TMP/c" --out "$TMP/r.json" --profile quick --splits 2 --quiet --json
+check "evaluate --json prints the document" /usr/bin/python3 -c "import json,sys
+assert json.load(open(sys.argv[1])) == json.load(open(sys.argv[2]))" "$TMP/out" "$TMP/r.json"
 check "restricted document matches schema" $V "$S" "$TMP/r.json"
 check "restricted has every policy, corpus order included" /usr/bin/python3 -c "
 import json, sys
@@ -80,7 +82,9 @@ check "manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$T
 run 1 "train again without --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2
 check "existing bundle reported" err_has "exists"
 check "existing bundle kept" test -s "$TMP/bundle/manifest.json"
-run 0 "train again with --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2 --force
+run 0 "train again with --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2 --force --json
+check "train --json prints the manifest" /usr/bin/python3 -c "import json,sys
+assert json.load(open(sys.argv[1])) == json.load(open(sys.argv[2]))" "$TMP/out" "$TMP/bundle/manifest.json"
 check "forced manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$TMP/bundle/manifest.json"
 check "the served policy was selected on held-out folds" /usr/bin/python3 -c "
 import json, sys

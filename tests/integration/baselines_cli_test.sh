@@ -19,7 +19,8 @@ run 0 "import" "$LAB" import "$TMP/raw/transcripts.jsonl" --labels "$TMP/raw/lab
 run 0 "baselines a" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/a.json" --splits 3 \
   --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --cache-dir "$TMP/cache"
 run 0 "baselines b" "$LAB" baselines --corpus "$TMP/c" --out "$TMP/b.json" --splits 3 \
-  --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --threads 1
+  --encoders lexical,counts --classifiers lr_l1,svm_l2 --quiet --threads 1 --json
+check "baselines --json prints the results document" cmp -s "$TMP/out" "$TMP/b.json"
 check "results match schema" $V "$SRC/schema/baselines.schema.json" "$TMP/a.json"
 check "lexical categories match schema" $V "$SRC/schema/lexical-categories.schema.json" "$SRC/schema/lexical-categories.json"
 check "same seed identical results (cache or not, 1 or 2 threads)" cmp -s "$TMP/a.json" "$TMP/b.json"
@@ -30,6 +31,10 @@ check "cached rerun identical" cmp -s "$TMP/a.json" "$TMP/a2.json"
 
 # Report: self-contained HTML (no external resources) and Markdown.
 run 0 "report" "$LAB" report --results "$TMP/a.json" --out "$TMP/r.html" --markdown "$TMP/r.md"
+run 0 "report --json" "$LAB" report --results "$TMP/a.json" --out "$TMP/rj.html" --json
+check "report --json names the files" /usr/bin/python3 -c "import json,sys
+d = json.load(open(sys.argv[1]))
+assert d == {'html': sys.argv[2], 'markdown': None}, d" "$TMP/out" "$TMP/rj.html"
 check "html has table and chart" bash -c "grep -q '<table' '$TMP/r.html' && grep -q '<svg' '$TMP/r.html'"
 check "html is self-contained" bash -c "! grep -Eq '(src|href)=\"(http|//)' '$TMP/r.html'"
 check "markdown rows" bash -c "[ \$(grep -c '^| lexical' '$TMP/r.md') -eq 2 ]"
@@ -48,6 +53,11 @@ check "splits written" grep -q '"splits"' "$TMP/s.json"
 run 0 "features fit-split" "$LAB" features --corpus "$TMP/c" --encoder counts --fit-split 1 --out "$TMP/fc.csv"
 want=$(/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print([r for r in d['results'] if r['encoder']=='counts'][0]['encoder_ids'][1])" "$TMP/a.json")
 check "fit-split reproduces the split's encoder ($want)" grep -qF "$want" "$TMP/out"
+run 0 "features --json" "$LAB" features --corpus "$TMP/c" --encoder lexical --out "$TMP/fj.csv" --splits-out "$TMP/sj.json" --json
+check "features --json" /usr/bin/python3 -c "import json,sys
+d = json.load(open(sys.argv[1]))
+assert d['features'] == sys.argv[2] and d['participants'] == 24 and d['dimensions'] > 0, d
+assert d['splits_out'] == sys.argv[3] and d['splits'] == 10, d" "$TMP/out" "$TMP/fj.csv" "$TMP/sj.json"
 run 1 "fit-split out of range" "$LAB" features --corpus "$TMP/c" --encoder counts --fit-split 99 --out "$TMP/fc.csv"
 
 # fastText: train on a split's training side, then use the model.

@@ -52,6 +52,23 @@ run 0 "train another bundle" "$LAB" "${TRAIN[@]}" --out "$TMP/bundle2"
 DB="$TMP/screener.db"
 "$SERVER" token create --db "$DB" --role clinician --label client-test >"$TMP/token.out"
 TOKEN=$(awk '{w=$NF} END {print w}' "$TMP/token.out")
+run 0 "token create --json" "$SERVER" token create --db "$DB" --role admin --label json-test --json
+json_ok "token create --json gives the token as a field" "$TMP/out" "
+assert set(d) == {'id', 'role', 'label', 'status', 'created_ms', 'revoked_ms', 'token'}, d
+assert d['role'] == 'admin' and d['label'] == 'json-test' and d['status'] == 'active', d
+assert d['token'].startswith('scr_') and isinstance(d['id'], int), d
+"
+ADMIN_ID=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['id'])" "$TMP/out")
+run 0 "token revoke" "$SERVER" token revoke --db "$DB" --id "$ADMIN_ID"
+run 0 "token list" "$SERVER" token list --db "$DB"
+check "token list has a header" bash -c "head -1 '$TMP/out' | grep -qx 'ID.ROLE.STATUS.LABEL'"
+check "token list has both tokens" test "$(wc -l <"$TMP/out")" -eq 3
+run 0 "token list --json" "$SERVER" token list --db "$DB" --json
+json_ok "token list --json" "$TMP/out" "
+t = d['tokens']
+assert [x['role'] for x in t] == ['clinician', 'admin'], t
+assert t[1]['status'] == 'revoked' and t[1]['revoked_ms'] > 0 and 'token' not in t[0], t
+"
 start_server main --bundle "$TMP/bundle" --db "$DB"
 URL="http://127.0.0.1:$PORT"
 C=(--server "$URL" --token "$TOKEN")
@@ -177,6 +194,44 @@ check "unreachable explained" err_has "cannot connect to http://127.0.0.1:9: Con
 run 2 "bad URL" "$CLI" simulate --server 127.0.0.1:8080 --token "$TOKEN" --all
 check "bad URL explained" err_has "--server: expected http://HOST:PORT or https://HOST:PORT"
 run 2 "unknown flag" "$CLI" sessions list "${C[@]}" --bogus
+check "unknown flag named" err_has "screener: error: sessions list: unknown flag '--bogus'"
+
+# ---------------------------------------------------------------- CLI conventions
+# docs/cli.md, "Conventions": the same on all three binaries.
+run 2 "unknown command" "$CLI" nosuchcmd
+check "unknown command named" err_has "screener: error: unknown command 'nosuchcmd'"
+run 2 "unknown top-level flag" "$CLI" --bogus
+check "unknown top-level flag named" err_has "screener: error: unknown flag '--bogus'"
+run 2 "unknown flag before required ones" "$CLI" simulate --bogus
+check "unknown flag named, not --server" err_has "screener: error: simulate: unknown flag '--bogus'"
+check "no complaint about --server" bash -c "! grep -q -- '--server is required' '$TMP/err'"
+run 2 "unknown sub-subcommand" "$CLI" sessions nope
+check "unknown sub-subcommand named" err_has "screener: error: sessions: unknown command 'nope'"
+run 2 "missing required flag" "$CLI" simulate --all
+check "missing flag has the prefix" err_has "screener: error: simulate: --server is required"
+run 0 "help simulate" "$CLI" help simulate
+check "help simulate is simulate's help" grep -q -- "--participant" "$TMP/out"
+run 0 "help sessions export" "$CLI" help sessions export
+check "help of a sub-subcommand" grep -q -- "--out" "$TMP/out"
+run 0 "help" "$CLI" help
+check "help lists the commands" grep -q "interview" "$TMP/out"
+run 2 "help of an unknown command" "$CLI" help nosuchcmd
+check "help names the unknown command" err_has "screener: error: unknown command 'nosuchcmd'"
+for bin in screener screener-lab screener-server; do
+  run 0 "$bin --version" "$BIN/$bin" --version
+  check "$bin --version: version, commit, build type" \
+    grep -Eqx "$bin [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]{12}(-dirty)?|unknown), [A-Za-z]+ build\)" "$TMP/out"
+  run 2 "$bin --bogus" "$BIN/$bin" --bogus
+  check "$bin --bogus named" err_has "$bin: error: unknown flag '--bogus'"
+  run 2 "$bin nosuchcmd" "$BIN/$bin" nosuchcmd
+  check "$bin nosuchcmd named" err_has "$bin: error: unknown command 'nosuchcmd'"
+done
+run 2 "screener-server token create --bogus" "$SERVER" token create --bogus
+check "server: unknown flag first" err_has "screener-server: error: token create: unknown flag '--bogus'"
+run 0 "screener-server help token create" "$SERVER" help token create
+check "server: help of token create" grep -q -- "--role" "$TMP/out"
+run 2 "screener-server without --bundle" "$SERVER" --db "$TMP/x.db"
+check "server: missing --bundle has the prefix" err_has "screener-server: error: --bundle and --db are required"
 
 # ---------------------------------------------------------------- HTTPS
 openssl req -x509 -newkey rsa:2048 -nodes -keyout "$TMP/key.pem" -out "$TMP/cert.pem" -days 1 \

@@ -84,6 +84,20 @@ check "eve zero skips" grep -q '"skipped": \[\]' "$TMP/out"
 # Usage errors: exit 2.
 expect_exit 2 "missing --out" "$LAB" import "$TMP/bad.jsonl"
 expect_exit 2 "unknown command" "$LAB" frobnicate
+check "unknown command named" err_has "screener-lab: error: unknown command 'frobnicate'"
+expect_exit 2 "unknown flag before a missing one" "$LAB" import --bogus
+check "unknown flag named first" err_has "screener-lab: error: import: unknown flag '--bogus'"
+expect_exit 2 "missing flag" "$LAB" import "$TMP/bad.jsonl"
+check "missing flag has the prefix" err_has "screener-lab: error: import: --out is required"
+expect_exit 0 "help import" "$LAB" help import
+check "help import is import's help" grep -q -- "--speakers" "$TMP/out"
+expect_exit 0 "--version" "$LAB" --version
+check "--version names the commit" grep -q "(commit " "$TMP/out"
+expect_exit 0 "version --json" "$LAB" version --json
+check "version --json" /usr/bin/python3 -c "import json,sys
+d = json.load(open(sys.argv[1]))
+assert set(d) == {'version', 'commit', 'build_type', 'bundle_format'}, d
+assert isinstance(d['bundle_format'], int), d" "$TMP/out"
 expect_exit 2 "bad mci fraction" "$LAB" synth --out "$TMP/x" --mci-fraction 1.5
 expect_exit 1 "bad speakers spec" "$LAB" import "$TMP/bad.jsonl" --speakers MOT --out "$TMP/y"
 check "speakers error explained" err_has "is not CODE=role"
