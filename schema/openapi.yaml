@@ -287,6 +287,8 @@ components:
             409 https://screener.invalid/problems/session-stale: the stored
             turns do not replay through the loaded bundle (it was created with
             another); the session stays readable but takes no turns.
+            415 https://screener.invalid/problems/unsupported-media-type: a
+            request body sent with another Content-Type than application/json.
           anyOf:
             - {const: "about:blank"}
             - enum:
@@ -300,6 +302,7 @@ components:
                 - https://screener.invalid/problems/session-ended
                 - https://screener.invalid/problems/screening-finished
                 - https://screener.invalid/problems/session-stale
+                - https://screener.invalid/problems/unsupported-media-type
         title: {type: string}
         status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}

@@ -113,7 +113,8 @@ HttpResponse ProblemOf(const Status& s) {
   Mapping m{500, "Internal Server Error"};
   switch (s.code()) {
     case StatusCode::kInvalidArgument:
-      m = {400, "Bad Request"};
+      m = s.reason() == api::kReasonUnsupportedMediaType ? Mapping{415, "Unsupported Media Type"}
+                                                         : Mapping{400, "Bad Request"};
       break;
     case StatusCode::kUnauthenticated:
       m = {401, "Unauthorized"};
@@ -174,7 +175,7 @@ struct Api::Impl {
   }
   HttpResponse Metrics(const RouteRequest&) {
     HttpResponse r = JsonResponse(200, metrics.Text(service->open_sessions()));
-    r.content_type = "text/plain; version=0.0.4";
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
     return r;
   }
   HttpResponse Questions(const RouteRequest&) {
@@ -203,7 +204,9 @@ struct Api::Impl {
   }
 };
 
-// Every route, once. Methods of one pattern are listed in Allow's order.
+// Every route, once. Methods of one pattern are listed in Allow's order;
+// every GET route answers HEAD too (RFC 9110, 9.3.2: the same status and
+// headers; the transport leaves the body out).
 const Api::Impl::Route Api::Impl::kRoutes[] = {
     {"GET", "/", &Api::Impl::Page},
     {"GET", "/assets/{file}", &Api::Impl::Page},
@@ -229,7 +232,8 @@ Api::Impl::Match Api::Impl::Find(const std::string& method, const Target& t) {
     m.pattern = r.pattern;
     m.id = id;
     m.allow += (m.allow.empty() ? "" : ", ") + std::string(r.method);
-    if (r.method == method) m.route = &r;
+    if (r.method == "GET") m.allow += ", HEAD";
+    if (r.method == method || (method == "HEAD" && r.method == "GET")) m.route = &r;
   }
   return m;
 }
@@ -334,10 +338,11 @@ HttpResponse Api::Handle(const HttpRequest& req, RequestInfo* info) {
   } catch (const std::exception&) {
     r = Problem(500, "Internal Server Error", "the request could not be handled");
   }
-  const std::string route = m.pattern.empty() ? "other" : req.method + " " + std::string(m.pattern);
-  Observe(route, r.status,
+  const std::string pattern = m.pattern.empty() ? "other" : std::string(m.pattern);
+  Observe(req.method, pattern, r.status,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const bool session_route = m.pattern.find("{id}") != std::string_view::npos;
+  const std::string route = m.pattern.empty() ? "other" : req.method + " " + pattern;
   if (info != nullptr)
     *info = {route, session_route ? PrintableExcerpt(m.id, kMaxLoggedIdBytes) : ""};
   return r;
@@ -348,8 +353,8 @@ std::string Api::RouteOf(const std::string& method, const std::string& target) {
   return m.pattern.empty() ? "other" : method + " " + std::string(m.pattern);
 }
 
-void Api::Observe(const std::string& route, int status, double seconds) {
-  impl_->metrics.Observe(route, status, seconds);
+void Api::Observe(const std::string& method, const std::string& route, int status, double seconds) {
+  impl_->metrics.Observe(method, route, status, seconds);
 }
 
 std::string Api::MetricsText() const { return impl_->metrics.Text(open_sessions()); }

@@ -12,6 +12,10 @@
 // The page's files ("/", "/assets/{file}", server/web_root.h) need no
 // token: the page signs in through the API.
 //
+// HEAD is answered wherever GET is (the same status and headers; the
+// transport sends no body), and Allow lists it. A body with another
+// Content-Type than application/json is a 415.
+//
 // Thread-safety: Handle() and Observe() are safe to call concurrently.
 #pragma once
 
@@ -32,7 +36,7 @@ using ApiOptions = service::ServiceOptions;
 
 // What a request was, for the request log (filled by Api::Handle).
 struct RequestInfo {
-  std::string route;  // the metrics label: "POST /v1/sessions/{id}/turns", or "other"
+  std::string route;  // "POST /v1/sessions/{id}/turns" (method and pattern), or "other"
   // The {id} of the path, "" when none, as PrintableExcerpt (common/utf8.h)
   // writes it (non-printable bytes as \xHH) and cut at 64 bytes: it is
   // the client's bytes, and goes into the log line.
@@ -63,11 +67,13 @@ class Api {
   // Answers one request (never throws: an unexpected exception is a 500),
   // counts it in the metrics, and describes it in `info` when non-null.
   HttpResponse Handle(const HttpRequest& request, RequestInfo* info = nullptr);
-  // The metrics label of a request (see RequestInfo::route).
+  // The route of a request as RequestInfo::route names it.
   static std::string RouteOf(const std::string& method, const std::string& target);
-  // Counts a request in the metrics (Handle does it for its own; the
-  // transport's own answers are counted as route "transport").
-  void Observe(const std::string& route, int status, double seconds);
+  // Counts a request in the metrics under the labels method and route (a
+  // pattern of the route table, "other", or "transport"). Handle does it for
+  // its own; the transport's own answers are counted as method "", route
+  // "transport".
+  void Observe(const std::string& method, const std::string& route, int status, double seconds);
   std::string MetricsText() const;
   int resumed_sessions() const;
   int open_sessions() const;

@@ -33,10 +33,23 @@ enum class Admit {
   kReject,     // over both: 503 and closed
 };
 
+// The reason phrases RFC 9110 renamed, where Beast still sends the old
+// ones (so the status line and the problem title agree); nullptr: Beast's.
+const char* Rfc9110Reason(int status) {
+  switch (status) {
+    case 413:
+      return "Content Too Large";  // Beast: "Payload Too Large" (RFC 7231)
+    case 422:
+      return "Unprocessable Content";  // Beast: "Unprocessable Entity"
+    default:
+      return nullptr;
+  }
+}
+
 // Whether a request is an operator's probe, which the reserve serves.
 bool IsProbe(std::string_view method, std::string_view target) {
   const std::string_view path = target.substr(0, target.find('?'));
-  return method == "GET" && (path == "/healthz" || path == "/readyz");
+  return (method == "GET" || method == "HEAD") && (path == "/healthz" || path == "/readyz");
 }
 
 class ConnectionBase : public std::enable_shared_from_this<ConnectionBase> {
@@ -190,20 +203,27 @@ class Connection final : public ConnectionBase {
     } catch (const std::exception& e) {
       out = Problem(500, "Internal Server Error", "the request could not be handled");
     }
-    Send(out, keep && !srv_->stopping);
+    Send(out, keep && !srv_->stopping, req.method() == http::verb::head);
   }
 
-  void Send(const HttpResponse& out, bool keep) {
+  // `head`: the answer to a HEAD request: the headers, Content-Length the
+  // body's, and no body (RFC 9110, 9.3.2).
+  void Send(const HttpResponse& out, bool keep, bool head = false) {
     busy_ = true;
     res_ = {};
     res_.version(11);
     res_.result(static_cast<http::status>(out.status));
+    if (const char* phrase = Rfc9110Reason(out.status)) res_.reason(phrase);
     res_.set(http::field::server, "screener-server");
     res_.set(http::field::content_type, out.content_type);
     for (const auto& [k, v] : out.headers) res_.set(k, v);
     res_.keep_alive(keep);
-    res_.body() = out.body;
-    res_.prepare_payload();
+    if (head) {
+      res_.content_length(out.body.size());
+    } else {
+      res_.body() = out.body;
+      res_.prepare_payload();
+    }
     beast::get_lowest_layer(stream_).expires_after(Timeout());
     http::async_write(stream_, res_, [self = Self(), keep](beast::error_code ec, std::size_t) {
       self->busy_ = false;

@@ -2,6 +2,10 @@
 
 #include <iterator>
 #include <sstream>
+#include <string_view>
+
+#include "common/build_info.h"
+#include "server/process_metrics.h"
 
 namespace screener::server {
 namespace {
@@ -9,49 +13,82 @@ namespace {
 constexpr double kLatencyBuckets[] = {0.0005, 0.001, 0.0025, 0.005, 0.01,
                                       0.025,  0.05,  0.1,    0.25,  1.0};
 
+// The method label: a standard method as it is, "" as it is (the
+// transport's answers), anything else "other" (clients choose the method
+// token; the label set must stay small).
+std::string MethodLabel(const std::string& method) {
+  static constexpr std::string_view kMethods[] = {"GET",    "HEAD",    "POST",  "PUT",
+                                                  "DELETE", "OPTIONS", "PATCH", ""};
+  for (std::string_view m : kMethods)
+    if (method == m) return method;
+  return "other";
+}
+
+// A label value in the exposition format: \, " and newline escaped.
+std::string Escaped(const std::string& v) {
+  std::string out;
+  for (char c : v) {
+    if (c == '\\' || c == '"') out += '\\';
+    out += c == '\n' ? std::string("\\n") : std::string(1, c);
+  }
+  return out;
+}
+
+std::string BuildInfoText() {
+  const BuildInfo& b = GetBuildInfo();
+  return "# HELP screener_build_info The build of this server (always 1).\n"
+         "# TYPE screener_build_info gauge\n"
+         "screener_build_info{version=\"" +
+         Escaped(b.version) + "\",commit=\"" + Escaped(b.commit) + "\",build_type=\"" +
+         Escaped(b.build_type) + "\"} 1\n";
+}
+
 }  // namespace
 
-void RequestMetrics::Observe(const std::string& route, int status, double seconds) {
+void RequestMetrics::Observe(const std::string& method, const std::string& route, int status,
+                             double seconds) {
+  const Labels labels = "method=\"" + MethodLabel(method) + "\",route=\"" + Escaped(route) + "\"";
   MutexLock lock(&mu_);
-  ++requests_[{route, status}];
-  auto& b = latency_[route];
-  b.resize(std::size(kLatencyBuckets) + 1, 0);
+  ++requests_[{labels, status}];
+  Latency& l = latency_[labels];
+  l.buckets.resize(std::size(kLatencyBuckets) + 1, 0);
   std::size_t i = 0;
   while (i < std::size(kLatencyBuckets) && seconds > kLatencyBuckets[i]) ++i;
-  ++b[i];
-  latency_sum_[route] += seconds;
-  ++latency_count_[route];
+  ++l.buckets[i];
+  l.sum += seconds;
+  ++l.count;
 }
 
 std::string RequestMetrics::Text(int open_sessions) const {
   std::ostringstream o;
-  MutexLock lock(&mu_);
-  o << "# HELP screener_http_requests_total Requests by route and status code.\n"
-       "# TYPE screener_http_requests_total counter\n";
-  for (const auto& [k, n] : requests_)
-    o << "screener_http_requests_total{route=\"" << k.first << "\",code=\"" << k.second << "\"} "
-      << n << "\n";
-  o << "# HELP screener_http_request_duration_seconds Request latency by route.\n"
-       "# TYPE screener_http_request_duration_seconds histogram\n";
-  for (const auto& [route, b] : latency_) {
-    const std::string label = "route=\"" + route + "\"";
-    std::uint64_t cum = 0;
-    for (std::size_t i = 0; i < std::size(kLatencyBuckets); ++i) {
-      cum += b[i];
-      o << "screener_http_request_duration_seconds_bucket{" << label << ",le=\""
-        << kLatencyBuckets[i] << "\"} " << cum << "\n";
+  {
+    MutexLock lock(&mu_);
+    o << "# HELP screener_http_requests_total Requests by method, route and status code.\n"
+         "# TYPE screener_http_requests_total counter\n";
+    for (const auto& [k, n] : requests_)
+      o << "screener_http_requests_total{" << k.first << ",code=\"" << k.second << "\"} " << n
+        << "\n";
+    o << "# HELP screener_http_request_duration_seconds Request latency by method and route.\n"
+         "# TYPE screener_http_request_duration_seconds histogram\n";
+    for (const auto& [labels, l] : latency_) {
+      std::uint64_t cum = 0;
+      for (std::size_t i = 0; i < std::size(kLatencyBuckets); ++i) {
+        cum += l.buckets[i];
+        o << "screener_http_request_duration_seconds_bucket{" << labels << ",le=\""
+          << kLatencyBuckets[i] << "\"} " << cum << "\n";
+      }
+      cum += l.buckets.back();
+      o << "screener_http_request_duration_seconds_bucket{" << labels << ",le=\"+Inf\"} " << cum
+        << "\n";
+      o << "screener_http_request_duration_seconds_sum{" << labels << "} " << l.sum << "\n";
+      o << "screener_http_request_duration_seconds_count{" << labels << "} " << l.count << "\n";
     }
-    cum += b.back();
-    o << "screener_http_request_duration_seconds_bucket{" << label << ",le=\"+Inf\"} " << cum
-      << "\n";
-    o << "screener_http_request_duration_seconds_sum{" << label << "} " << latency_sum_.at(route)
-      << "\n";
-    o << "screener_http_request_duration_seconds_count{" << label << "} "
-      << latency_count_.at(route) << "\n";
   }
+  o << BuildInfoText();
   o << "# HELP screener_open_sessions Sessions not yet ended.\n"
        "# TYPE screener_open_sessions gauge\n"
     << "screener_open_sessions " << open_sessions << "\n";
+  o << ProcessMetricsText();
   return o.str();
 }
 

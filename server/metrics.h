@@ -1,7 +1,10 @@
-// Prometheus metrics of the HTTP edge: request counts by (route, status) and
-// latency histograms by route, in the text exposition format (version 0.0.4).
-// Routes are the route table's labels ("POST /v1/sessions/{id}/turns"),
-// "other" or "transport", so the label set stays small.
+// Prometheus metrics of the HTTP edge: request counts by (method, route,
+// status) and latency histograms by (method, route), in the text exposition
+// format (version 0.0.4), then screener_build_info, screener_open_sessions
+// and the process_* metrics (server/process_metrics.h). Routes are the route
+// table's patterns ("/v1/sessions/{id}/turns"), "other" or "transport";
+// methods are the standard ones (others count as "other"; "" for the
+// transport's own answers), so the label sets stay small.
 //
 // Thread-safety: Observe and Text may be called concurrently.
 #pragma once
@@ -18,18 +21,25 @@ namespace screener::server {
 
 class RequestMetrics {
  public:
-  // Counts one request on `route` answered with `status` after `seconds`.
-  void Observe(const std::string& route, int status, double seconds) EXCLUDES(mu_);
-  // The counters and histograms, then `open_sessions` as a gauge.
+  // Counts one `method` request on `route` answered with `status` after
+  // `seconds`.
+  void Observe(const std::string& method, const std::string& route, int status, double seconds)
+      EXCLUDES(mu_);
+  // The counters and histograms, the build, `open_sessions` as a gauge and
+  // the process metrics.
   std::string Text(int open_sessions) const EXCLUDES(mu_);
 
  private:
+  // The label text of a (method, route): method="...",route="...".
+  using Labels = std::string;
+  struct Latency {
+    std::vector<std::uint64_t> buckets;  // one per kLatencyBuckets, then +Inf
+    double sum = 0;
+    std::uint64_t count = 0;
+  };
   mutable Mutex mu_;
-  std::map<std::pair<std::string, int>, std::uint64_t> requests_ GUARDED_BY(mu_);
-  // Per route: one count per bucket of kLatencyBuckets, then +Inf.
-  std::map<std::string, std::vector<std::uint64_t>> latency_ GUARDED_BY(mu_);
-  std::map<std::string, double> latency_sum_ GUARDED_BY(mu_);
-  std::map<std::string, std::uint64_t> latency_count_ GUARDED_BY(mu_);
+  std::map<std::pair<Labels, int>, std::uint64_t> requests_ GUARDED_BY(mu_);
+  std::map<Labels, Latency> latency_ GUARDED_BY(mu_);
 };
 
 }  // namespace screener::server

@@ -175,7 +175,7 @@ Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho
     return r;
   };
   auto transport = [api_ptr, log](int status, const std::string& why) {
-    api_ptr->Observe("transport", status, 0.0);
+    api_ptr->Observe("", "transport", status, 0.0);
     log->warn("transport status={} reason=\"{}\"", status, why);
   };
   return HttpServer::Create(ho, handler, transport);

@@ -133,7 +133,8 @@ Result<json> ParseObject(std::string_view body, std::string_view content_type,
   }
   if (!content_type.empty() && content_type.find("application/json") == std::string_view::npos)
     return Status::InvalidArgument("Content-Type must be application/json, got '" +
-                                   PrintableExcerpt(content_type, 100) + "'");
+                                   PrintableExcerpt(content_type, 100) + "'")
+        .WithReason(kReasonUnsupportedMediaType);
   RequestChecker checker;
   json::sax_parse(body, &checker);
   SCREENER_RETURN_IF_ERROR(checker.status());

@@ -246,8 +246,13 @@ struct EndSessionRequest {
   std::optional<std::string> reason;
 };
 
+// The Status reason of a body sent with another Content-Type than
+// application/json (the server answers 415 Unsupported Media Type).
+inline constexpr char kReasonUnsupportedMediaType[] = "unsupported-media-type";
+
 // `content_type`: the request's Content-Type ("" when absent; anything but
-// application/json is refused).
+// application/json is refused: kInvalidArgument with the reason
+// kReasonUnsupportedMediaType).
 Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
                                                        std::string_view content_type);
 Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type);

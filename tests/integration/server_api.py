@@ -168,8 +168,21 @@ schema_ok("healthz", b, "Health")
 s, b, _ = call(srv, "GET", "/readyz")
 check("readyz 200", s == 200)
 schema_ok("readyz", b, "Ready")
-s, b, _ = call(srv, "POST", "/healthz")
+s, b, r = call(srv, "POST", "/healthz")
 problem("POST /healthz", s, b, 405)
+check("405 Allow lists GET and HEAD", r.getheader("Allow") == "GET, HEAD", r.getheader("Allow"))
+# HEAD wherever GET is (RFC 9110, 9.3.2): GET's status and headers, no body.
+for path, token in (("/healthz", None), ("/readyz", None), ("/metrics", None), ("/v1/questions", A)):
+    gs, gb, gr = call(srv, "GET", path, token=token)
+    hs, hb, hr = call(srv, "HEAD", path, token=token)
+    check(f"HEAD {path}: GET's status", hs == gs == 200, f"{hs} {gs}")
+    check(f"HEAD {path}: no body", hb == "", repr(hb)[:80])
+    check(f"HEAD {path}: GET's Content-Type", hr.getheader("Content-Type") == gr.getheader("Content-Type"))
+    if path != "/metrics":  # the metrics change between the two requests
+        check(f"HEAD {path}: GET's Content-Length", hr.getheader("Content-Length") == gr.getheader("Content-Length"),
+              f"{hr.getheader('Content-Length')} {gr.getheader('Content-Length')}")
+s, b, _ = call(srv, "HEAD", "/v1/questions")
+check("HEAD of a /v1 path needs the token", s == 401, str(s))
 s, b, _ = call(srv, "GET", "/nowhere")
 problem("unknown path", s, b, 404)
 
@@ -279,9 +292,17 @@ s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
 problem("empty live answer", s, b, 400)
 s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A, raw="[1, 2]")
 problem("non-object body", s, b, 400)
-s, b, _ = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
+s, b, r = call(srv, "POST", f"/v1/sessions/{sid}/turns", token=A,
                raw=json.dumps({"turn": 2, "question_id": "x", "response_text": "a" * 70000}))
 problem("huge body", s, b, 413)
+check("413 reason phrase is the problem's title (RFC 9110)",
+      r.reason == "Content Too Large" and isinstance(b, dict) and b.get("title") == r.reason,
+      f"{r.reason!r} {b}")
+s, b, r = call(srv, "POST", "/v1/sessions", token=A, raw=json.dumps({"participant_ref": "P"}),
+               headers={"Content-Type": "text/plain"})
+problem("wrong Content-Type", s, b, 415, "unsupported-media-type")
+check("415 reason phrase and title", r.reason == "Unsupported Media Type" and
+      isinstance(b, dict) and b.get("title") == r.reason, f"{r.reason!r} {b}")
 s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "P", "max_turns": 99})
 problem("max_turns out of range", s, b, 400)
 s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "P", "mode": "simulated"})
@@ -416,8 +437,20 @@ check("keep-alive serves several requests on one connection", s == 200)
 c.close()
 
 # ---------------------------------------------------------------- metrics and logs
-s, m, _ = call(srv, "GET", "/metrics")
-check("metrics has request counters", s == 200 and 'screener_http_requests_total{route="POST /v1/sessions/{id}/turns",code="200"}' in m)
+s, m, r = call(srv, "GET", "/metrics")
+check("metrics has request counters with a method label", s == 200 and
+      'screener_http_requests_total{method="POST",route="/v1/sessions/{id}/turns",code="200"}' in m)
+check("metrics count HEAD apart", 'screener_http_requests_total{method="HEAD",route="/healthz",code="200"}' in m)
+check("metrics are text/plain in UTF-8",
+      r.getheader("Content-Type") == "text/plain; version=0.0.4; charset=utf-8", r.getheader("Content-Type"))
+check("metrics have screener_build_info", re.search(
+    r'^screener_build_info\{version="[0-9.]+",commit="[0-9a-z-]+",build_type="\w+"\} 1$', m, re.M) is not None)
+for name in ("process_cpu_seconds_total", "process_resident_memory_bytes", "process_start_time_seconds",
+             "process_open_fds", "process_max_fds", "process_virtual_memory_bytes"):
+    mm = re.search(rf"^{name} ([0-9.e+]+)$", m, re.M)
+    check(f"metrics have {name}", mm is not None and float(mm.group(1)) > 0)
+st = re.search(r"^process_start_time_seconds ([0-9.e+]+)$", m, re.M)
+check("process start time is within the last hour", st is not None and time.time() - 3600 < float(st.group(1)) <= time.time() + 5)
 check("metrics has latency histograms", "screener_http_request_duration_seconds_bucket" in m)
 check("metrics has open sessions", re.search(r"^screener_open_sessions \d+", m, re.M) is not None)
 log = srv.logtext()

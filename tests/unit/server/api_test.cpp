@@ -238,9 +238,14 @@ TEST_F(ApiTest, RoutesAreTemplatedForMetrics) {
   EXPECT_EQ(Api::RouteOf("GET", "/healthz"), "GET /healthz");
   EXPECT_EQ(Api::RouteOf("GET", "/secret/../x"), "other");
   auto api = MakeApi(bundle_);
-  api->Observe("GET /healthz", 200, 0.002);
+  api->Observe("GET", "/healthz", 200, 0.002);
+  api->Observe("BREW", "other", 405, 0.001);
   const std::string m = api->MetricsText();
-  EXPECT_THAT(m, HasSubstr("screener_http_requests_total{route=\"GET /healthz\",code=\"200\"} 1"));
+  EXPECT_THAT(
+      m,
+      HasSubstr("screener_http_requests_total{method=\"GET\",route=\"/healthz\",code=\"200\"} 1"));
+  // A method a client made up is counted as "other": the label set stays small.
+  EXPECT_THAT(m, HasSubstr("{method=\"other\",route=\"other\",code=\"405\"} 1"));
   EXPECT_THAT(m, HasSubstr("le=\"0.0025\"} 1"));
   EXPECT_THAT(m, HasSubstr("screener_open_sessions 0"));
 }
@@ -271,7 +276,7 @@ TEST_F(ApiTest, TheRouteTableGivesMethodNotAllowedWithAllow) {
   const HttpResponse r = Call(*api, "DELETE", "/v1/sessions");
   EXPECT_EQ(r.status, 405);
   ASSERT_EQ(r.headers.size(), 1u);
-  EXPECT_EQ(r.headers[0], std::make_pair(std::string("Allow"), std::string("GET, POST")));
+  EXPECT_EQ(r.headers[0], std::make_pair(std::string("Allow"), std::string("GET, HEAD, POST")));
   EXPECT_EQ(Call(*api, "GET", "/v1/nowhere").status, 404);
   RequestInfo info;
   HttpRequest h;
@@ -279,10 +284,51 @@ TEST_F(ApiTest, TheRouteTableGivesMethodNotAllowedWithAllow) {
   h.target = "/metrics";
   const HttpResponse m = api->Handle(h, &info);
   EXPECT_EQ(m.status, 200);
-  EXPECT_EQ(m.content_type, "text/plain; version=0.0.4");
+  EXPECT_EQ(m.content_type, "text/plain; version=0.0.4; charset=utf-8");
   EXPECT_THAT(m.body, HasSubstr("screener_open_sessions 0"));
-  EXPECT_THAT(m.body, HasSubstr("route=\"DELETE /v1/sessions\",code=\"405\""));
+  EXPECT_THAT(m.body, HasSubstr("method=\"DELETE\",route=\"/v1/sessions\",code=\"405\""));
+  EXPECT_THAT(m.body, HasSubstr("screener_build_info{version=\""));
+  EXPECT_THAT(m.body, HasSubstr("\nprocess_resident_memory_bytes "));
+  EXPECT_THAT(m.body, HasSubstr("\nprocess_open_fds "));
   EXPECT_EQ(info.route, "GET /metrics");
+}
+
+// RFC 9110, 9.3.2: HEAD wherever GET is, with GET's status and headers (the
+// transport leaves the body out).
+TEST_F(ApiTest, HeadIsAnsweredWhereverGetIs) {
+  auto api = MakeApi(bundle_);
+  for (const std::string target : {"/healthz", "/readyz", "/v1/questions", "/v1/model"}) {
+    const HttpResponse get = Call(*api, "GET", target);
+    const HttpResponse head = Call(*api, "HEAD", target);
+    EXPECT_EQ(head.status, 200) << target;
+    EXPECT_EQ(head.content_type, get.content_type) << target;
+    EXPECT_EQ(head.body.size(), get.body.size()) << target;
+    EXPECT_EQ(head.headers, get.headers) << target;
+  }
+  EXPECT_EQ(Call(*api, "HEAD", "/v1/sessions/nope").status, 404);
+  const HttpResponse post_only = Call(*api, "HEAD", "/v1/sessions/x/turns");
+  EXPECT_EQ(post_only.status, 405);
+  ASSERT_EQ(post_only.headers.size(), 1u);
+  EXPECT_EQ(post_only.headers[0].second, "POST");
+  EXPECT_EQ(Api::RouteOf("HEAD", "/healthz"), "HEAD /healthz");
+}
+
+TEST_F(ApiTest, AnotherContentTypeIs415) {
+  auto api = MakeApi(bundle_);
+  HttpRequest r;
+  r.method = "POST";
+  r.target = "/v1/sessions";
+  r.headers["authorization"] = "Bearer " + token_;
+  r.headers["content-type"] = "text/plain";
+  r.body = R"({"participant_ref":"p"})";
+  const HttpResponse p = api->Handle(r);
+  EXPECT_EQ(p.status, 415);
+  EXPECT_EQ(p.content_type, "application/problem+json");
+  const json j = json::parse(p.body);
+  EXPECT_EQ(j["title"], "Unsupported Media Type");
+  EXPECT_EQ(j["type"], "https://screener.invalid/problems/unsupported-media-type");
+  r.headers["content-type"] = "application/json; charset=utf-8";
+  EXPECT_EQ(api->Handle(r).status, 201);
 }
 
 // Found by probing the running server (issue 14, section 0): each was a 500.
@@ -332,7 +378,7 @@ TEST_F(ApiTest, OutOfRangeNumbersAndInvalidUtf8Are400NotServerErrors) {
   h.headers["content-type"] = "text/\xff";
   h.body = "{}";
   const HttpResponse ct = api->Handle(h);
-  EXPECT_EQ(ct.status, 400);
+  EXPECT_EQ(ct.status, 415);
   EXPECT_THAT(json::parse(ct.body)["detail"].get<std::string>(), HasSubstr("text/\\xff"));
 }
 
