@@ -14,13 +14,36 @@ info:
     duplicate key, a number out of range, invalid UTF-8 or malformed JSON
     is 400 (the detail names the field, or gives the byte offset). String
     lengths (maxLength) count characters (Unicode code points), not bytes.
+    A request body with another Content-Type than application/json is 415.
+    HEAD is answered wherever GET is (same status and headers, no body); a
+    method a path does not take is 405 with Allow.
+  license:
+    name: Proprietary
+    identifier: LicenseRef-Screener-Proprietary
+  contact:
+    name: Screener maintainers
+    url: https://screener.invalid/
 servers:
   - url: http://127.0.0.1:8080
+    description: screener-server with its default --listen (docs/server.md)
+tags:
+  - name: web
+    description: The clinician's web page (no token needed).
+  - name: operations
+    description: Probes and metrics for operators (no token needed).
+  - name: catalogue
+    description: What the loaded bundle asks and how it was trained.
+  - name: sessions
+    description: Screening sessions, their transcripts and their end.
+  - name: turns
+    description: The turn protocol of a session (question, answer, prediction).
 security:
   - bearer: []
 paths:
   /:
     get:
+      operationId: getPage
+      tags: [web]
       security: []
       summary: The clinician's web page (client/web; docs/web.md)
       description: >
@@ -33,10 +56,13 @@ paths:
           content:
             text/html: {}
         "404": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /assets/{file}:
     parameters:
       - {name: file, in: path, required: true, schema: {type: string, pattern: "^[A-Za-z0-9._-]+$"}}
     get:
+      operationId: getPageAsset
+      tags: [web]
       security: []
       summary: A file of the web page (scripts and styles, content-hashed names)
       description: Cached for a year (immutable) when the name carries a content hash.
@@ -44,18 +70,25 @@ paths:
         "200":
           description: The file, with its content type and the page's security headers.
         "404": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /healthz:
     get:
+      operationId: getHealth
+      tags: [operations]
       security: []
       summary: Liveness
+      description: "200 while the process is up; needs no token and is served at the connection cap (a HEAD is enough for a probe)."
       responses:
         "200":
           description: The process is up.
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Health"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /readyz:
     get:
+      operationId: getReadiness
+      tags: [operations]
       security: []
       summary: Readiness (bundle loaded, store writable)
       description: >
@@ -71,19 +104,29 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Ready"}
         "503": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /metrics:
     get:
+      operationId: getMetrics
+      tags: [operations]
       security: []
       summary: Prometheus metrics (text exposition format 0.0.4)
+      description: "Prometheus text exposition format 0.0.4; needs no token, so keep the port internal or restrict /metrics in a proxy (docs/server.md)."
       responses:
         "200":
-          description: Requests by route and code, latency histograms, open sessions.
+          description: >
+            Requests by method, route and code, latency histograms, the
+            build, open sessions and the process_* metrics.
           content:
-            text/plain:
+            text/plain; version=0.0.4; charset=utf-8:
               schema: {type: string}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/questions:
     get:
+      operationId: listQuestions
+      tags: [catalogue]
       summary: The question catalogue
+      description: "Every question of the catalogue the bundle was trained with, in catalogue order."
       responses:
         "200":
           description: Every question.
@@ -99,20 +142,31 @@ paths:
                     items: {$ref: "#/components/schemas/Question"}
         "401": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/model:
     get:
+      operationId: getModel
+      tags: [catalogue]
       summary: The bundle manifest (schema/bundle-manifest.schema.json)
+      description: >
+        The manifest.json of the loaded bundle as screener-lab train wrote
+        it: format, seed, training corpus, served policy, stop rule and the
+        participants that simulated sessions may use.
       responses:
         "200":
           description: The manifest.
           content:
             application/json:
-              schema: {type: object}
+              schema: {$ref: "#/components/schemas/BundleManifest"}
         "401": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions:
     post:
+      operationId: createSession
+      tags: [sessions]
       summary: Start a screening session
+      description: "Opens a live session (answers typed by the clinician) or a simulated one (a participant of the bundle answers); the body gives the greeting to ask first."
       requestBody:
         required: true
         content:
@@ -121,6 +175,10 @@ paths:
       responses:
         "201":
           description: Created; Location gives the session URL.
+          headers:
+            Location:
+              description: The new session's path, /v1/sessions/{session_id}.
+              schema: {type: string}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/SessionCreated"}
@@ -129,8 +187,13 @@ paths:
         "413": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
     get:
+      operationId: listSessions
+      tags: [sessions]
       summary: The caller's sessions (all for an admin), oldest first
+      description: "One page of the caller's sessions (every session for an admin), oldest first; follow `next` until it is null."
       parameters:
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
         - {name: after, in: query, description: the `next` cursor of the previous page, schema: {type: string}}
@@ -143,11 +206,15 @@ paths:
         "400": {$ref: "#/components/responses/Problem"}
         "401": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions/{id}:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
     get:
+      operationId: getSession
+      tags: [sessions]
       summary: A session with its transcript and state
+      description: "The session's summary, transcript, running prediction and pending question; another clinician's session is 404."
       responses:
         "200":
           description: The session.
@@ -157,11 +224,15 @@ paths:
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions/{id}/next-question:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
     get:
+      operationId: getNextQuestion
+      tags: [turns]
       summary: The agent's next question (side-effect free)
+      description: "The question the served policy asks next, with its candidates and masked categories, or done; asking does not change the session."
       responses:
         "200":
           description: The pending question, or done.
@@ -172,10 +243,13 @@ paths:
         "404": {$ref: "#/components/responses/Problem"}
         "409": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions/{id}/turns:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
     post:
+      operationId: postTurn
+      tags: [turns]
       summary: Record the answer to the pending question
       description: >
         Idempotent by turn: the same turn, question, text, chooser and
@@ -192,6 +266,12 @@ paths:
       responses:
         "200":
           description: Recorded; the new prediction and the next question.
+          headers:
+            Idempotent-Replay:
+              description: >
+                "true" when this request repeated a recorded turn: nothing
+                was stored, the body is the current state.
+              schema: {type: string, enum: ["true"]}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/TurnResult"}
@@ -202,11 +282,16 @@ paths:
         "413": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions/{id}/prediction:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
     get:
+      operationId: getPrediction
+      tags: [turns]
       summary: The running prediction
+      description: "P(MCI), the label and the stop rule's advice after the answered turns."
       responses:
         "200":
           description: The prediction after the answered turns.
@@ -216,11 +301,15 @@ paths:
         "401": {$ref: "#/components/responses/Problem"}
         "404": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/sessions/{id}/end:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
     post:
+      operationId: endSession
+      tags: [sessions]
       summary: Close the session and store its episode
+      description: "Ends the session (the optional reason is stored) and stores its episode; a second end is 409 session-ended."
       requestBody:
         required: false
         content:
@@ -242,6 +331,8 @@ paths:
         "409": {$ref: "#/components/responses/Problem"}
         "429": {$ref: "#/components/responses/Problem"}
         "503": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
@@ -251,7 +342,19 @@ components:
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
+    MethodNotAllowed:
+      description: The path does not take this method (RFC 9457 problem).
+      headers:
+        Allow:
+          description: The methods the path takes, e.g. "GET, HEAD, POST".
+          schema: {type: string}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
   schemas:
+    BundleManifest:
+      description: manifest.json of the loaded bundle (the schema is schema/bundle-manifest.schema.json).
+      $ref: "bundle-manifest.schema.json"
     Problem:
       type: object
       required: [type, title, status, detail]
@@ -333,9 +436,9 @@ components:
       additionalProperties: false
       properties:
         participant_ref: {type: string, minLength: 1, maxLength: 200, description: "characters (code points); also at most 800 bytes"}
-        mode: {enum: [live, simulated], default: live}
+        mode: {enum: [live, simulated], description: "live when absent"}
         simulator: {type: string, description: a participant id of the bundle (simulated mode only)}
-        max_turns: {type: integer, minimum: 1, maximum: 35, default: 35}
+        max_turns: {type: integer, minimum: 1, maximum: 35, description: "questions after the greeting; 35 when absent"}
     PostTurn:
       type: object
       required: [turn, question_id]
@@ -346,9 +449,8 @@ components:
         response_text: {type: string, maxLength: 16384, description: "required (non-empty) in live mode; ignored in simulated mode. maxLength counts characters (code points); the body limit (--body-limit, 64 KiB by default) bounds the bytes"}
         chosen_by:
           enum: [agent, clinician]
-          default: agent
           description: >
-            Who chose the question: the served policy's suggestion (agent) or
+            Who chose the question (agent when absent): the served policy's suggestion (agent) or
             the clinician (another catalogue question: not asked yet, its
             category not masked, not goodbye, not before the greeting). The
             agent continues from the state after this answer.
@@ -396,7 +498,7 @@ components:
         p_mci: {type: [number, "null"], minimum: 0, maximum: 1}
         p_nl: {type: [number, "null"], minimum: 0, maximum: 1}
         tau: {type: integer, minimum: 0, description: the agent environment's count of confident turns (part of its state)}
-        confident_streak: {type: integer, minimum: 0, description: consecutive latest turns with max(P(MCI), P(NL)) >= the stop rule's confidence (informational)}
+        confident_streak: {type: integer, minimum: 0, description: "consecutive latest turns with max(P(MCI), P(NL)) >= the stop rule's confidence (informational)"}
         early_stop: {type: boolean, description: the bundle's stop rule advises stopping now}
     SessionSummary:
       type: object

@@ -27,6 +27,10 @@ LAB = os.path.join(BIN, "screener-lab")
 SERVER = os.path.join(BIN, "screener-server")
 TMP = tempfile.mkdtemp(prefix="screener-server-test-")
 OPENAPI = yaml.safe_load(open(os.path.join(SRC, "schema/openapi.yaml")))
+# openapi.yaml's BundleManifest is a reference to the manifest's own schema
+# file, which is checked directly (Debian's jsonschema 4.10 resolves the
+# file's internal #/$defs against the OpenAPI document instead).
+MANIFEST_SCHEMA = json.load(open(os.path.join(SRC, "schema/bundle-manifest.schema.json")))
 passed, failed = 0, 0
 
 
@@ -43,6 +47,9 @@ def schema_ok(name, body, schema_name):
     root = dict(OPENAPI)
     root["$ref"] = f"#/components/schemas/{schema_name}"
     try:
+        if schema_name == "BundleManifest":
+            assert OPENAPI["components"]["schemas"][schema_name]["$ref"] == "bundle-manifest.schema.json"
+            root = MANIFEST_SCHEMA
         jsonschema.Draft202012Validator(root).validate(body)
         check(name + " matches " + schema_name, True)
     except jsonschema.ValidationError as e:
@@ -197,6 +204,7 @@ check("questions 200", s == 200 and len(b["questions"]) == 107)
 s, b, _ = call(srv, "GET", "/v1/model", token=A)
 manifest = json.load(open(f"{TMP}/bundle/manifest.json"))
 check("model is the manifest", s == 200 and b == manifest)
+schema_ok("model", b, "BundleManifest")
 check("bundle format 3: answer model, stop rule, served policy", b.get("format_version") == 3
       and "answer_model.bin" in b["files"] and "min_answers" in b["stop_rule"]
       and b["policy"]["served"] in ("dqn", "greedy", "ranked"))

@@ -1,0 +1,2 @@
+# Spectral configuration of tools/api-lint/lint.sh.
+extends: ["spectral:oas"]

@@ -1,0 +1,3 @@
+# Redocly CLI configuration of tools/api-lint/lint.sh.
+extends:
+  - recommended-strict
