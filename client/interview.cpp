@@ -30,6 +30,12 @@ std::string Trim(const std::string& s) {
 std::string PredictionLine(const api::PredictionBody& p) {
   std::string line = "  " + PredictionSummary(p);
   if (!p.label.empty()) line += "   tau " + std::to_string(p.tau);
+  if (!p.label.empty() && p.outlook_answers > 0) {
+    char range[96];
+    std::snprintf(range, sizeof range, "\n  after the %d question%s left: likely (80%%) %.2f-%.2f",
+                  p.outlook_answers, p.outlook_answers == 1 ? "" : "s", p.p_mci_low, p.p_mci_high);
+    line += range;
+  }
   if (p.early_stop)
     line +=
         "\n  early stop suggested by the bundle's stop rule: you may end the interview (Ctrl-D)";

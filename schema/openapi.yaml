@@ -489,7 +489,7 @@ components:
         P(MCI) is the bundle's calibrated answer model over every answer so far
         (greeting included); early_stop is the bundle's stop rule (manifest
         stop_rule: at least min_answers answers and max(P(MCI), P(NL)) >= confidence).
-      required: [turns, answers, label, p_mci, p_nl, tau, confident_streak, early_stop]
+      required: [turns, answers, label, p_mci, p_nl, tau, confident_streak, early_stop, p_mci_low, p_mci_high, outlook_answers]
       additionalProperties: false
       properties:
         turns: {type: integer, minimum: 0, description: answered turns}
@@ -500,6 +500,9 @@ components:
         tau: {type: integer, minimum: 0, description: the agent environment's count of confident turns (part of its state)}
         confident_streak: {type: integer, minimum: 0, description: "consecutive latest turns with max(P(MCI), P(NL)) >= the stop rule's confidence (informational)"}
         early_stop: {type: boolean, description: the bundle's stop rule advises stopping now}
+        p_mci_low: {type: [number, "null"], minimum: 0, maximum: 1, description: "the outlook's lower end: after the outlook_answers questions left in the budget, P(MCI) is at least this with 90% probability under the bundle's answer model (null with p_mci; p_mci when none is left)"}
+        p_mci_high: {type: [number, "null"], minimum: 0, maximum: 1, description: "the outlook's upper end: at most this with 90% probability, so the range holds 80%"}
+        outlook_answers: {type: integer, minimum: 0, description: "the questions left in the budget (capped at those still askable) that the outlook looks ahead"}
     SessionSummary:
       type: object
       required: [session_id, participant_ref, mode, max_turns, status, bundle_id, created_ms, turns]

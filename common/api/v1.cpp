@@ -40,11 +40,16 @@ json Prediction(const PredictionBody& p) {
     j["label"] = nullptr;
     j["p_mci"] = nullptr;
     j["p_nl"] = nullptr;
+    j["p_mci_low"] = nullptr;
+    j["p_mci_high"] = nullptr;
   } else {
     j["label"] = p.label;
     j["p_mci"] = p.p_mci;
     j["p_nl"] = p.p_nl;
+    j["p_mci_low"] = p.p_mci_low;
+    j["p_mci_high"] = p.p_mci_high;
   }
+  j["outlook_answers"] = p.outlook_answers;
   j["tau"] = p.tau;
   j["confident_streak"] = p.confident_streak;
   j["early_stop"] = p.early_stop;

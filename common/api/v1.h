@@ -69,6 +69,11 @@ struct PredictionBody {
   // confidence; informational (the advice is early_stop).
   int confident_streak = 0;
   bool early_stop = false;  // the stop rule advises stopping now
+  // The outlook: the central 80% range of P(MCI) after the outlook_answers
+  // questions left in the budget (null with p_mci; both p_mci when none is
+  // left). docs/server.md, "Predictions".
+  double p_mci_low = 0.5, p_mci_high = 0.5;
+  int outlook_answers = 0;
 };
 
 // The fields every session body starts with.

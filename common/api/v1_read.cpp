@@ -144,7 +144,11 @@ Result<PredictionBody> ReadPrediction(const json& j) {
   if (!p.label.empty()) {
     SCREENER_RETURN_IF_ERROR(r.Number("p_mci", true, &p.p_mci));
     SCREENER_RETURN_IF_ERROR(r.Number("p_nl", true, &p.p_nl));
+    p.p_mci_low = p.p_mci_high = p.p_mci;
+    SCREENER_RETURN_IF_ERROR(r.Number("p_mci_low", false, &p.p_mci_low));
+    SCREENER_RETURN_IF_ERROR(r.Number("p_mci_high", false, &p.p_mci_high));
   }
+  SCREENER_RETURN_IF_ERROR(r.Integer("outlook_answers", false, &p.outlook_answers));
   SCREENER_RETURN_IF_ERROR(r.Integer("tau", true, &p.tau));
   SCREENER_RETURN_IF_ERROR(r.Integer("confident_streak", false, &p.confident_streak));
   SCREENER_RETURN_IF_ERROR(r.Bool("early_stop", false, &p.early_stop));

@@ -1,5 +1,6 @@
 #include "models/agent/answer_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -71,6 +72,32 @@ Status CheckValues(const AnswerModel::Parameters& p) {
   return Status::Ok();
 }
 
+// One class's final log-odds: mean and variance of a Gaussian.
+struct ClassMoments {
+  double mean = 0.0, var = 0.0;
+};
+
+double NormalCdf(double x, double mean, double var) {
+  if (var <= 0.0) return x >= mean ? 1.0 : 0.0;
+  return 0.5 * std::erfc(-(x - mean) / std::sqrt(2.0 * var));
+}
+
+// The `q` quantile of the two-class mixture, by bisection on its CDF.
+double MixtureQuantile(const ClassMoments (&m)[2], double weight_mci, double q) {
+  const auto cdf = [&](double x) {
+    return (1.0 - weight_mci) * NormalCdf(x, m[0].mean, m[0].var) +
+           weight_mci * NormalCdf(x, m[1].mean, m[1].var);
+  };
+  const double reach = 9.0 * std::sqrt(std::max(m[0].var, m[1].var)) + 1e-9;
+  double lo = std::min(m[0].mean, m[1].mean) - reach;
+  double hi = std::max(m[0].mean, m[1].mean) + reach;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (cdf(mid) < q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 Result<AnswerModel> AnswerModel::Create(Parameters parameters) {
@@ -136,6 +163,57 @@ double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question)
     expected += weight * h / std::sqrt(std::numbers::pi);
   }
   return Entropy(p) - expected;
+}
+
+// Notation (docs/method.md, "The outlook"): d_q = mu[1][q] - mu[0][q],
+// w_q = 1 / var[q]. After the future answers the log-odds are
+//   L = L0' + sum_j beta_j (sign_c d_j / 2 + b + e_j)   given class c,
+// with beta_q = w_q (d_q + shrink' delta'), where shrink' and delta' (the
+// difference of the classes' weighted residual sums) take their expected
+// values after `ahead` answers, and L0' is the current statistics'
+// log-odds under them.
+AnswerModel::Range AnswerModel::Outlook(const Evidence& e,
+                                        const std::vector<std::size_t>& candidates, int ahead,
+                                        double coverage) const {
+  const double p = ProbabilityMci(e);
+  if (ahead <= 0 || candidates.empty()) return {p, p};
+  const double m = std::min<double>(ahead, candidates.size()), tau2 = p_.person_var,
+               n = static_cast<double>(candidates.size());
+  double mean_w = 0, mean_wd = 0;
+  for (std::size_t q : candidates) {
+    mean_w += 1.0 / p_.noise_var[q] / n;
+    mean_wd += (p_.class_mean[1][q] - p_.class_mean[0][q]) / p_.noise_var[q] / n;
+  }
+  const double shrink = tau2 / (1.0 + tau2 * (e.precision + m * mean_w));
+  const double delta = e.weighted_sum[1] - e.weighted_sum[0] - m * mean_wd;
+  const double base = p_.prior_log_odds - 0.5 * (e.weighted_square[1] - e.weighted_square[0]) +
+                      0.5 * shrink * delta * (e.weighted_sum[1] + e.weighted_sum[0]);
+  const double post_var = tau2 / (1.0 + tau2 * e.precision);
+  ClassMoments moments[2];
+  for (int c = 0; c < 2; ++c) {
+    const double sign = c == 1 ? 1.0 : -1.0;
+    const double b = tau2 * e.weighted_sum[c] / (1.0 + tau2 * e.precision);
+    // Per candidate: beta, its mean contribution x = beta * centre and its
+    // noise variance beta^2 var; averaged over the candidates.
+    double e_beta = 0, e_x = 0, e_x2 = 0, e_noise = 0;
+    for (std::size_t q : candidates) {
+      const double d = p_.class_mean[1][q] - p_.class_mean[0][q];
+      const double beta = (d + shrink * delta) / p_.noise_var[q];
+      const double x = beta * (sign * d / 2 + b);
+      e_beta += beta / n;
+      e_x += x / n;
+      e_x2 += x * x / n;
+      e_noise += beta * beta * p_.noise_var[q] / n;
+    }
+    // Which questions are drawn: m of n without replacement.
+    const double fpc = n > 1 ? (n - m) / (n - 1) : 0.0;
+    moments[c].mean = base + m * e_x;
+    moments[c].var = m * e_noise + m * std::max(0.0, e_x2 - e_x * e_x) * fpc +
+                     post_var * (m * e_beta) * (m * e_beta);
+  }
+  const double tail = (1.0 - coverage) / 2;
+  return {Calibrated(MixtureQuantile(moments, p, tail)),
+          Calibrated(MixtureQuantile(moments, p, 1.0 - tail))};
 }
 
 std::string AnswerModel::Serialize() const {

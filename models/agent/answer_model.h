@@ -21,6 +21,7 @@
 // share; Evidence is a value owned by one session.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -39,11 +40,11 @@ class AnswerModel {
     // num_questions x dim: the training population's mean and sd of the
     // answers to each question (shrunk towards all answers for rare ones).
     std::vector<double> question_mean, question_sd;
-    std::vector<double> direction;      // dim: the discriminant direction w on z
-    std::vector<double> class_mean[2];  // num_questions each: mu[c][q]
-    std::vector<double> noise_var;      // num_questions: var[q] > 0
-    double person_var = 0.0;            // tau2 >= 0
-    double prior_log_odds = 0.0;        // log(P(MCI) / P(NL)) of the training side
+    std::vector<double> direction;                  // dim: the discriminant direction w on z
+    std::array<std::vector<double>, 2> class_mean;  // num_questions each: mu[c][q]
+    std::vector<double> noise_var;                  // num_questions: var[q] > 0
+    double person_var = 0.0;                        // tau2 >= 0
+    double prior_log_odds = 0.0;                    // log(P(MCI) / P(NL)) of the training side
     double calibration_a = 1.0, calibration_b = 0.0;
   };
 
@@ -75,6 +76,26 @@ class AnswerModel {
   // Expected reduction of the entropy (nats) of P(MCI) from one answer to
   // `question`, under the model's predictive distribution of that answer.
   double ExpectedInformation(const Evidence& evidence, std::size_t question) const;
+
+  // The outlook: the central `coverage` range of P(MCI) after `ahead` more
+  // answers to questions drawn uniformly without replacement from
+  // `candidates` (all of them, each once, when ahead == candidates.size()),
+  // under the model's own predictive distribution (docs/method.md, "The
+  // outlook"). Given the class (weighted by the calibrated P(MCI)) the final
+  // log-odds are linear in the future scores, so each class contributes one
+  // Gaussian (moments over the candidates with the finite-population
+  // correction, the person effect at its posterior); the range is the
+  // mixture's quantiles mapped through the calibration. low == high ==
+  // ProbabilityMci(evidence) when ahead <= 0 or candidates is empty; ahead
+  // is capped at candidates.size(). Preconditions: distinct candidates, each
+  // < num_questions(); 0 < coverage < 1.
+  struct Range {
+    double low = 0.0, high = 0.0;
+  };
+  // The coverage the product's outlooks use (server, page, evaluation).
+  static constexpr double kOutlookCoverage = 0.8;
+  Range Outlook(const Evidence& evidence, const std::vector<std::size_t>& candidates, int ahead,
+                double coverage) const;
 
   // A self-describing binary form (for bundles) and its inverse
   // (kCorruption for truncated or inconsistent bytes).

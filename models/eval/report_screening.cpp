@@ -68,6 +68,9 @@ std::string SkillCell(const ScreeningRow& r) {
   return Fmt("%.3f / %.3f", r.pooled_brier, r.brier_skill);
 }
 std::string EceCell(const ScreeningRow& r) { return F3(r.ece); }
+std::string OutlookCell(const ScreeningRow& r) {
+  return r.outlook_coverage < 0 ? "" : Pct(r.outlook_coverage);
+}
 
 std::string PairedTable(const ScreeningEvaluation& e) {
   std::vector<std::vector<std::string>> rows;
@@ -133,8 +136,12 @@ std::string YieldSection(const ScreeningEvaluation& e) {
 std::string RenderScreeningMarkdown(const ScreeningEvaluation& e) {
   return Heading(e) + MetricTable(e, "AUC (mean ± sd over splits)", AucCell) +
          MetricTable(e, "Brier score / Brier skill vs the base rate (pooled)", SkillCell) +
-         MetricTable(e, "Expected calibration error (pooled, 10 bins)", EceCell) + PairedTable(e) +
-         StopTable(e) + SelectionSection(e) + YieldSection(e);
+         MetricTable(e, "Expected calibration error (pooled, 10 bins)", EceCell) +
+         MetricTable(e,
+                     "Outlook coverage: final P(MCI) within the 80% range given after k "
+                     "questions",
+                     OutlookCell) +
+         PairedTable(e) + StopTable(e) + SelectionSection(e) + YieldSection(e);
 }
 
 }  // namespace screener

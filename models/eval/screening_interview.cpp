@@ -3,14 +3,24 @@
 #include <algorithm>
 #include <utility>
 
+#include "models/agent/policy_ranking.h"
+
 namespace screener {
 namespace {
 
 // The state of one interview in progress.
 class InterviewRun {
  public:
-  InterviewRun(const InterviewContext& cx, std::size_t person, EvidenceState state)
-      : cx_(cx), person_(person), occurrences_(cx.catalogue->size(), 0), state_(std::move(state)) {}
+  // The outlook looks ahead over the best questions of `agent` or
+  // `ranker` (null both: any allowed question; policy_ranking.h).
+  InterviewRun(const InterviewContext& cx, std::size_t person, EvidenceState state,
+               const QPolicy* agent, QuestionPolicy* ranker)
+      : cx_(cx),
+        person_(person),
+        occurrences_(cx.catalogue->size(), 0),
+        state_(std::move(state)),
+        agent_(agent),
+        ranker_(ranker) {}
 
   bool Askable(std::size_t q) const { return cx_.respondent->Askable(person_, q, occurrences_[q]); }
   // The greeting, else the person's real opening, else (nothing answerable)
@@ -31,11 +41,15 @@ class InterviewRun {
  private:
   Result<std::vector<float>> AnswerVector(std::size_t q, int turn);
   void Record(std::size_t q, const std::vector<float>& v);
+  // Appends the prediction after asked() questions and its outlook.
+  void Note();
 
   const InterviewContext& cx_;
   std::size_t person_;
   std::vector<int> occurrences_;
   EvidenceState state_;
+  const QPolicy* agent_;
+  QuestionPolicy* ranker_;
   Interview trace_;
 };
 
@@ -59,8 +73,20 @@ Result<std::vector<float>> InterviewRun::AnswerVector(std::size_t q, int turn) {
 void InterviewRun::Record(std::size_t q, const std::vector<float>& v) {
   state_.Record(q, cx_.models->model.Score(q, v.data()));
   ++occurrences_[q];
+}
+
+void InterviewRun::Note() {
   trace_.p_mci.push_back(state_.p_mci());
   trace_.answers.push_back(state_.evidence().answers);
+  const std::vector<unsigned char> allowed = Allowed();
+  const int ahead = std::min(cx_.budget - asked(),
+                             static_cast<int>(std::count(allowed.begin(), allowed.end(), 1)));
+  const std::vector<std::size_t> questions =
+      OutlookQuestions(state_, allowed, ahead, agent_, ranker_);
+  const AnswerModel::Range r =
+      cx_.models->model.Outlook(state_.evidence(), questions, ahead, AnswerModel::kOutlookCoverage);
+  trace_.outlook_low.push_back(r.low);
+  trace_.outlook_high.push_back(r.high);
 }
 
 Status InterviewRun::Open() {
@@ -69,14 +95,14 @@ Status InterviewRun::Open() {
     const std::vector<std::size_t> order = cx_.respondent->CorpusOrder(person_);
     if (order.empty() || !Askable(order.front())) {
       state_.MarkAsked(cx_.greeting);
-      trace_.p_mci.push_back(state_.p_mci());
-      trace_.answers.push_back(0);
+      Note();
       return Status::Ok();
     }
     q = order.front();
   }
   SCREENER_ASSIGN_OR_RETURN(std::vector<float> v, AnswerVector(q, 0));
   Record(q, v);
+  Note();
   return Status::Ok();
 }
 
@@ -84,6 +110,7 @@ Status InterviewRun::Ask(std::size_t q) {
   SCREENER_ASSIGN_OR_RETURN(std::vector<float> v, AnswerVector(q, asked() + 1));
   Record(q, v);
   trace_.questions.push_back(q);
+  Note();
   return Status::Ok();
 }
 
@@ -98,6 +125,8 @@ Interview InterviewRun::Finish() {
   const auto n = static_cast<std::size_t>(cx_.budget) + 1;
   trace_.p_mci.resize(n, trace_.p_mci.back());
   trace_.answers.resize(n, trace_.answers.back());
+  trace_.outlook_low.resize(n, trace_.p_mci.back());
+  trace_.outlook_high.resize(n, trace_.p_mci.back());
   return std::move(trace_);
 }
 
@@ -128,7 +157,9 @@ Result<Interview> RunInterview(const InterviewContext& cx, const std::string& po
   SCREENER_ASSIGN_OR_RETURN(
       EvidenceState state,
       EvidenceState::Create(*cx.catalogue, &cx.models->model, cx.models->horizon));
-  InterviewRun run(cx, i, std::move(state));
+  const bool ranks = policy == "greedy" || policy == "ranked" || policy == "oracle";
+  InterviewRun run(cx, i, std::move(state), policy == "dqn" ? &*cx.models->agent : nullptr,
+                   ranks ? chooser : nullptr);
   SCREENER_RETURN_IF_ERROR(run.Open());
   std::size_t corpus_pos = 0;
   while (run.asked() < cx.budget) {

@@ -41,11 +41,14 @@ struct SplitModels {
 };
 
 // One interview: after k = 0..budget questions (k = 0: the opening alone),
-// P(MCI) and the number of answers it rests on; an interview that runs out
-// of askable questions keeps its last values.
+// P(MCI), the number of answers it rests on and its outlook (the 80% range
+// AnswerModel::Outlook gives for the budget - k questions left, among those
+// allowed and askable); an interview that runs out of askable questions
+// keeps its last P(MCI), with nothing ahead.
 struct Interview {
   std::vector<double> p_mci;
   std::vector<int> answers;
+  std::vector<double> outlook_low, outlook_high;
   std::vector<std::size_t> questions;  // asked after the opening, in order
 };
 

@@ -23,6 +23,7 @@ Json RowJson(const ScreeningRow& r) {
               {"base_rate_brier", r.base_brier},
               {"brier_skill", r.brier_skill},
               {"ece", r.ece},
+              {"outlook_coverage", r.outlook_coverage < 0 ? Json() : Json(r.outlook_coverage)},
               {"interviews", r.interviews}};
 }
 

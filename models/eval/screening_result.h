@@ -30,6 +30,10 @@ struct ScreeningRow {
   // the training split's base rate, the skill 1 - brier / base, and the
   // expected calibration error (equal-width bins).
   double pooled_brier = 0, base_brier = 0, brier_skill = 0, ece = 0;
+  // The share of interviews whose P(MCI) at the budget fell within the
+  // outlook given after k questions (nominal 0.8; -1 when nothing was ahead
+  // of k in any interview, e.g. k = T).
+  double outlook_coverage = -1;
   std::size_t interviews = 0;
 };
 

@@ -46,6 +46,22 @@ double MeanQuestions(const SplitOutput& o, const std::string& policy, int k) {
   return ivs.empty() ? 0.0 : s / ivs.size();
 }
 
+// The share of `policy`'s interviews, over every split, whose final P(MCI)
+// fell within the outlook given after k questions, counting only those with
+// questions ahead of k; -1 when there are none.
+double OutlookCoverage(const std::vector<SplitOutput>& outputs, const std::string& policy, int k) {
+  const auto at = static_cast<std::size_t>(k);
+  std::size_t ahead = 0, covered = 0;
+  for (const SplitOutput& o : outputs)
+    for (const Interview& iv : o.interviews.at(policy)) {
+      if (iv.outlook_low[at] == iv.outlook_high[at]) continue;  // nothing ahead
+      const double final_p = iv.p_mci.back();
+      ++ahead;
+      covered += final_p >= iv.outlook_low[at] && final_p <= iv.outlook_high[at];
+    }
+  return ahead == 0 ? -1.0 : static_cast<double>(covered) / ahead;
+}
+
 ScreeningRow Row(const std::vector<SplitOutput>& outputs, const std::string& policy, int k,
                  int bins) {
   ScreeningRow row;
@@ -84,6 +100,7 @@ ScreeningRow Row(const std::vector<SplitOutput>& outputs, const std::string& pol
   row.base_brier = base / all_p.size();
   row.brier_skill = base > 0 ? 1.0 - sq / base : 0.0;
   row.ece = ExpectedCalibrationError(all_p, all_y, bins);
+  row.outlook_coverage = OutlookCoverage(outputs, policy, k);
   return row;
 }
 

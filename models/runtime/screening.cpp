@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "models/agent/policy_ranking.h"
+
 namespace screener {
 
 ScreeningSession::ScreeningSession(ScreeningSession&&) noexcept = default;
@@ -46,31 +48,25 @@ NextQuestion ScreeningSession::Choose() const {
   NextQuestion n;
   n.turn = answered_ + 1;
   n.policy = bundle_->served_policy;
-  const std::vector<unsigned char> mask = state_->Mask();
-  if (n.policy == "dqn") {
-    n.value_kind = "q_value";
-    std::vector<float> q;
-    n.question = bundle_->policy.Greedy(state_->Features().data(), mask.data(), &q);
-    std::vector<std::size_t> allowed;
-    for (std::size_t a = 0; a < q.size(); ++a)
-      if (mask[a] && a != n.question) allowed.push_back(a);
-    std::stable_sort(allowed.begin(), allowed.end(),
-                     [&](std::size_t a, std::size_t b) { return q[a] > q[b]; });
-    n.top.emplace_back(n.question, q[n.question]);
-    for (std::size_t i = 0; i < allowed.size() && n.top.size() < 3; ++i)
-      n.top.emplace_back(allowed[i], q[allowed[i]]);
-  } else {
-    n.value_kind = "expected_information";
-    GreedyPolicy greedy(&*bundle_->answer_model);
-    RankedPolicy ranked = *bundle_->ranked;
-    QuestionPolicy& chooser = n.policy == "greedy" ? static_cast<QuestionPolicy&>(greedy)
-                                                   : static_cast<QuestionPolicy&>(ranked);
-    for (const PolicyCandidate& c : chooser.Choose(state_->evidence(), mask, 3))
-      n.top.emplace_back(c.question, c.value);
-    n.question = n.top.front().first;
-  }
+  n.value_kind = n.policy == "dqn" ? "q_value" : "expected_information";
+  for (const PolicyCandidate& c : Ranked(*state_, state_->Mask(), 3))
+    n.top.emplace_back(c.question, c.value);
+  n.question = n.top.front().first;
   n.masked_categories = state_->MaskedCategories();
   return n;
+}
+
+std::vector<PolicyCandidate> ScreeningSession::Ranked(const EvidenceState& state,
+                                                      const std::vector<unsigned char>& mask,
+                                                      std::size_t top) const {
+  if (bundle_->served_policy == "dqn")
+    return BestAllowed(state, mask, top, &bundle_->policy, nullptr);
+  GreedyPolicy greedy(&*bundle_->answer_model);
+  RankedPolicy ranked = *bundle_->ranked;
+  QuestionPolicy& chooser = bundle_->served_policy == "greedy"
+                                ? static_cast<QuestionPolicy&>(greedy)
+                                : static_cast<QuestionPolicy&>(ranked);
+  return BestAllowed(state, mask, top, nullptr, &chooser);
 }
 
 NextQuestion ScreeningSession::Next() const {
@@ -193,7 +189,21 @@ ScreeningPrediction ScreeningSession::PredictionOf(const EvidenceState& state, i
   p.tau = tau;
   p.confident_streak = streak;
   p.early_stop = bundle_->stop_rule.ShouldStop(p.p_mci, p.answers);
+  SetOutlook(state, &p);
   return p;
+}
+
+void ScreeningSession::SetOutlook(const EvidenceState& state, ScreeningPrediction* p) const {
+  const std::vector<unsigned char> mask = state.Mask();
+  const int allowed = static_cast<int>(std::count(mask.begin(), mask.end(), 1));
+  p->outlook_answers = std::min(std::max(0, options_.max_turns + 1 - p->answers), allowed);
+  std::vector<std::size_t> questions;
+  for (const PolicyCandidate& c : Ranked(state, mask, p->outlook_answers))
+    questions.push_back(c.question);
+  const AnswerModel::Range r = bundle_->answer_model->Outlook(
+      state.evidence(), questions, p->outlook_answers, AnswerModel::kOutlookCoverage);
+  p->p_mci_low = r.low;
+  p->p_mci_high = r.high;
 }
 
 const std::vector<std::size_t>& ScreeningSession::asked() const { return asked_; }

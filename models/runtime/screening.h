@@ -88,6 +88,14 @@ struct ScreeningPrediction {
   int confident_streak = 0;
   // The bundle's stop rule: stop_rule.ShouldStop(p_mci, answers).
   bool early_stop = false;
+  // The outlook (AnswerModel::Outlook): the central
+  // AnswerModel::kOutlookCoverage range of P(MCI) after the
+  // `outlook_answers` questions left in the budget (capped at the questions
+  // still askable), looking ahead over the served policy's best questions
+  // now (models/agent/policy_ranking.h). Both equal p_mci when none is
+  // left; 0.5 before any answer.
+  double p_mci_low = 0.5, p_mci_high = 0.5;
+  int outlook_answers = 0;
 };
 
 // The session's state after one more answer (ScreeningSession::Preview).
@@ -157,6 +165,11 @@ class ScreeningSession {
   const QuestionCatalogue* catalogue_ = nullptr;
   ScreeningOptions options_;
   ScreeningPrediction PredictionOf(const EvidenceState& state, int streak, int tau) const;
+  void SetOutlook(const EvidenceState& state, ScreeningPrediction* prediction) const;
+  // The served policy's `top` best allowed questions in `state`.
+  std::vector<PolicyCandidate> Ranked(const EvidenceState& state,
+                                      const std::vector<unsigned char>& mask,
+                                      std::size_t top) const;
   NextQuestion Choose() const;
   Status CheckIndex(std::size_t question) const;  // kInvalidArgument outside the catalogue
   std::optional<EvidenceState> state_;            // the answers so far (always set after Start)

@@ -112,6 +112,9 @@ api::PredictionBody PredictionBodyOf(const ScreeningPrediction& p) {
   b.tau = p.tau;
   b.confident_streak = p.confident_streak;
   b.early_stop = p.early_stop;
+  b.p_mci_low = p.p_mci_low;
+  b.p_mci_high = p.p_mci_high;
+  b.outlook_answers = p.outlook_answers;
   return b;
 }
 

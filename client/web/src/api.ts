@@ -33,6 +33,9 @@ export interface Prediction {
   tau: number;
   confident_streak: number;
   early_stop: boolean;
+  p_mci_low: number | null;
+  p_mci_high: number | null;
+  outlook_answers: number;
 }
 
 export interface SessionSummary {

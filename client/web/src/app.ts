@@ -4,9 +4,9 @@
 // drafts of unsent answers (drafts.ts). Routes: "#/" (sessions) and
 // "#/session/<id>" (the interview while open, else the summary).
 
-import { ApiClient, ApiError, type Model, type NextQuestion, type Question, type SessionDetail } from "./api.js";
+import { ApiClient, ApiError, type Model, type NextQuestion, type Prediction, type Question, type SessionDetail } from "./api.js";
 import { askable, categoryLabel, grouped } from "./catalogue.js";
-import { renderChart, type ChartPoint } from "./chart.js";
+import { renderChart, type ChartOutlook, type ChartPoint } from "./chart.js";
 import { clinicianKey, DraftStore, type Draft } from "./drafts.js";
 import { IdleTimer } from "./idle.js";
 import { explain, sourceText } from "./messages.js";
@@ -213,6 +213,19 @@ function answersSoFar(): string[] {
   return state.current?.session.transcript.map((t) => t.response_text) ?? [];
 }
 
+function outlookOf(p: Prediction | undefined): ChartOutlook | undefined {
+  if (!p || p.p_mci_low === null || p.p_mci_high === null) return undefined;
+  return { low: p.p_mci_low, high: p.p_mci_high, ahead: p.outlook_answers };
+}
+
+// The uncertainty in words: where P(MCI) is likely to end if the rest of
+// the budget is asked.
+function outlookText(p: Prediction): string {
+  const o = outlookOf(p);
+  if (!o || o.ahead <= 0) return "";
+  return ` If the ${o.ahead} question${o.ahead === 1 ? "" : "s"} left are asked, it will likely (80%) end between ${o.low.toFixed(2)} and ${o.high.toFixed(2)}.`;
+}
+
 function renderPrediction(c: Current): void {
   const p = c.session.prediction;
   const text = $("pred-text");
@@ -220,9 +233,9 @@ function renderPrediction(c: Current): void {
     text.textContent = "No answer yet.";
   } else {
     const sure = Math.max(p.p_mci, 1 - p.p_mci) >= confidence() ? "confident" : "not confident";
-    text.textContent = `P(MCI) ${p.p_mci.toFixed(2)}: leans ${p.label === "MCI" ? "MCI" : "no MCI"} (${sure}), from ${p.answers} answer${p.answers === 1 ? "" : "s"}.`;
+    text.textContent = `P(MCI) ${p.p_mci.toFixed(2)}: leans ${p.label === "MCI" ? "MCI" : "no MCI"} (${sure}), from ${p.answers} answer${p.answers === 1 ? "" : "s"}.` + outlookText(p);
   }
-  $("pred-chart").replaceChildren(renderChart(c.points, c.session.max_turns + 1, confidence()));
+  $("pred-chart").replaceChildren(renderChart(c.points, c.session.max_turns + 1, confidence(), outlookOf(p)));
   const adv = $("early-stop");
   adv.hidden = !p?.early_stop;
   adv.textContent = p?.early_stop ? "The stop rule advises that more questions are unlikely to change the prediction: you may end the session." : "";

@@ -58,6 +58,9 @@ class FakeApi : public ScreeningApi {
       p.tau = p.turns;
       p.confident_streak = p.turns;
       p.early_stop = p.turns >= 3;
+      p.outlook_answers = s.summary.max_turns + 1 - p.turns;
+      p.p_mci_low = s.p / 2;
+      p.p_mci_high = (1 + s.p) / 2;
     }
     return p;
   }
@@ -159,6 +162,9 @@ TEST(InterviewTest, AsksAgainOnEmptyLinesAndEndsWithEofAtTheEndOfInput) {
       << out.str();
   EXPECT_NE(out.str().find("ended (eof): P(MCI) 0.200 -> NL from 2 answers (advice: continue)"),
             std::string::npos)
+      << out.str();
+  // The outlook: the range P(MCI) is likely to end in, if the rest is asked.
+  EXPECT_NE(out.str().find("questions left: likely (80%) 0.10-0.60"), std::string::npos)
       << out.str();
 }
 

@@ -198,6 +198,9 @@ async function liveScreening(page) {
   await answer(page, "we had a dog called rex");
   for (let i = 1; i < kAnswers.length; ++i) await answer(page, kAnswers[i]);
   check("P(MCI) is shown with a chart", /P\(MCI\) \d\.\d\d/.test(await page.textContent("#pred-text")) && (await page.locator("#pred-chart svg circle").count()) >= 5);
+  const predText = await page.textContent("#pred-text");
+  check("P(MCI) comes with its uncertainty (the outlook) in words and on the chart",
+    /likely \(80%\) end between \d\.\d\d and \d\.\d\d/.test(predText) && (await page.locator("#pred-chart svg polygon.outlook").count()) === 1, predText);
   await shot(page, "interview-live");
   return picked;
 }

@@ -2,7 +2,7 @@ import assert from "node:assert/strict";
 import { test } from "node:test";
 import { ApiError, type SessionDetail } from "../../src/api.js";
 import { askable, grouped } from "../../src/catalogue.js";
-import { project } from "../../src/chart.js";
+import { outlookPolygon, project } from "../../src/chart.js";
 import { IdleTimer, type Clock } from "../../src/idle.js";
 import { explain, sourceText } from "../../src/messages.js";
 import { exportLines } from "../../src/transcript.js";
@@ -28,6 +28,14 @@ test("every API error is a sentence that says what to do, and a turn's answer is
   assert.match(explain(new ApiError(429, "about:blank", "x", 3)), /3 seconds/);
   assert.match(explain(new ApiError(409, "https://screener.invalid/problems/turn-out-of-order", "x")), /Reload/);
   assert.equal(new ApiError(409, "https://screener.invalid/problems/session-ended", "").reason, "session-ended");
+});
+
+test("the outlook fan runs from the latest point to the range at the end of the budget", () => {
+  const g = { width: 100, height: 50, pad: 10 };
+  // Turn 2 of 5 at P 0.5; three more answers could end between 0.2 and 0.9.
+  const fan = outlookPolygon({ turn: 2, p_mci: 0.5 }, { low: 0.2, high: 0.9, ahead: 3 }, 5, g);
+  assert.equal(fan, "30,25 90,13 90,34");
+  assert.equal(outlookPolygon({ turn: 5, p_mci: 0.5 }, { low: 0.5, high: 0.5, ahead: 0 }, 5, g), "");
 });
 
 test("the chart maps turn 1 to the left edge and P(MCI) 1 to the top", () => {

@@ -29,6 +29,9 @@ PredictionBody Scored() {
   p.tau = 2;
   p.confident_streak = 2;
   p.early_stop = true;
+  p.p_mci_low = 0.31;
+  p.p_mci_high = 0.9375;
+  p.outlook_answers = 4;
   return p;
 }
 
@@ -61,6 +64,9 @@ TEST(ApiV1ReadTest, PredictionRoundTripsWithAndWithoutScores) {
   auto p = ParsePredictionBody(scored);
   ASSERT_TRUE(p.ok()) << p.status().ToString();
   EXPECT_DOUBLE_EQ(p->p_mci, Scored().p_mci);
+  EXPECT_DOUBLE_EQ(p->p_mci_low, 0.31);
+  EXPECT_DOUBLE_EQ(p->p_mci_high, 0.9375);
+  EXPECT_EQ(p->outlook_answers, 4);
   EXPECT_EQ(ToJson(*p), scored);
   const std::string none = ToJson(PredictionBody{});
   auto n = ParsePredictionBody(none);

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "common/random.h"
 
 namespace screener {
 namespace {
@@ -126,6 +131,99 @@ TEST(AnswerModelTest, CreateRefusesBadParameters) {
   p = TwoQuestions();
   p.class_mean[1][0] = NAN;
   EXPECT_EQ(AnswerModel::Create(p).status().code(), StatusCode::kInvalidArgument);
+}
+
+// `n` questions of varied separation and noise, identity calibration.
+AnswerModel::Parameters VariedQuestions(Rng* rng, int n) {
+  AnswerModel::Parameters p;
+  p.dim = 1;
+  p.num_questions = static_cast<std::size_t>(n);
+  p.question_mean.assign(p.num_questions, 0.0);
+  p.question_sd.assign(p.num_questions, 1.0);
+  p.direction = {1.0};
+  for (int q = 0; q < n; ++q) {
+    const double gap = rng->Uniform(0.0, 1.2);
+    p.class_mean[0].push_back(-gap / 2);
+    p.class_mean[1].push_back(gap / 2 + rng->Uniform(-0.1, 0.1));
+    p.noise_var.push_back(rng->Uniform(0.5, 2.0));
+  }
+  p.person_var = 0.4;
+  p.prior_log_odds = std::log(0.5);  // a third with MCI
+  return p;
+}
+
+// A person of class `mci` and person effect `b`, drawn from the model
+// itself, answering `q`.
+AnswerModel::Evidence AnswerOnce(const AnswerModel& m, const AnswerModel::Evidence& e, bool mci,
+                                 double b, std::size_t q, Rng* rng) {
+  const auto& p = m.parameters();
+  const double s = p.class_mean[mci ? 1 : 0][q] + b + rng->Normal(0.0, std::sqrt(p.noise_var[q]));
+  return m.Add(e, q, s);
+}
+
+struct Coverage {
+  double inside = 0, below = 0, above = 0;
+};
+
+// People drawn from the model answer k questions in a random order; the
+// outlook is taken for `ahead` more from the rest (or, with `fixed`, for
+// exactly the next `ahead` questions, each once), which they then answer.
+Coverage OutlookCoverage(const AnswerModel& m, int k, int ahead, bool fixed, Rng* rng) {
+  constexpr int kPeople = 3000;
+  Coverage c;
+  std::vector<std::size_t> order(m.num_questions());
+  for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+  for (int i = 0; i < kPeople; ++i) {
+    const bool mci = rng->Bernoulli(1.0 / 3.0);
+    const double b = rng->Normal(0.0, std::sqrt(0.4));
+    rng->Shuffle(&order);
+    AnswerModel::Evidence e;
+    for (int j = 0; j < k; ++j) e = AnswerOnce(m, e, mci, b, order[j], rng);
+    const auto rest_end = order.begin() + k + (fixed ? ahead : static_cast<int>(order.size()) - k);
+    const AnswerModel::Range r = m.Outlook(e, {order.begin() + k, rest_end}, ahead, 0.8);
+    EXPECT_LE(r.low, r.high);
+    for (int j = k; j < k + ahead; ++j) e = AnswerOnce(m, e, mci, b, order[j], rng);
+    const double final_p = m.ProbabilityMci(e);
+    (final_p < r.low ? c.below : final_p > r.high ? c.above : c.inside) += 1.0 / kPeople;
+  }
+  return c;
+}
+
+// The outlook's 80% range holds the final P(MCI) of about 80% of people drawn
+// from the model (a wrong variance, a sign error or a misplaced centre moves
+// the coverage or one tail far outside the bounds).
+TEST(AnswerModelTest, TheOutlookCoversTheFinalProbabilityAsStated) {
+  Rng rng(17);
+  auto m = AnswerModel::Create(VariedQuestions(&rng, 40));
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  for (const auto& [k, ahead, fixed] : std::vector<std::tuple<int, int, bool>>{
+           {1, 5, false}, {3, 10, false}, {8, 30, false}, {2, 6, true}, {5, 35, true}}) {
+    const Coverage c = OutlookCoverage(*m, k, ahead, fixed, &rng);
+    const std::string at = "k=" + std::to_string(k) + " ahead=" + std::to_string(ahead);
+    EXPECT_GT(c.inside, 0.76) << at;
+    EXPECT_LT(c.inside, 0.86) << at;
+    EXPECT_GT(c.below, 0.05) << at;
+    EXPECT_LT(c.below, 0.13) << at;
+    EXPECT_GT(c.above, 0.05) << at;
+    EXPECT_LT(c.above, 0.13) << at;
+  }
+}
+
+TEST(AnswerModelTest, TheOutlookIsThePointWhenNothingIsLeftToAsk) {
+  Rng rng(3);
+  auto m = AnswerModel::Create(VariedQuestions(&rng, 8));
+  ASSERT_TRUE(m.ok());
+  AnswerModel::Evidence e = m->Add({}, 2, 0.3);
+  const double p = m->ProbabilityMci(e);
+  for (const auto& r : {m->Outlook(e, {1, 2}, 0, 0.8), m->Outlook(e, {}, 5, 0.8)}) {
+    EXPECT_DOUBLE_EQ(r.low, p);
+    EXPECT_DOUBLE_EQ(r.high, p);
+  }
+  // More answers ahead: a wider range around the same person.
+  const auto near = m->Outlook(e, {0, 1, 2, 3}, 2, 0.8);
+  const auto far = m->Outlook(e, {0, 1, 2, 3}, 20, 0.8);
+  EXPECT_LT(far.low, near.low);
+  EXPECT_GT(far.high, near.high);
 }
 
 }  // namespace

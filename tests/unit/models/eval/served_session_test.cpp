@@ -90,6 +90,9 @@ TEST_P(ServedSessionTest, EvaluationEpisodeReplaysIdenticallyThroughASession) {
     EXPECT_DOUBLE_EQ(s->prediction().p_mci, iv.p_mci[static_cast<std::size_t>(turn)])
         << policy << ": P(MCI) after " << turn << " questions";
     EXPECT_EQ(s->prediction().answers, iv.answers[static_cast<std::size_t>(turn)]);
+    // The outlook the server shows is the one the evaluation scores.
+    EXPECT_DOUBLE_EQ(s->prediction().p_mci_low, iv.outlook_low[static_cast<std::size_t>(turn)]);
+    EXPECT_DOUBLE_EQ(s->prediction().p_mci_high, iv.outlook_high[static_cast<std::size_t>(turn)]);
   }
   EXPECT_TRUE(s->done());
 }

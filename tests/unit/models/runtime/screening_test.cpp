@@ -108,6 +108,16 @@ TEST_F(ScreeningTest, LiveSessionStartsWithTheGreetingAndEndsWithinTheBudget) {
     EXPECT_EQ(p.turns, answered);
     EXPECT_NEAR(p.p_mci + p.p_nl, 1.0, 1e-12);
     EXPECT_TRUE(p.label == "MCI" || p.label == "NL");
+    // The outlook looks ahead over the questions left in the budget and
+    // holds the current P(MCI) once none is left.
+    EXPECT_EQ(p.outlook_answers, 5 - answered);
+    EXPECT_LE(p.p_mci_low, p.p_mci_high);
+    if (p.outlook_answers == 0) {
+      EXPECT_EQ(p.p_mci_low, p.p_mci);
+      EXPECT_EQ(p.p_mci_high, p.p_mci);
+    } else {
+      EXPECT_LT(p.p_mci_low, p.p_mci_high);
+    }
     ASSERT_LE(answered, 5);  // greeting + at most 4
   }
   EXPECT_TRUE(s->Next().done);
