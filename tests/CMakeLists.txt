@@ -6,6 +6,12 @@
 # SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
 set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
 
+# The source tree's absolute path is compiled into test_paths.cpp alone, so
+# that a clone elsewhere misses ccache for one file, not for every test.
+add_library(screener_test_paths STATIC ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_paths.cpp)
+target_include_directories(screener_test_paths PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(screener_test_paths PRIVATE SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # screener_unit_tests(FOLDER LIBRARY [SHARDS n] [LINK extra libraries...])
 function(screener_unit_tests folder library)
   cmake_parse_arguments(ARG "" "SHARDS" "LINK" ${ARGN})
@@ -21,9 +27,8 @@ function(screener_unit_tests folder library)
   endif()
   string(REPLACE "/" "_" _name ${folder})
   add_executable(unit_${_name} ${_srcs})
-  target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} GTest::gtest
-                                               GTest::gtest_main GTest::gmock)
-  target_compile_definitions(unit_${_name} PRIVATE SCREENER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} screener_test_paths
+                                               GTest::gtest GTest::gtest_main GTest::gmock)
   math(EXPR _last "${ARG_SHARDS} - 1")
   foreach(_i RANGE ${_last})
     set(_test unit.${_name})

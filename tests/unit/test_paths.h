@@ -6,9 +6,10 @@
 
 namespace screener::testing {
 
-inline std::string SourcePath(const std::string& relative) {
-  return std::string(SCREENER_SOURCE_DIR) + "/" + relative;
-}
+// `relative` under the source tree. The tree's absolute path is compiled
+// into one file (test_paths.cpp), not into every test, so that a clone in
+// another directory recompiles one file (ccache hits the rest).
+std::string SourcePath(const std::string& relative);
 
 // A fresh, empty directory under the system temp dir, removed on destruction.
 class TempDir {

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "tests/unit/test_paths.h"
+
 namespace screener {
 namespace {
 
@@ -30,9 +32,9 @@ struct CleanCase {
 
 void PrintTo(const CleanCase& c, std::ostream* os) { *os << c.name; }
 
-std::string CaseName(const testing::TestParamInfo<CleanCase>& info) { return info.param.name; }
+std::string CaseName(const ::testing::TestParamInfo<CleanCase>& info) { return info.param.name; }
 
-class ChatCleanChecklist : public testing::TestWithParam<CleanCase> {};
+class ChatCleanChecklist : public ::testing::TestWithParam<CleanCase> {};
 
 TEST_P(ChatCleanChecklist, CleanMode) {
   const CleanCase& c = GetParam();
@@ -118,7 +120,7 @@ const CleanCase kChecklist[] = {
     {"Item43_GluedTerminator", "I am done.", "I am done", nullptr},
 };
 
-INSTANTIATE_TEST_SUITE_P(, ChatCleanChecklist, testing::ValuesIn(kChecklist), CaseName);
+INSTANTIATE_TEST_SUITE_P(, ChatCleanChecklist, ::testing::ValuesIn(kChecklist), CaseName);
 
 TEST(ChatCleanChecklistOptions, Item06_UnknownAsUnk) {
   ChatCleanOptions options;
@@ -139,7 +141,7 @@ TEST(ChatCleanChecklistOptions, Item30_ExcOnlyForExc) {
 // Cleaning: further cases (product choices documented in docs/chat-import.md)
 // ---------------------------------------------------------------------------
 
-class ChatCleanExtra : public testing::TestWithParam<CleanCase> {};
+class ChatCleanExtra : public ::testing::TestWithParam<CleanCase> {};
 
 TEST_P(ChatCleanExtra, CleanMode) {
   const CleanCase& c = GetParam();
@@ -219,7 +221,7 @@ const CleanCase kExtra[] = {
     {"NonLatinScript", "你好 привет .", "你好 привет", nullptr},
 };
 
-INSTANTIATE_TEST_SUITE_P(, ChatCleanExtra, testing::ValuesIn(kExtra), CaseName);
+INSTANTIATE_TEST_SUITE_P(, ChatCleanExtra, ::testing::ValuesIn(kExtra), CaseName);
 
 TEST(ChatCleanExtraOptions, UnkUnderRetraceIsDropped) {
   ChatCleanOptions options;
@@ -579,7 +581,7 @@ struct ErrorCase {
 
 void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.name; }
 
-class ChatParseErrors : public testing::TestWithParam<ErrorCase> {};
+class ChatParseErrors : public ::testing::TestWithParam<ErrorCase> {};
 
 TEST_P(ChatParseErrors, ReportsSourceLineAndProblem) {
   const ErrorCase& c = GetParam();
@@ -639,8 +641,8 @@ std::vector<ErrorCase> ErrorCases() {
   };
 }
 
-INSTANTIATE_TEST_SUITE_P(, ChatParseErrors, testing::ValuesIn(ErrorCases()),
-                         [](const testing::TestParamInfo<ErrorCase>& info) {
+INSTANTIATE_TEST_SUITE_P(, ChatParseErrors, ::testing::ValuesIn(ErrorCases()),
+                         [](const ::testing::TestParamInfo<ErrorCase>& info) {
                            return std::string(info.param.name);
                          });
 
@@ -661,11 +663,10 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-class ChatParseEve : public testing::Test {
+class ChatParseEve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    contents_ = new std::string(
-        ReadFile(std::string(SCREENER_SOURCE_DIR) + "/tests/fixtures/chat/eve.cha"));
+    contents_ = new std::string(ReadFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
   }
   static void TearDownTestSuite() {
     delete contents_;

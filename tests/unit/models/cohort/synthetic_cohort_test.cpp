@@ -122,7 +122,7 @@ using testing::TempDir;  // tests/unit/test_paths.h
 
 const QuestionCatalogue& Shipped() {
   static const QuestionCatalogue cat = [] {
-    auto c = QuestionCatalogue::Load(std::string(SCREENER_SOURCE_DIR) + "/schema/questions.json");
+    auto c = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
     if (!c.ok()) {
       ADD_FAILURE() << c.status().ToString();
       return QuestionCatalogue();

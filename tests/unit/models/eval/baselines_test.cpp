@@ -8,6 +8,7 @@
 
 #include "common/random.h"
 #include "models/cohort/synthetic_cohort.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {
@@ -17,7 +18,7 @@ using ::testing::HasSubstr;
 class BaselinesTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto cat = QuestionCatalogue::Load(std::string(SCREENER_SOURCE_DIR) + "/schema/questions.json");
+    auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
     ASSERT_TRUE(cat.ok()) << cat.status().ToString();
     catalogue_ = new QuestionCatalogue(std::move(cat).value());
     std::string tmpl = (std::filesystem::temp_directory_path() / "screener-bl-XXXXXX").string();

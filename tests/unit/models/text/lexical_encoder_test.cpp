@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/corpus.h"
+#include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {
@@ -20,9 +21,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string ShippedPath() {
-  return std::string(SCREENER_SOURCE_DIR) + "/schema/lexical-categories.json";
-}
+std::string ShippedPath() { return testing::SourcePath("schema/lexical-categories.json"); }
 
 const LexicalEncoder& Shipped() {
   static const std::unique_ptr<LexicalEncoder> enc = [] {
