@@ -60,6 +60,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(OpenSSL REQUIRED)
 find_package(SQLite3 REQUIRED)
+# OpenBLAS (libopenblas-dev) for the plain-C++ training path (models/learn/blas_mlp.h):
+# its own cblas.h, not the reference one libblas-dev may also install.
+find_path(OPENBLAS_INCLUDE_DIR openblas_config.h
+          PATHS /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-pthread
+                /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-openmp
+                /usr/include/openblas REQUIRED)
+find_library(OPENBLAS_LIBRARY openblas REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(models)

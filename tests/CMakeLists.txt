@@ -40,7 +40,9 @@ screener_unit_tests(common screener_common)
 screener_unit_tests(common/api screener_api)
 screener_unit_tests(models/text screener_text)
 screener_unit_tests(models/torchscript screener_torchscript)
-screener_unit_tests(models/learn screener_learn LINK screener_torchscript screener_cohort)
+# blas_mlp_test holds the plain network to libtorch autograd.
+find_package(Torch REQUIRED)
+screener_unit_tests(models/learn screener_learn LINK screener_torchscript screener_cohort ${TORCH_LIBRARIES})
 screener_unit_tests(models/cohort screener_cohort)
 # Tests above the learning layers train small fixtures (tests/unit/tiny_bundle.h)
 # with the trainer and the synthetic generator; the libraries under test do not

@@ -4,10 +4,10 @@
 
 #include <torch/torch.h>
 
-#include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "models/learn/adam_step.h"
 
 namespace screener {
 
@@ -15,8 +15,8 @@ namespace screener {
 // one fused pass per parameter tensor. libtorch 1.13's torch::optim::Adam
 // runs about ten separate element-wise kernels per tensor and took 2.9 ms
 // per step for this network on the development machine, twice the forward
-// and backward passes together; the fused pass (Eigen, vectorised) does the same arithmetic in
-// about a fifth of the time.
+// and backward passes together; the fused pass (models/learn/adam_step.h, vectorised for the
+// processor at run time) does the same arithmetic in about a fifth of the time.
 class FusedAdam {
  public:
   // `l2` adds the gradient of l2 * sum(w^2) (that is 2 * l2 * w) to every
@@ -34,21 +34,12 @@ class FusedAdam {
   }
   void Step() {
     ++t_;
-    constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8;
-    const auto c1 = static_cast<float>(1.0 - std::pow(kBeta1, static_cast<double>(t_)));
-    const auto c2 = static_cast<float>(1.0 - std::pow(kBeta2, static_cast<double>(t_)));
-    const auto step = static_cast<float>(lr_) / c1;
-    const float inv_sqrt_c2 = 1.0f / std::sqrt(c2);
+    const AdamConstants c = AdamConstantsAt(lr_, t_);
     for (std::size_t i = 0; i < params_.size(); ++i) {
       torch::Tensor& p = params_[i];
       if (!p.grad().defined()) continue;
-      const auto n = static_cast<Eigen::Index>(m_[i].size());
-      Eigen::Map<Eigen::ArrayXf> w(p.data_ptr<float>(), n), m(m_[i].data(), n), v(v_[i].data(), n);
-      Eigen::Map<Eigen::ArrayXf> g(p.mutable_grad().data_ptr<float>(), n);
-      if (l2_ > 0) g += static_cast<float>(2 * l2_) * w;
-      m = static_cast<float>(kBeta1) * m + static_cast<float>(1 - kBeta1) * g;
-      v = static_cast<float>(kBeta2) * v + static_cast<float>(1 - kBeta2) * g.square();
-      w -= step * m / (v.sqrt() * inv_sqrt_c2 + static_cast<float>(kEps));
+      AdamUpdate(p.data_ptr<float>(), p.mutable_grad().data_ptr<float>(), m_[i].data(),
+                 v_[i].data(), m_[i].size(), c, static_cast<float>(l2_));
     }
   }
 

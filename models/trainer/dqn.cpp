@@ -1,103 +1,28 @@
-// DQN trainer: libtorch for learning; acting goes through MlpForward (Eigen).
+// DQN trainer: options, replay buffer, the trainer around its learner
+// (models/trainer/dqn_learner.h), and Algorithm 1.
 #include "models/trainer/dqn.h"
-
-#include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <deque>
-#include <limits>
 #include <tuple>
 
-#include "models/learn/fused_adam.h"
+#include "models/learn/blas_mlp.h"
 #include "models/learn/torch_threads.h"
-#include "models/learn/torch_util.h"
+#include "models/trainer/dqn_learner.h"
 
 namespace screener {
-namespace {
 
-struct QNetImpl : torch::nn::Module {
-  QNetImpl(std::int64_t in, std::int64_t h, std::int64_t out, bool relu_out)
-      : l1(register_module("l1", torch::nn::Linear(in, h))),
-        l2(register_module("l2", torch::nn::Linear(h, h))),
-        l3(register_module("l3", torch::nn::Linear(h, out))),
-        relu_out(relu_out) {}
+std::string_view DqnBackendName(DqnBackend b) { return b == DqnBackend::kBlas ? "blas" : "torch"; }
 
-  void Initialize(at::Generator gen) { InitializeUniform({&l1, &l2, &l3}, gen); }
-
-  torch::Tensor forward(const torch::Tensor& x) {
-    torch::Tensor y = l3->forward(torch::relu(l2->forward(torch::relu(l1->forward(x)))));
-    return relu_out ? torch::relu(y) : y;
-  }
-
-  void Plain(const float* x, float* y) const {
-    MlpForward(
-        l1->weight.data_ptr<float>(), l1->bias.data_ptr<float>(), l2->weight.data_ptr<float>(),
-        l2->bias.data_ptr<float>(), l3->weight.data_ptr<float>(), l3->bias.data_ptr<float>(),
-        static_cast<std::size_t>(l1->weight.size(1)), static_cast<std::size_t>(l1->weight.size(0)),
-        static_cast<std::size_t>(l3->weight.size(0)), relu_out, x, y);
-  }
-
-  torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr};
-  bool relu_out;
-};
-TORCH_MODULE(QNet);
-
-// The transitions of one update as tensors (one row per sampled transition).
-struct Minibatch {
-  torch::Tensor state, next_state;
-  torch::Tensor next_mask;  // 1 where the action is allowed in next_state
-  torch::Tensor action;     // int64, one column
-  torch::Tensor reward;     // scaled by options.reward_scale
-  torch::Tensor terminal;   // 1 for the last transition of an episode
-};
-
-// Copies transitions `idx` of `buffer` into a Minibatch.
-Minibatch GatherMinibatch(const ReplayBuffer& buffer, const std::vector<std::size_t>& idx,
-                          std::size_t state_dim, std::size_t num_actions,
-                          const DqnOptions& options) {
-  const auto b = static_cast<std::int64_t>(options.batch_size);
-  const auto sd = static_cast<std::int64_t>(state_dim);
-  const auto na = static_cast<std::int64_t>(num_actions);
-  Minibatch mb{torch::empty({b, sd}), torch::empty({b, sd}),
-               torch::empty({b, na}), torch::empty({b, 1}, torch::kInt64),
-               torch::empty({b}),     torch::empty({b})};
-  float* sp = mb.state.data_ptr<float>();
-  float* s2p = mb.next_state.data_ptr<float>();
-  float* mp = mb.next_mask.data_ptr<float>();
-  auto* ap = mb.action.data_ptr<std::int64_t>();
-  float* rp = mb.reward.data_ptr<float>();
-  float* tp = mb.terminal.data_ptr<float>();
-  for (std::int64_t k = 0; k < b; ++k) {
-    const Transition& t = buffer.at(idx[static_cast<std::size_t>(k)]);
-    std::memcpy(sp + k * sd, t.state.data(), state_dim * sizeof(float));
-    std::memcpy(s2p + k * sd, t.next_state.data(), state_dim * sizeof(float));
-    for (std::int64_t a = 0; a < na; ++a) mp[k * na + a] = t.next_mask[a] ? 1.0f : 0.0f;
-    ap[k] = static_cast<std::int64_t>(t.action);
-    rp[k] = static_cast<float>(t.reward * options.reward_scale);
-    tp[k] = t.terminal ? 1.0f : 0.0f;
-  }
-  return mb;
+Result<DqnBackend> ParseDqnBackend(std::string_view name) {
+  if (name == "blas") return DqnBackend::kBlas;
+  if (name == "torch") return DqnBackend::kTorch;
+  return Status::InvalidArgument("unknown DQN backend '" + std::string(name) +
+                                 "' (known: blas, torch)");
 }
-
-// The TD targets r + gamma * max over allowed a' of q2(s', a'), or r alone for
-// terminal transitions; `q2` is the target network's output on next_state.
-torch::Tensor TdTargets(const torch::Tensor& q2, const Minibatch& mb, const DqnOptions& options) {
-  torch::Tensor best;
-  if (options.masking == MaskingMode::kAdditive) {
-    best = std::get<0>(
-        q2.masked_fill(mb.next_mask == 0, -std::numeric_limits<float>::infinity()).max(1));
-  } else {
-    best = std::get<0>((q2 * mb.next_mask).max(1));
-  }
-  best = torch::where(mb.terminal > 0, torch::zeros_like(best), best);
-  return mb.reward + static_cast<float>(options.gamma) * best;
-}
-
-}  // namespace
 
 Status ValidateDqnOptions(const DqnOptions& o) {
   auto bad = [](const std::string& what) { return Status::InvalidArgument("DQN option " + what); };
@@ -141,11 +66,67 @@ std::vector<std::size_t> ReplayBuffer::Sample(std::size_t n, Rng* rng) const {
 
 // ---- DqnTrainer ----
 
+namespace {
+
+// torch.nn.Linear's default initialisation of the three layers from `seed`.
+QPolicy::Weights InitialWeights(std::size_t state_dim, std::size_t num_actions,
+                                const DqnOptions& options, std::uint64_t seed) {
+  QPolicy::Weights w;
+  w.state_dim = state_dim;
+  w.num_actions = num_actions;
+  w.hidden = static_cast<std::size_t>(options.hidden);
+  w.masking = options.masking;
+  w.reward_scale = options.reward_scale;
+  w.w1.resize(w.hidden * state_dim);
+  w.b1.resize(w.hidden);
+  w.w2.resize(w.hidden * w.hidden);
+  w.b2.resize(w.hidden);
+  w.w3.resize(num_actions * w.hidden);
+  w.b3.resize(num_actions);
+  Rng rng(seed);
+  InitializeLinear(w.w1, w.b1, state_dim, &rng);
+  InitializeLinear(w.w2, w.b2, w.hidden, &rng);
+  InitializeLinear(w.w3, w.b3, w.hidden, &rng);
+  return w;
+}
+
+// A batch of `rows` rows of the given shape (the buffers every update refills).
+DqnBatch EmptyBatch(std::size_t rows, std::size_t state_dim, std::size_t num_actions) {
+  DqnBatch b;
+  b.rows = rows;
+  b.state_dim = state_dim;
+  b.num_actions = num_actions;
+  b.state.resize(rows * state_dim);
+  b.next_state.resize(rows * state_dim);
+  b.next_mask.resize(rows * num_actions);
+  b.action.resize(rows);
+  b.reward.resize(rows);
+  b.terminal.resize(rows);
+  return b;
+}
+
+// Copies transitions `idx` of `buffer` into `b`.
+void GatherBatch(const ReplayBuffer& buffer, const std::vector<std::size_t>& idx,
+                 double reward_scale, DqnBatch* b) {
+  const std::size_t sd = b->state_dim, na = b->num_actions;
+  for (std::size_t k = 0; k < b->rows; ++k) {
+    const Transition& t = buffer.at(idx[k]);
+    std::memcpy(&b->state[k * sd], t.state.data(), sd * sizeof(float));
+    std::memcpy(&b->next_state[k * sd], t.next_state.data(), sd * sizeof(float));
+    for (std::size_t a = 0; a < na; ++a) b->next_mask[k * na + a] = t.next_mask[a] ? 1 : 0;
+    b->action[k] = static_cast<std::int64_t>(t.action);
+    b->reward[k] = static_cast<float>(t.reward * reward_scale);
+    b->terminal[k] = t.terminal ? 1 : 0;
+  }
+}
+
+}  // namespace
+
 struct DqnTrainer::Impl {
   DqnOptions options;
   std::size_t state_dim = 0, num_actions = 0;
-  QNet online{nullptr}, target{nullptr};
-  std::unique_ptr<FusedAdam> adam;
+  std::unique_ptr<DqnLearner> learner;
+  DqnBatch batch;
   std::uint64_t updates = 0;
   std::vector<float> q;
 };
@@ -165,32 +146,32 @@ Result<std::unique_ptr<DqnTrainer>> DqnTrainer::Create(std::size_t state_dim,
     impl->options = options;
     impl->state_dim = state_dim;
     impl->num_actions = num_actions;
-    const bool relu_out = options.masking == MaskingMode::kMultiplicative;
-    impl->online = QNet(static_cast<std::int64_t>(state_dim), options.hidden,
-                        static_cast<std::int64_t>(num_actions), relu_out);
-    impl->target = QNet(static_cast<std::int64_t>(state_dim), options.hidden,
-                        static_cast<std::int64_t>(num_actions), relu_out);
-    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(seed);
-    impl->online->Initialize(gen);
-    impl->adam = std::make_unique<FusedAdam>(impl->online->parameters(), options.learning_rate);
+    impl->learner = options.backend == DqnBackend::kBlas
+                        ? MakeBlasDqnLearner(state_dim, num_actions, options)
+                        : MakeTorchDqnLearner(state_dim, num_actions, options);
+    impl->learner->Load(InitialWeights(state_dim, num_actions, options, seed));
+    impl->batch = EmptyBatch(static_cast<std::size_t>(options.batch_size), state_dim, num_actions);
     impl->q.resize(num_actions);
-    std::unique_ptr<DqnTrainer> t(new DqnTrainer(std::move(impl)));
-    t->SyncTarget();
-    return t;
+    return std::unique_ptr<DqnTrainer>(new DqnTrainer(std::move(impl)));
   } catch (const std::exception& e) {
     return Status::Internal(std::string("DQN: libtorch failed: ") + e.what());
   }
 }
 
-void DqnTrainer::OnlineQ(const float* state, float* q) const { impl_->online->Plain(state, q); }
-void DqnTrainer::TargetQ(const float* state, float* q) const { impl_->target->Plain(state, q); }
+void DqnTrainer::OnlineQ(const float* state, float* q) const { impl_->learner->OnlineQ(state, q); }
+void DqnTrainer::TargetQ(const float* state, float* q) const { impl_->learner->TargetQ(state, q); }
 std::uint64_t DqnTrainer::updates() const { return impl_->updates; }
+void DqnTrainer::SyncTarget() { impl_->learner->SyncTarget(); }
 
-void DqnTrainer::SyncTarget() {
-  torch::NoGradGuard no_grad;
-  auto src = impl_->online->parameters();
-  auto dst = impl_->target->parameters();
-  for (std::size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+Status DqnTrainer::Load(const QPolicy::Weights& w) {
+  const std::size_t sd = impl_->state_dim, na = impl_->num_actions,
+                    h = static_cast<std::size_t>(impl_->options.hidden);
+  if (w.state_dim != sd || w.num_actions != na || w.hidden != h || w.w1.size() != h * sd ||
+      w.b1.size() != h || w.w2.size() != h * h || w.b2.size() != h || w.w3.size() != na * h ||
+      w.b3.size() != na)
+    return Status::InvalidArgument("DQN: weights of another shape than the trainer's");
+  impl_->learner->Load(w);
+  return Status::Ok();
 }
 
 std::size_t DqnTrainer::Act(const float* state, const unsigned char* mask, double epsilon,
@@ -213,46 +194,31 @@ Result<double> DqnTrainer::Update(const ReplayBuffer& buffer, Rng* rng) {
   Impl& m = *impl_;
   const std::vector<std::size_t> idx =
       buffer.Sample(static_cast<std::size_t>(m.options.batch_size), rng);
+  GatherBatch(buffer, idx, m.options.reward_scale, &m.batch);
   try {
-    const Minibatch mb = GatherMinibatch(buffer, idx, m.state_dim, m.num_actions, m.options);
-    torch::Tensor y;
-    {
-      torch::NoGradGuard no_grad;
-      y = TdTargets(m.target->forward(mb.next_state), mb, m.options);
-    }
-    torch::Tensor q = m.online->forward(mb.state).gather(1, mb.action).squeeze(1);
-    torch::Tensor loss = m.options.huber ? torch::smooth_l1_loss(q, y) : torch::mse_loss(q, y);
-    const double value = loss.item<double>();
-    if (!std::isfinite(value)) return Status::Internal("DQN: loss became non-finite");
-    m.adam->ZeroGrad();
-    loss.backward();
-    {
-      torch::NoGradGuard no_grad;
-      m.adam->Step();
-    }
+    const double loss = m.learner->Update(m.batch);
+    if (!std::isfinite(loss)) return Status::Internal("DQN: loss became non-finite");
     ++m.updates;
-    return value;
+    return loss;
   } catch (const std::exception& e) {
     return Status::Internal(std::string("DQN: libtorch failed: ") + e.what());
   }
 }
 
-QPolicy DqnTrainer::Export() const {
+QPolicy::Weights DqnTrainer::Weights() const {
   QPolicy::Weights w;
   w.state_dim = impl_->state_dim;
   w.num_actions = impl_->num_actions;
   w.hidden = static_cast<std::size_t>(impl_->options.hidden);
   w.masking = impl_->options.masking;
   w.reward_scale = impl_->options.reward_scale;
-  const QNet& net = impl_->online;
-  w.w1 = ToVector(net->l1->weight);
-  w.b1 = ToVector(net->l1->bias);
-  w.w2 = ToVector(net->l2->weight);
-  w.b2 = ToVector(net->l2->bias);
-  w.w3 = ToVector(net->l3->weight);
-  w.b3 = ToVector(net->l3->bias);
+  impl_->learner->Save(&w);
+  return w;
+}
+
+QPolicy DqnTrainer::Export() const {
   // The weights come from a finite, well-shaped network.
-  return std::move(QPolicy::FromWeights(std::move(w))).value();
+  return std::move(QPolicy::FromWeights(Weights())).value();
 }
 
 // ---- Algorithm 1 ----

@@ -2,8 +2,8 @@
 // docs/method.md, "Agent").
 //
 // A Q-network (state -> one value per catalogue question; two hidden ReLU
-// layers) is trained with libtorch on minibatches from an experience-replay
-// buffer against a fixed target network that is synchronised every
+// layers) is trained on minibatches from an experience-replay buffer against
+// a fixed target network that is synchronised every
 // `target_sync_episodes` episodes. Actions are chosen epsilon-greedily among
 // the actions the environment's mask allows. Masking is applied to the
 // Q-values before the argmax, either additively (masked values -> -inf, the
@@ -11,6 +11,13 @@
 // Q' = mask * Q). Before exploration the buffer is filled with corpus
 // episodes (each training participant's real question sequences replayed
 // through their simulator) and Q is pre-trained on them.
+//
+// Two implementations learn (DqnOptions::backend): plain C++ on OpenBLAS
+// (sgemm with kernels chosen for the processor at run time; the default) and
+// libtorch autograd, the reference that tests hold the first to (gradients,
+// one Adam step, a short training run). Both start from the same weights
+// for a seed (torch.nn.Linear's default initialisation drawn from Rng), so
+// they differ only by floating-point rounding.
 //
 // Rewards are multiplied by `reward_scale` for learning (Q-values are then in
 // those units). The trained network is exported as a QPolicy
@@ -33,6 +40,14 @@
 #include "models/agent/q_policy.h"
 
 namespace screener {
+
+// Which implementation trains the Q-network (models/trainer/dqn_learner.h).
+enum class DqnBackend {
+  kBlas,   // plain C++ on OpenBLAS: about 4x faster than kTorch on the default network
+  kTorch,  // libtorch autograd and FusedAdam: the reference implementation
+};
+std::string_view DqnBackendName(DqnBackend b);  // "blas" | "torch"
+Result<DqnBackend> ParseDqnBackend(std::string_view name);
 
 struct DqnOptions {
   int hidden = 512;             // units in each of the two hidden layers
@@ -58,6 +73,7 @@ struct DqnOptions {
   bool huber = true;  // Huber (smooth L1) loss; false: squared error
   MaskingMode masking = MaskingMode::kAdditive;
   int num_threads = 1;  // libtorch intra-op threads while training (0: leave alone)
+  DqnBackend backend = DqnBackend::kBlas;
 };
 
 // Validates ranges; kInvalidArgument names the first bad option.
@@ -94,6 +110,9 @@ class ReplayBuffer {
 // One learner: online and target networks and their optimiser.
 class DqnTrainer {
  public:
+  // Both networks start from torch.nn.Linear's default initialisation drawn
+  // with Rng(seed) (layer by layer, weight then bias), whichever the backend.
+  // Errors: kInvalidArgument (options, zero sizes), kInternal (libtorch).
   static Result<std::unique_ptr<DqnTrainer>> Create(std::size_t state_dim, std::size_t num_actions,
                                                     const DqnOptions& options, std::uint64_t seed);
   ~DqnTrainer();
@@ -110,7 +129,13 @@ class DqnTrainer {
   // kInternal when the loss is not finite. Precondition: buffer.size() > 0.
   Result<double> Update(const ReplayBuffer& buffer, Rng* rng);
   void SyncTarget();
+  // Sets both networks to `weights` (the optimiser's state is kept).
+  // kInvalidArgument when a shape differs from this trainer's.
+  Status Load(const QPolicy::Weights& weights);
   std::uint64_t updates() const;
+  // The online network's weights (scaled units; masking and reward_scale
+  // from the options), and the same as a policy.
+  QPolicy::Weights Weights() const;
   QPolicy Export() const;
 
  private:

@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "models/trainer/user_simulator_trainer.h"
 #include "tests/unit/test_paths.h"
@@ -144,40 +146,182 @@ TEST(DqnOptionsTest, RejectsOutOfRange) {
   EXPECT_TRUE(ValidateDqnOptions(DqnOptions{}).ok());
 }
 
+// How far the OpenBLAS trainer may drift from the libtorch one (scaled
+// units for the update test, reward units for the short training run).
+// Measured on the development VM: at most 7e-8 after 50 updates (losses
+// 5e-8 apart); 6e-5 after the short run, where |Q| reaches 330.
+constexpr double kUpdateTolerance = 1e-6;
+constexpr double kShortRunTolerance = 0.5;
+
+// `n` seeded transitions of `state_dim` Normal features, a few masked
+// actions and terminals, and rewards of the agent's magnitudes.
+ReplayBuffer RandomBuffer(std::size_t state_dim, std::size_t actions, int n, std::uint64_t seed) {
+  Rng rng(seed);
+  ReplayBuffer b(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Transition t;
+    for (std::size_t d = 0; d < state_dim; ++d) t.state.push_back(static_cast<float>(rng.Normal()));
+    for (std::size_t d = 0; d < state_dim; ++d)
+      t.next_state.push_back(static_cast<float>(rng.Normal()));
+    for (std::size_t a = 0; a < actions; ++a) t.next_mask.push_back(rng.Uniform() < 0.8 ? 1 : 0);
+    t.next_mask[0] = 1;
+    t.action = rng.Index(actions);
+    t.terminal = rng.Uniform() < 0.2;
+    t.reward = t.terminal ? (rng.Uniform() < 0.5 ? 1000.0f : -500.0f) : -10.0f;
+    b.Add(std::move(t));
+  }
+  return b;
+}
+
+std::unique_ptr<DqnTrainer> MakeTrainer(DqnOptions o, DqnBackend backend, std::uint64_t seed) {
+  o.backend = backend;
+  auto t = DqnTrainer::Create(20, 6, o, seed);
+  EXPECT_TRUE(t.ok()) << t.status().ToString();
+  return t.ok() ? std::move(*t) : nullptr;
+}
+
+double MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(double{a[i]} - b[i]));
+  return d;
+}
+
+TEST(DqnBackendTest, NamesRoundTripAndBothStartFromTheSameWeights) {
+  for (DqnBackend b : {DqnBackend::kBlas, DqnBackend::kTorch})
+    EXPECT_EQ(*ParseDqnBackend(DqnBackendName(b)), b);
+  EXPECT_FALSE(ParseDqnBackend("eigen").ok());
+  const auto blas = MakeTrainer(Small(), DqnBackend::kBlas, 4);
+  const auto torch = MakeTrainer(Small(), DqnBackend::kTorch, 4);
+  ASSERT_TRUE(blas && torch);
+  EXPECT_EQ(blas->Weights().w1, torch->Weights().w1);
+  EXPECT_EQ(blas->Weights().b3, torch->Weights().b3);
+  EXPECT_NE(blas->Weights().w1, MakeTrainer(Small(), DqnBackend::kBlas, 5)->Weights().w1);
+}
+
+struct UpdateCase {
+  MaskingMode masking;
+  bool huber;
+};
+
+class DqnBackendUpdateTest : public ::testing::TestWithParam<UpdateCase> {};
+
+// The same minibatches through both backends from the same weights: losses,
+// weights (after Adam) and Q-values agree to float rounding.
+TEST_P(DqnBackendUpdateTest, BlasUpdatesMatchLibtorch) {
+  DqnOptions o = Small();
+  o.hidden = 24;
+  o.batch_size = 8;
+  o.learning_rate = 1e-3;
+  o.masking = GetParam().masking;
+  o.huber = GetParam().huber;
+  const ReplayBuffer buffer = RandomBuffer(20, 6, 64, 17);
+  auto blas = MakeTrainer(o, DqnBackend::kBlas, 3);
+  auto torch = MakeTrainer(o, DqnBackend::kTorch, 3);
+  ASSERT_TRUE(blas && torch);
+  Rng rb(9), rt(9);
+  for (int u = 0; u < 50; ++u) {
+    auto lb = blas->Update(buffer, &rb);
+    auto lt = torch->Update(buffer, &rt);
+    ASSERT_TRUE(lb.ok() && lt.ok());
+    ASSERT_NEAR(*lb, *lt, kUpdateTolerance * (1 + std::fabs(*lt))) << "update " << u;
+    if (u % 10 == 9) {
+      blas->SyncTarget();
+      torch->SyncTarget();
+    }
+  }
+  const QPolicy::Weights wb = blas->Weights(), wt = torch->Weights();
+  EXPECT_LT(MaxAbsDiff(wb.w1, wt.w1), kUpdateTolerance);
+  EXPECT_LT(MaxAbsDiff(wb.b2, wt.b2), kUpdateTolerance);
+  EXPECT_LT(MaxAbsDiff(wb.w3, wt.w3), kUpdateTolerance);
+  // And they moved: 50 steps of 1e-3 leave the start far behind.
+  EXPECT_GT(MaxAbsDiff(wb.w3, MakeTrainer(o, DqnBackend::kBlas, 3)->Weights().w3), 1e-2);
+  std::vector<float> qb(6), qt(6);
+  blas->OnlineQ(buffer.at(0).state.data(), qb.data());
+  torch->OnlineQ(buffer.at(0).state.data(), qt.data());
+  EXPECT_LT(MaxAbsDiff(qb, qt), kUpdateTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(Losses, DqnBackendUpdateTest,
+                         ::testing::Values(UpdateCase{MaskingMode::kAdditive, true},
+                                           UpdateCase{MaskingMode::kMultiplicative, true},
+                                           UpdateCase{MaskingMode::kAdditive, false}),
+                         [](const auto& info) {
+                           return std::string(MaskingName(info.param.masking)) +
+                                  (info.param.huber ? "_huber" : "_mse");
+                         });
+
+TEST(DqnBackendTest, BlasTrainingIsTheSameBitsForASeed) {
+  const ReplayBuffer buffer = RandomBuffer(20, 6, 64, 17);
+  std::vector<QPolicy::Weights> runs;
+  for (int r = 0; r < 2; ++r) {
+    auto t = MakeTrainer(Small(), DqnBackend::kBlas, 3);
+    ASSERT_TRUE(t);
+    Rng rng(9);
+    for (int u = 0; u < 30; ++u) ASSERT_TRUE(t->Update(buffer, &rng).ok());
+    runs.push_back(t->Weights());
+  }
+  EXPECT_EQ(runs[0].w1, runs[1].w1);
+  EXPECT_EQ(runs[0].w3, runs[1].w3);
+  EXPECT_EQ(runs[0].b3, runs[1].b3);
+}
+
+TEST(DqnBackendTest, LoadRefusesAnotherShape) {
+  auto t = MakeTrainer(Small(), DqnBackend::kBlas, 3);
+  ASSERT_TRUE(t);
+  QPolicy::Weights w = t->Weights();
+  EXPECT_TRUE(t->Load(w).ok());
+  w.b3.pop_back();
+  EXPECT_EQ(t->Load(w).code(), StatusCode::kInvalidArgument);
+}
+
 // A tiny environment in which one first question is known to be best: with a
 // budget of one question, only the answer to `key` tells MCI (+3) from NL
 // (-3); every other answer leaves P(MCI) at 0.5, which is read as MCI and so
 // is wrong for NL participants. The start state is the same for everyone,
 // so asking `key` is worth +1000 and anything else +1000 or -500 by label
 // (250 on average).
-class TinyEnvironmentTest : public ::testing::TestWithParam<MaskingMode> {};
+struct TinySetup {
+  std::optional<QuestionCatalogue> cat;
+  std::optional<MciScorer> scorer;  // the environment points to it
+  std::optional<DialogueEnvironment> env;
+  std::optional<UserSimulator> sim;
+  std::vector<AgentParticipant> train;
+  std::size_t key = 0;
+};
 
-TEST_P(TinyEnvironmentTest, AgentLearnsTheInformativeFirstQuestion) {
+void MakeTinySetup(TinySetup* t) {
   auto cat = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
   ASSERT_TRUE(cat.ok());
-  const std::size_t greeting = *cat->IndexOf("greetings.how_are_you");
-  const std::size_t key = *cat->IndexOf("hobbies.free_time");
+  t->cat = std::move(*cat);
+  const std::size_t greeting = *t->cat->IndexOf("greetings.how_are_you");
+  const std::size_t key = t->key = *t->cat->IndexOf("hobbies.free_time");
   auto scorer = MciScorer::FromWeights({5.0, 0.0}, 0.0);
   ASSERT_TRUE(scorer.ok());
+  t->scorer.emplace(std::move(*scorer));
   EnvironmentOptions eo;
   eo.max_turns = 1;
-  auto env = DialogueEnvironment::Create(*cat, *scorer, 2, 4, greeting, eo);
+  auto env = DialogueEnvironment::Create(*t->cat, *t->scorer, 2, 4, greeting, eo);
   ASSERT_TRUE(env.ok());
-  auto sim = TrainUserSimulator({0}, {0.0f, 0.0f}, cat->size(), 2,
+  t->env.emplace(std::move(*env));
+  auto sim = TrainUserSimulator({0}, {0.0f, 0.0f}, t->cat->size(), 2,
                                 UserSimulatorOptions{4, 1, 1e-3, 0, 0, 1, 1}, 1);
   ASSERT_TRUE(sim.ok());
-  std::vector<AgentParticipant> train(6);
-  for (std::size_t i = 0; i < train.size(); ++i) {
+  t->sim.emplace(std::move(*sim));
+  t->train.resize(6);
+  for (std::size_t i = 0; i < t->train.size(); ++i) {
     const int label = static_cast<int>(i % 2);
-    train[i].env.simulator = &*sim;
-    train[i].env.summary = {0.5f, 0.5f, 0.5f, 0.5f};  // the state does not tell labels apart
-    train[i].env.label = label;
-    train[i].env.real_response = [key, label](std::size_t q, float* out) {
+    t->train[i].env.simulator = &*t->sim;
+    t->train[i].env.summary = {0.5f, 0.5f, 0.5f, 0.5f};  // the state does not tell labels apart
+    t->train[i].env.label = label;
+    t->train[i].env.real_response = [key, label](std::size_t q, float* out) {
       out[0] = q == key ? (label ? 3.0f : -3.0f) : 0.0f;
       out[1] = static_cast<float>(q % 7) / 7.0f;
       return true;
     };
   }
+}
+
+DqnOptions TinyOptions(MaskingMode masking) {
   DqnOptions o;
   o.hidden = 32;
   o.learning_rate = 1e-3;
@@ -185,18 +329,54 @@ TEST_P(TinyEnvironmentTest, AgentLearnsTheInformativeFirstQuestion) {
   o.pretrain_updates = 0;
   o.replay_capacity = 5000;
   o.target_sync_episodes = 20;
-  o.masking = GetParam();
+  o.masking = masking;
+  return o;
+}
+
+class TinyEnvironmentTest : public ::testing::TestWithParam<MaskingMode> {};
+
+TEST_P(TinyEnvironmentTest, AgentLearnsTheInformativeFirstQuestion) {
+  TinySetup t;
+  ASSERT_NO_FATAL_FAILURE(MakeTinySetup(&t));
   AgentTrainReport rep;
-  auto policy = TrainAgent(&*env, train, o, 42, nullptr, &rep);
+  auto policy = TrainAgent(&*t.env, t.train, TinyOptions(GetParam()), 42, nullptr, &rep);
   ASSERT_TRUE(policy.ok()) << policy.status().ToString();
   EXPECT_EQ(rep.episodes, 900);
   int right = 0;
-  for (const auto& p : train) {
-    const EpisodeTrace tr = RunGreedyEpisode(&*env, *policy, &p.env);
+  for (const auto& p : t.train) {
+    const EpisodeTrace tr = RunGreedyEpisode(&*t.env, *policy, &p.env);
     ASSERT_EQ(tr.questions.size(), 1u);
-    right += tr.questions[0] == key ? 1 : 0;
+    right += tr.questions[0] == t.key ? 1 : 0;
   }
   EXPECT_EQ(right, 6) << "rep.final_accuracy=" << rep.final_accuracy;
+}
+
+// The whole of Algorithm 1 on the tiny environment with each backend from
+// the same seed: the OpenBLAS trainer's Q-values end close to libtorch's.
+// Rounding differs between the two (summation order in the products), so
+// a greedy choice could flip and the runs drift apart; the bound leaves room
+// for that, and is still well under the trained values (|Q| > 100).
+TEST_P(TinyEnvironmentTest, BlasTrainingEndsCloseToLibtorch) {
+  TinySetup t;
+  ASSERT_NO_FATAL_FAILURE(MakeTinySetup(&t));
+  DqnOptions o = TinyOptions(GetParam());
+  o.episodes_per_participant = 30;
+  std::vector<std::vector<float>> q;
+  for (DqnBackend b : {DqnBackend::kBlas, DqnBackend::kTorch}) {
+    o.backend = b;
+    auto policy = TrainAgent(&*t.env, t.train, o, 42, nullptr, nullptr);
+    ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+    t.env->Reset(&t.train[0].env);
+    q.emplace_back(policy->num_actions());
+    policy->QValues(t.env->state().data(), q.back().data());
+  }
+  double max_diff = 0, max_abs = 0;
+  for (std::size_t a = 0; a < q[0].size(); ++a) {
+    max_diff = std::max(max_diff, static_cast<double>(std::fabs(q[0][a] - q[1][a])));
+    max_abs = std::max(max_abs, static_cast<double>(std::fabs(q[1][a])));
+  }
+  EXPECT_GT(max_abs, 1.0);  // trained values, in reward units
+  EXPECT_LT(max_diff, kShortRunTolerance) << "largest |Q| " << max_abs;
 }
 
 INSTANTIATE_TEST_SUITE_P(Masks, TinyEnvironmentTest,
