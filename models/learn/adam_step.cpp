@@ -16,7 +16,8 @@ AdamConstants AdamConstantsAt(double lr, std::int64_t t) {
 // Built with -fno-math-errno (models/learn/CMakeLists.txt) so that sqrt
 // vectorises; v >= 0, so no call could have set errno.
 SCREENER_CPU_CLONES void AdamUpdate(float* __restrict w, float* __restrict g, float* __restrict m,
-                                    float* __restrict v, std::size_t n, AdamConstants c, float l2) {
+                                    float* __restrict v, std::size_t n, AdamConstants c, float l2,
+                                    bool clear_gradient) {
   constexpr float kBeta1 = 0.9f, kBeta2 = 0.999f, kEps = 1e-8f;
   constexpr float kOneMinusBeta1 = static_cast<float>(1 - 0.9),
                   kOneMinusBeta2 = static_cast<float>(1 - 0.999);
@@ -26,6 +27,7 @@ SCREENER_CPU_CLONES void AdamUpdate(float* __restrict w, float* __restrict g, fl
     m[i] = kBeta1 * m[i] + kOneMinusBeta1 * g[i];
     v[i] = kBeta2 * v[i] + kOneMinusBeta2 * (g[i] * g[i]);
     w[i] -= c.step * m[i] / (std::sqrt(v[i]) * c.inv_sqrt_c2 + kEps);
+    if (clear_gradient) g[i] = 0.0f;  // the branch is hoisted out of the loop
   }
 }
 

@@ -20,11 +20,12 @@ AdamConstants AdamConstantsAt(double lr, std::int64_t t);
 
 // One Adam update of `n` parameters `w` from gradients `g`, with the moment
 // arrays `m` and `v` (zeros before the first step). `l2` > 0 first adds
-// 2 * l2 * w to `g` (an L2 penalty of l2 * sum(w^2)); `g` is otherwise read
+// 2 * l2 * w to `g` (an L2 penalty of l2 * sum(w^2)); `clear_gradient` sets
+// `g` to zero once read (for the next accumulation), otherwise it is read
 // only. The loop is compiled for AVX2 and for baseline x86-64 and the one the
 // processor supports is picked at load time; both give the same bits (no
 // fused multiply-add contraction).
 void AdamUpdate(float* w, float* g, float* m, float* v, std::size_t n, AdamConstants c,
-                float l2 = 0.0f);
+                float l2 = 0.0f, bool clear_gradient = false);
 
 }  // namespace screener

@@ -30,12 +30,23 @@ SCREENER_CPU_CLONES void ReluBackward(float* __restrict d, const float* __restri
   for (std::size_t i = 0; i < n; ++i) d[i] = a[i] > 0.0f ? d[i] : 0.0f;
 }
 
-// s[j] = sum over rows of d[r][j].
-SCREENER_CPU_CLONES void ColumnSums(const float* __restrict d, std::size_t rows, std::size_t n,
-                                    float* __restrict s) {
-  std::fill(s, s + n, 0.0f);
+// s[j] += sum over rows of d[r][j].
+SCREENER_CPU_CLONES void AddColumnSums(const float* __restrict d, std::size_t rows, std::size_t n,
+                                       float* __restrict s) {
   for (std::size_t r = 0; r < rows; ++r, d += n)
     for (std::size_t j = 0; j < n; ++j) s[j] += d[j];
+}
+
+// y += a x.
+SCREENER_CPU_CLONES void Axpy(float a, const float* __restrict x, float* __restrict y,
+                              std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) y[i] += a * x[i];
+}
+
+// y = a x.
+SCREENER_CPU_CLONES void Scale(float a, const float* __restrict x, float* __restrict y,
+                               std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) y[i] = a * x[i];
 }
 
 int I(std::size_t n) { return static_cast<int>(n); }
@@ -88,16 +99,39 @@ const float* BlasMlp::Forward(const float* x, std::size_t rows) {
 }
 
 void BlasMlp::Backward(const float* dy) {
+  std::copy(dy, dy + rows_ * outputs(), delta_.begin());
+  if (relu_out_) ReluBackward(delta_.data(), acts_.back().data(), rows_ * outputs());
+  BackwardFrom(num_layers());
+}
+
+void BlasMlp::BackwardSelected(const std::int64_t* column, const float* d) {
+  const std::size_t last = num_layers() - 1, in = sizes_[last], out = outputs();
+  const float* y = acts_.back().data();
+  const float* a = acts_[last].data();
+  float* dw = grads_.data() + offsets_[last];
+  float* db = dw + in * out;
+  for (std::size_t k = 0; k < rows_; ++k) {
+    const auto j = static_cast<std::size_t>(column[k]);
+    const float dk = relu_out_ && !(y[k * out + j] > 0.0f) ? 0.0f : d[k];
+    // Row j of dW gains dk * a[k]; row k of the next delta is dk * W[j].
+    Axpy(dk, a + k * in, dw + j * in, in);
+    db[j] += dk;
+    Scale(dk, weight(last).data() + j * in, delta_.data() + k * in, in);
+  }
+  ReluBackward(delta_.data(), a, rows_ * in);
+  BackwardFrom(last);
+}
+
+// Layers below `top`, with delta_ holding dL/d(output of layer top - 1).
+void BlasMlp::BackwardFrom(std::size_t top) {
   const std::size_t rows = rows_;
-  std::copy(dy, dy + rows * outputs(), delta_.begin());
-  if (relu_out_) ReluBackward(delta_.data(), acts_.back().data(), rows * outputs());
-  for (std::size_t l = num_layers(); l-- > 0;) {
+  for (std::size_t l = top; l-- > 0;) {
     const std::size_t in = sizes_[l], out = sizes_[l + 1];
     float* dw = grads_.data() + offsets_[l];
-    // dW = delta^T a: out x in; db = column sums of delta.
+    // dW += delta^T a: out x in; db += column sums of delta.
     cblas_sgemm(CblasRowMajor, CblasTrans, CblasNoTrans, I(out), I(in), I(rows), 1.0f,
-                delta_.data(), I(out), acts_[l].data(), I(in), 0.0f, dw, I(in));
-    ColumnSums(delta_.data(), rows, out, dw + in * out);
+                delta_.data(), I(out), acts_[l].data(), I(in), 1.0f, dw, I(in));
+    AddColumnSums(delta_.data(), rows, out, dw + in * out);
     if (l == 0) break;
     // delta_prev = delta W, masked by the ReLU of layer l's input.
     cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, I(rows), I(in), I(out), 1.0f,
@@ -123,7 +157,7 @@ void BlasMlp::Predict(const float* x, float* y) {
 void BlasAdam::Step(BlasMlp* net) {
   ++t_;
   AdamUpdate(net->params().data(), net->grads().data(), m_.data(), v_.data(), m_.size(),
-             AdamConstantsAt(lr_, t_));
+             AdamConstantsAt(lr_, t_), 0.0f, /*clear_gradient=*/true);
 }
 
 }  // namespace screener

@@ -43,7 +43,9 @@ class BlasMlp {
   std::size_t max_rows() const { return max_rows_; }
 
   // Every parameter in one array: per layer its weight (row-major) then its
-  // bias. grads() has the same layout and holds the last Backward's result.
+  // bias. grads() has the same layout; it starts at zero, Backward adds to
+  // it and BlasAdam::Step sets it back to zero (libtorch's accumulation,
+  // with zero_grad fused into the step).
   std::span<float> params() { return params_; }
   std::span<const float> params() const { return params_; }
   std::span<float> grads() { return grads_; }
@@ -70,14 +72,20 @@ class BlasMlp {
   // the activations for Backward. Precondition: 1 <= rows <= max_rows().
   const float* Forward(const float* x, std::size_t rows);
 
-  // Writes into grads() the gradient of a loss whose derivative with respect
-  // to the last Forward's outputs is `dy` (same shape as those outputs).
+  // Adds to grads() the gradient of a loss whose derivative with respect to
+  // the last Forward's outputs is `dy` (same shape as those outputs).
   void Backward(const float* dy);
+  // Backward for a `dy` that is zero but in one column per row: d[k] at
+  // (k, column[k]), as for a loss on one selected output per row (a DQN's
+  // chosen action). Skips the output layer's two products.
+  void BackwardSelected(const std::int64_t* column, const float* d);
 
   // The outputs for one input, into `y`; leaves Forward's activations alone.
   void Predict(const float* x, float* y);
 
  private:
+  void BackwardFrom(std::size_t top);
+
   std::vector<std::size_t> sizes_;
   bool relu_out_;
   std::size_t max_rows_;
@@ -89,7 +97,8 @@ class BlasMlp {
   std::vector<float> predict_a_, predict_b_;  // widest layer
 };
 
-// Adam over every parameter of one BlasMlp (the arithmetic of FusedAdam).
+// Adam over every parameter of one BlasMlp (the arithmetic of FusedAdam);
+// each Step consumes the network's grads() and leaves them at zero.
 class BlasAdam {
  public:
   BlasAdam(std::size_t num_params, double lr) : m_(num_params), v_(num_params), lr_(lr) {}

@@ -38,7 +38,7 @@ class BlasDqnLearner : public DqnLearner {
                 static_cast<std::size_t>(options.batch_size)),
         adam_(online_.params().size(), options.learning_rate),
         targets_(static_cast<std::size_t>(options.batch_size)),
-        dq_(static_cast<std::size_t>(options.batch_size) * num_actions) {}
+        dq_(static_cast<std::size_t>(options.batch_size)) {}
 
   void Load(const QPolicy::Weights& w) override {
     float* p = online_.params().data();
@@ -69,7 +69,7 @@ class BlasDqnLearner : public DqnLearner {
   BlasMlp online_, target_;
   BlasAdam adam_;
   std::vector<float> targets_;  // batch_size
-  std::vector<float> dq_;       // batch_size x num_actions: dL/dQ
+  std::vector<float> dq_;       // batch_size: dL/dQ at each row's action
 };
 
 // targets_[k] = r + gamma * masked max of the target network on s' (r alone
@@ -85,18 +85,17 @@ void BlasDqnLearner::ComputeTargets(const DqnBatch& b) {
   }
 }
 
-// The mean loss over the batch; dq_ receives its derivative with respect to
-// the online network's outputs `q` (nonzero only at each row's action).
+// The mean loss over the batch; dq_[k] receives its derivative with respect
+// to the online network's output at row k's action (the others' are zero).
 double BlasDqnLearner::LossAndGradient(const DqnBatch& b, const float* q) {
   const std::size_t na = b.num_actions;
   const float inv_rows = 1.0f / static_cast<float>(b.rows);
-  std::fill(dq_.begin(), dq_.begin() + static_cast<std::ptrdiff_t>(b.rows * na), 0.0f);
   double sum = 0.0;
   for (std::size_t k = 0; k < b.rows; ++k) {
     const std::size_t at = k * na + static_cast<std::size_t>(b.action[k]);
     const auto [loss, grad] = Loss(q[at] - targets_[k], options_.huber);
     sum += loss;
-    dq_[at] = grad * inv_rows;
+    dq_[k] = grad * inv_rows;
   }
   return sum / static_cast<double>(b.rows);
 }
@@ -106,7 +105,7 @@ double BlasDqnLearner::Update(const DqnBatch& b) {
   const float* q = online_.Forward(b.state.data(), b.rows);
   const double loss = LossAndGradient(b, q);
   if (!std::isfinite(loss)) return loss;
-  online_.Backward(dq_.data());
+  online_.BackwardSelected(b.action.data(), dq_.data());
   adam_.Step(&online_);
   return loss;
 }

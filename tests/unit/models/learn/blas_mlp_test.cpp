@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -84,6 +85,27 @@ TEST_P(BlasMlpGradientTest, ForwardAndGradientsMatchLibtorch) {
 
 INSTANTIATE_TEST_SUITE_P(OutputRelu, BlasMlpGradientTest, ::testing::Bool());
 
+// One selected output per row (a DQN's action): the same gradients as the
+// dense Backward on a dy that is zero elsewhere.
+TEST_P(BlasMlpGradientTest, BackwardSelectedEqualsBackwardOnAOneHotGradient) {
+  const std::vector<std::size_t> sizes = {10, 8, 6, 4};
+  BlasMlp dense(sizes, GetParam(), 5), selected(sizes, GetParam(), 5);
+  Rng rng(21);
+  dense.InitializeUniform(&rng);
+  std::copy(dense.params().begin(), dense.params().end(), selected.params().begin());
+  const std::vector<float> x = Normals(5 * 10, &rng), d = Normals(5, &rng);
+  const std::vector<std::int64_t> column = {3, 0, 3, 2, 1};  // row 2 repeats column 3
+  std::vector<float> dy(5 * 4, 0.0f);
+  for (std::size_t k = 0; k < 5; ++k) dy[k * 4 + static_cast<std::size_t>(column[k])] = d[k];
+  dense.Forward(x.data(), 5);
+  dense.Backward(dy.data());
+  selected.Forward(x.data(), 5);
+  selected.BackwardSelected(column.data(), d.data());
+  for (std::size_t i = 0; i < dense.grads().size(); ++i)
+    ASSERT_NEAR(selected.grads()[i], dense.grads()[i], 1e-6) << i;
+  EXPECT_GT(std::count(dense.grads().begin(), dense.grads().end(), 0.0f), 0);
+}
+
 TEST(BlasMlpTest, PredictEqualsForwardOnOneRowAndLeavesTheBatchAlone) {
   BlasMlp net({6, 8, 8, 3}, false, 4);
   Rng rng(3);
@@ -128,6 +150,8 @@ TEST(BlasAdamTest, StepsMatchTorchOptimAdam) {
     p.mutable_grad() = Tensor(g, {p.numel()});
     ref.step();
     ExpectNear(net.params(), p.detach(), 1e-6, "parameters");
+    EXPECT_TRUE(
+        std::all_of(net.grads().begin(), net.grads().end(), [](float v) { return v == 0; }));
   }
   EXPECT_EQ(adam.steps(), 5);
 }
