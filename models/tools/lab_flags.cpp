@@ -109,6 +109,8 @@ void AgentArgs::Add(CLI::App* cmd) {
   files.Add(cmd);
   cmd->add_option("--classifier", classifier, "lr_l1 (default), svm_l1 or svm_l2");
   cmd->add_option("--masking", masking, "additive (default) or multiplicative (the paper's)");
+  cmd->add_option("--dqn-backend", dqn_backend,
+                  "blas (default: plain C++ on OpenBLAS) or torch (the libtorch reference)");
   cmd->add_option("--summary-column", summary,
                   "simulator summary in the state: greeting (default) or first");
   cmd->add_option("--max-turns", max_turns, "turn budget T (default 35)")
@@ -141,6 +143,9 @@ Result<AgentPipelineOptions> AgentArgs::Build(std::uint64_t seed) const {
   if (!masking.empty()) {
     SCREENER_ASSIGN_OR_RETURN(o.dqn.masking, ParseMasking(masking));
   }
+  if (!dqn_backend.empty()) {
+    SCREENER_ASSIGN_OR_RETURN(o.dqn.backend, ParseDqnBackend(dqn_backend));
+  }
   if (summary == "first") {
     o.summary = SummaryColumn::kFirst;
   } else if (!summary.empty() && summary != "greeting") {
@@ -162,6 +167,9 @@ Result<AgentPipelineOptions> AgentArgs::Build(std::uint64_t seed) const {
 Result<EvidenceAgentOptions> AgentArgs::BuildAgent() const {
   SCREENER_ASSIGN_OR_RETURN(EvidenceAgentOptions o, EvidenceAgentProfile(profile));
   if (agent_episodes > 0) o.episodes = agent_episodes;
+  if (!dqn_backend.empty()) {
+    SCREENER_ASSIGN_OR_RETURN(o.dqn.backend, ParseDqnBackend(dqn_backend));
+  }
   return o;
 }
 

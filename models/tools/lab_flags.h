@@ -74,7 +74,7 @@ struct EncoderFlags {
 
 // Flags shared by `evaluate` and `train`: a profile, then overrides.
 struct AgentArgs {
-  std::string profile = "default", encoder = "lexical", classifier, masking, summary;
+  std::string profile = "default", encoder = "lexical", classifier, masking, summary, dqn_backend;
   EncoderFlags files;
   int max_turns = 0, episodes = -1, threads = 2, sim_hidden = 0, dqn_hidden = 0;
   int pretrain_updates = -1, agent_episodes = -1;

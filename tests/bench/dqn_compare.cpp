@@ -2,11 +2,13 @@
 // the same step in PyTorch (tests/bench/dqn_pytorch.py, run by scripts/bench
 // on the same file in the same run).
 //
-//   dqn_compare FILE [STEPS] [BACKEND]
+//   dqn_compare FILE [STEPS] [BACKEND] [WARMUP]
 // writes FILE with seeded transitions of the default shape (state 655 =
-// 2 x 70 + 512 + 3, 107 actions), then runs STEPS training steps (default
-// 2000) with BACKEND (blas, torch, or both, the default, one after the
-// other) and prints steps/s for each. A step is what TrainAgent does per
+// 2 x 70 + 512 + 3, 107 actions), then runs WARMUP untimed (default 50) and
+// STEPS timed training steps (default 2000) with BACKEND (blas, torch, or
+// both, the default, one after the other) and prints steps/s for each.
+// Instructions per step: two callgrind runs that differ only in STEPS
+// (scripts/bench-dqn --instructions). A step is what TrainAgent does per
 // environment step: a greedy masked action for one state, then one
 // minibatch update (batch 32, Huber loss, additive masking, gamma 0.99, Adam
 // 1e-4) against the target network, synchronised every 500 steps.
@@ -68,8 +70,8 @@ ReplayBuffer MakeTransitions(const char* path, Rng* rng) {
   return buffer;
 }
 
-// Steps/s of `steps` training steps (after 50 not timed) with `backend`.
-int TimeSteps(const ReplayBuffer& buffer, DqnBackend backend, int steps) {
+// Steps/s of `steps` training steps (after `warmup` not timed) with `backend`.
+int TimeSteps(const ReplayBuffer& buffer, DqnBackend backend, int steps, int warmup) {
   DqnOptions o;
   o.backend = backend;
   auto trainer = DqnTrainer::Create(kState, kActions, o, 1);
@@ -85,7 +87,7 @@ int TimeSteps(const ReplayBuffer& buffer, DqnBackend backend, int steps) {
     if (!loss.ok()) std::abort();
     if ((i + 1) % 500 == 0) (*trainer)->SyncTarget();
   };
-  for (int i = 0; i < 50; ++i) step(i);  // warm-up
+  for (int i = 0; i < warmup; ++i) step(i);
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) step(i);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -101,11 +103,12 @@ int TimeSteps(const ReplayBuffer& buffer, DqnBackend backend, int steps) {
 int main(int argc, char** argv) {
   using namespace screener;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dqn_compare FILE [STEPS] [blas|torch|both]\n");
+    std::fprintf(stderr, "usage: dqn_compare FILE [STEPS] [blas|torch|both] [WARMUP]\n");
     return 2;
   }
   const int steps = argc > 2 ? std::atoi(argv[2]) : 2000;
   const std::string which = argc > 3 ? argv[3] : "both";
+  const int warmup = argc > 4 ? std::atoi(argv[4]) : 50;
   if (which != "blas" && which != "torch" && which != "both") {
     std::fprintf(stderr, "dqn_compare: backend must be blas, torch or both\n");
     return 2;
@@ -113,7 +116,7 @@ int main(int argc, char** argv) {
   Rng rng(20190804);
   const ReplayBuffer buffer = MakeTransitions(argv[1], &rng);
   int rc = 0;
-  if (which != "torch") rc |= TimeSteps(buffer, DqnBackend::kBlas, steps);
-  if (which != "blas") rc |= TimeSteps(buffer, DqnBackend::kTorch, steps);
+  if (which != "torch") rc |= TimeSteps(buffer, DqnBackend::kBlas, steps, warmup);
+  if (which != "blas") rc |= TimeSteps(buffer, DqnBackend::kTorch, steps, warmup);
   return rc;
 }

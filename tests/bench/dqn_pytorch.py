@@ -1,7 +1,7 @@
 """The agent's DQN training step in PyTorch (Debian python3-torch), for the
 ratio against tests/bench/dqn_compare.cpp on the same transitions file.
 
-usage: dqn_pytorch.py FILE [STEPS]
+usage: dqn_pytorch.py FILE [STEPS] [WARMUP]
 
 A step: the greedy masked action for one state (batch 1, no grad), then one
 minibatch update: batch 32, Huber loss, additive masking of the target's
@@ -18,6 +18,7 @@ import torch
 torch.set_num_threads(1)
 path = sys.argv[1]
 steps = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
+warmup = int(sys.argv[3]) if len(sys.argv) > 3 else 50
 with open(path, "rb") as f:
     count, sd, na = np.frombuffer(f.read(12), dtype="<i4")
     rec = np.dtype([("s", "<f4", (sd,)), ("s2", "<f4", (sd,)), ("m", "u1", (na,)),
@@ -64,7 +65,7 @@ def step(i):
         target.load_state_dict(online.state_dict())
 
 
-for i in range(50):
+for i in range(warmup):
     step(i)
 t0 = time.perf_counter()
 for i in range(steps):
