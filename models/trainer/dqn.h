@@ -43,7 +43,7 @@ namespace screener {
 
 // Which implementation trains the Q-network (models/trainer/dqn_learner.h).
 enum class DqnBackend {
-  kBlas,   // plain C++ on OpenBLAS: about 4x faster than kTorch on the default network
+  kBlas,   // plain C++ on OpenBLAS: about 1.6x kTorch's steps/s on the default network
   kTorch,  // libtorch autograd and FusedAdam: the reference implementation
 };
 std::string_view DqnBackendName(DqnBackend b);  // "blas" | "torch"
@@ -72,7 +72,9 @@ struct DqnOptions {
   double reward_scale = 0.01;
   bool huber = true;  // Huber (smooth L1) loss; false: squared error
   MaskingMode masking = MaskingMode::kAdditive;
-  int num_threads = 1;  // libtorch intra-op threads while training (0: leave alone)
+  // libtorch intra-op threads while training; 1 also asks OpenBLAS for one
+  // thread (process-wide; TorchThreadsScope). 0: leave both alone.
+  int num_threads = 1;
   DqnBackend backend = DqnBackend::kBlas;
 };
 

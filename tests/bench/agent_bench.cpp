@@ -32,21 +32,16 @@ ReplayBuffer FilledBuffer(std::size_t n) {
   return b;
 }
 
-// Args: masking (0 additive, 1 multiplicative), backend (0 blas, 1 torch).
 void BM_DqnUpdate(benchmark::State& state) {
   DqnOptions o;
   o.masking = state.range(0) ? MaskingMode::kMultiplicative : MaskingMode::kAdditive;
-  o.backend = state.range(1) ? DqnBackend::kTorch : DqnBackend::kBlas;
   auto trainer = DqnTrainer::Create(kState, kActions, o, 1);
   const ReplayBuffer buffer = FilledBuffer(2000);
   Rng rng(2);
   for (auto _ : state) benchmark::DoNotOptimize((*trainer)->Update(buffer, &rng));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DqnUpdate)
-    ->ArgsProduct({{0, 1}, {0, 1}})
-    ->ArgNames({"multiplicative", "torch"})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DqnUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_QPolicyForward(benchmark::State& state) {
   auto trainer = DqnTrainer::Create(kState, kActions, DqnOptions{}, 1);

@@ -29,6 +29,7 @@ namespace screener {
 namespace {
 
 constexpr int kCount = 5000, kState = 655, kActions = 107;
+constexpr std::streamsize kStateBytes = std::streamsize{kState} * 4;
 
 Transition RandomTransition(Rng* rng) {
   Transition t;
@@ -46,8 +47,8 @@ Transition RandomTransition(Rng* rng) {
 }
 
 void WriteTransition(const Transition& t, std::ofstream* out) {
-  out->write(reinterpret_cast<const char*>(t.state.data()), kState * 4);
-  out->write(reinterpret_cast<const char*>(t.next_state.data()), kState * 4);
+  out->write(reinterpret_cast<const char*>(t.state.data()), kStateBytes);
+  out->write(reinterpret_cast<const char*>(t.next_state.data()), kStateBytes);
   out->write(reinterpret_cast<const char*>(t.next_mask.data()), kActions);
   const std::int32_t a = static_cast<std::int32_t>(t.action);
   out->write(reinterpret_cast<const char*>(&a), 4);

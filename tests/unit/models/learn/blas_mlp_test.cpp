@@ -18,7 +18,7 @@ std::vector<float> Normals(std::size_t n, Rng* rng) {
   return v;
 }
 
-torch::Tensor Tensor(std::span<const float> v, std::vector<std::int64_t> shape) {
+torch::Tensor Tensor(std::span<const float> v, const std::vector<std::int64_t>& shape) {
   return torch::from_blob(const_cast<float*>(v.data()), shape).clone();
 }
 
@@ -93,9 +93,9 @@ TEST_P(BlasMlpGradientTest, BackwardSelectedEqualsBackwardOnAOneHotGradient) {
   Rng rng(21);
   dense.InitializeUniform(&rng);
   std::copy(dense.params().begin(), dense.params().end(), selected.params().begin());
-  const std::vector<float> x = Normals(5 * 10, &rng), d = Normals(5, &rng);
+  const std::vector<float> x = Normals(std::size_t{5} * 10, &rng), d = Normals(5, &rng);
   const std::vector<std::int64_t> column = {3, 0, 3, 2, 1};  // row 2 repeats column 3
-  std::vector<float> dy(5 * 4, 0.0f);
+  std::vector<float> dy(std::size_t{5} * 4, 0.0f);
   for (std::size_t k = 0; k < 5; ++k) dy[k * 4 + static_cast<std::size_t>(column[k])] = d[k];
   dense.Forward(x.data(), 5);
   dense.Backward(dy.data());
@@ -110,7 +110,7 @@ TEST(BlasMlpTest, PredictEqualsForwardOnOneRowAndLeavesTheBatchAlone) {
   BlasMlp net({6, 8, 8, 3}, false, 4);
   Rng rng(3);
   net.InitializeUniform(&rng);
-  const std::vector<float> x = Normals(4 * 6, &rng);
+  const std::vector<float> x = Normals(std::size_t{4} * 6, &rng);
   const float* y = net.Forward(x.data(), 4);
   const std::vector<float> batch(y, y + 12);
   float one[3];
