@@ -69,6 +69,8 @@ Status CheckValues(const AnswerModel::Parameters& p) {
     return Status::InvalidArgument("answer model: person variance must be in [0, 1e9]");
   if (!AllWithin({p.prior_log_odds, p.calibration_a, p.calibration_b}, -kMax, kMax))
     return Status::InvalidArgument("answer model: a scalar is not finite or beyond 1e9");
+  if (!AllWithin({p.outlook_spread}, 0.1, 100.0))
+    return Status::InvalidArgument("answer model: the outlook spread must be in [0.1, 100]");
   return Status::Ok();
 }
 
@@ -208,8 +210,9 @@ AnswerModel::Range AnswerModel::Outlook(const Evidence& e,
     // Which questions are drawn: m of n without replacement.
     const double fpc = n > 1 ? (n - m) / (n - 1) : 0.0;
     moments[c].mean = base + m * e_x;
-    moments[c].var = m * e_noise + m * std::max(0.0, e_x2 - e_x * e_x) * fpc +
-                     post_var * (m * e_beta) * (m * e_beta);
+    moments[c].var = (m * e_noise + m * std::max(0.0, e_x2 - e_x * e_x) * fpc +
+                      post_var * (m * e_beta) * (m * e_beta)) *
+                     p_.outlook_spread * p_.outlook_spread;
   }
   const double tail = (1.0 - coverage) / 2;
   return {Calibrated(MixtureQuantile(moments, p, tail)),
@@ -223,7 +226,9 @@ std::string AnswerModel::Serialize() const {
   for (const auto* v : {&p_.question_mean, &p_.question_sd, &p_.direction, &p_.class_mean[0],
                         &p_.class_mean[1], &p_.noise_var})
     w.Array(*v);
-  for (double x : {p_.person_var, p_.prior_log_odds, p_.calibration_a, p_.calibration_b}) w.F64(x);
+  for (double x :
+       {p_.person_var, p_.prior_log_odds, p_.calibration_a, p_.calibration_b, p_.outlook_spread})
+    w.F64(x);
   return w.Take();
 }
 
@@ -240,6 +245,9 @@ Result<AnswerModel> AnswerModel::Deserialize(std::string_view bytes) {
     if (!r.Array(v)) return Status::Corruption("answer model: truncated");
   for (double* x : {&p.person_var, &p.prior_log_odds, &p.calibration_a, &p.calibration_b})
     if (!r.F64(x)) return Status::Corruption("answer model: truncated");
+  // The outlook spread came later: files without it read as 1.
+  if (!r.at_end() && !r.F64(&p.outlook_spread))
+    return Status::Corruption("answer model: truncated");
   if (!r.at_end()) return Status::Corruption("answer model: trailing bytes");
   auto m = Create(std::move(p));
   if (!m.ok()) return Status::Corruption(m.status().message());

@@ -46,10 +46,16 @@ class AnswerModel {
     double person_var = 0.0;                        // tau2 >= 0
     double prior_log_odds = 0.0;                    // log(P(MCI) / P(NL)) of the training side
     double calibration_a = 1.0, calibration_b = 0.0;
+    // The outlook's spread: each class's sd of the final log-odds is
+    // multiplied by it, fitted on held-out training paths so that the range
+    // holds its coverage there (models/trainer/answer_model_fit.h); 1 in
+    // files written before it existed.
+    double outlook_spread = 1.0;
   };
 
   // Errors (kInvalidArgument): sizes that disagree, a non-finite value, a
-  // non-positive sd or variance, a negative person variance.
+  // non-positive sd or variance, a negative person variance, an outlook
+  // spread outside [0.1, 100].
   static Result<AnswerModel> Create(Parameters parameters);
 
   std::size_t dim() const { return p_.dim; }

@@ -266,10 +266,55 @@ void DrawInterviews(const EncodedCorpus& corpus, const AnswerModel& model, std::
   }
 }
 
+// Stage 5's material: the fold model at each outlook spread tried, and how
+// often each one's range held the final P(MCI) of a held-out path.
+struct OutlookTally {
+  std::vector<AnswerModel> models;  // the current fold's, one per spread
+  std::vector<int> held;            // per spread
+  int cases = 0;
+};
+
+constexpr int kOutlookAt[] = {1, 2, 3, 5, 8, 12, 20};  // answers before the outlook
+
+std::vector<double> OutlookSpreads() {
+  std::vector<double> s;
+  for (int i = 7; i <= 30; ++i) s.push_back(i / 10.0);
+  return s;
+}
+
+// One path as a session asks it (each question once: its first answer),
+// the outlook after k answers over the questions it asks next, against its
+// P(MCI) after all of them.
+void TallyOutlooks(const EncodedCorpus& corpus, const std::vector<Answer>& path, OutlookTally* t) {
+  const AnswerModel& model = t->models.front();  // the spread does not change the evidence
+  std::vector<std::size_t> asked;
+  std::vector<AnswerModel::Evidence> at(1);
+  for (const Answer& a : path) {
+    if (std::find(asked.begin(), asked.end(), a.question) != asked.end()) continue;
+    asked.push_back(a.question);
+    at.push_back(model.Add(at.back(), a.question, model.Score(a.question, corpus.vector(a.row))));
+  }
+  const std::size_t n = asked.size();
+  const double final_p = model.ProbabilityMci(at[n]);
+  for (int k : kOutlookAt) {
+    const auto from = static_cast<std::size_t>(k);
+    if (from >= n) break;
+    const std::vector<std::size_t> next(asked.begin() + k, asked.end());
+    ++t->cases;
+    for (std::size_t s = 0; s < t->models.size(); ++s) {
+      const AnswerModel::Range r = t->models[s].Outlook(at[from], next, static_cast<int>(n - from),
+                                                        AnswerModel::kOutlookCoverage);
+      t->held[s] += final_p >= r.low && final_p <= r.high;
+    }
+  }
+}
+
 // Uncalibrated log-odds after each answer of random orders of participant
-// `p`'s answers (stored in p_mci until the calibration is known).
+// `p`'s answers (stored in p_mci until the calibration is known); each path's
+// outlooks are tallied in `tally`.
 void DrawPaths(const EncodedCorpus& corpus, const AnswerModel& model, std::size_t p,
-               const AnswerModelOptions& o, Rng* rng, std::vector<HeldOutPath>* out) {
+               const AnswerModelOptions& o, Rng* rng, std::vector<HeldOutPath>* out,
+               OutlookTally* tally) {
   std::vector<Answer> answers = AnswersOf(corpus, p);
   const std::size_t n = std::min(answers.size(), static_cast<std::size_t>(o.path_length));
   for (int d = 0; d < o.path_draws; ++d) {
@@ -282,6 +327,8 @@ void DrawPaths(const EncodedCorpus& corpus, const AnswerModel& model, std::size_
                     model.Score(answers[i].question, corpus.vector(answers[i].row)));
       path.p_mci.push_back(model.LogOdds(e));
     }
+    TallyOutlooks(corpus, {answers.begin(), answers.begin() + static_cast<std::ptrdiff_t>(n)},
+                  tally);
     out->push_back(std::move(path));
   }
 }
@@ -289,7 +336,34 @@ void DrawPaths(const EncodedCorpus& corpus, const AnswerModel& model, std::size_
 struct HeldOut {
   std::vector<PartialInterview> interviews;
   std::vector<HeldOutPath> paths;  // log-odds, not yet calibrated
+  OutlookTally outlook;
 };
+
+// The fold model at every spread of OutlookSpreads().
+Result<std::vector<AnswerModel>> AtEverySpread(const AnswerModel::Parameters& p) {
+  std::vector<AnswerModel> models;
+  for (double s : OutlookSpreads()) {
+    AnswerModel::Parameters q = p;
+    q.outlook_spread = s;
+    SCREENER_ASSIGN_OR_RETURN(AnswerModel m, AnswerModel::Create(std::move(q)));
+    models.push_back(std::move(m));
+  }
+  return models;
+}
+
+// Stage 5: the smallest spread whose ranges held at least the outlook's
+// coverage of the held-out paths (the largest tried when none did; 1 when
+// there was nothing to tally).
+double ChooseSpread(const OutlookTally& t, double* coverage) {
+  const std::vector<double> spreads = OutlookSpreads();
+  *coverage = 0;
+  if (t.cases == 0) return 1.0;
+  for (std::size_t s = 0; s < spreads.size(); ++s) {
+    *coverage = static_cast<double>(t.held[s]) / t.cases;
+    if (*coverage >= AnswerModel::kOutlookCoverage) return spreads[s];
+  }
+  return spreads.back();
+}
 
 // Stage 4: held-out partial interviews and paths of each fold.
 Result<HeldOut> HeldOutInterviews(const EncodedCorpus& corpus,
@@ -303,6 +377,7 @@ Result<HeldOut> HeldOutInterviews(const EncodedCorpus& corpus,
   std::stable_partition(order.begin(), order.end(),
                         [&](std::size_t p) { return corpus.participants[p].label == 0; });
   HeldOut out;
+  out.outlook.held.assign(OutlookSpreads().size(), 0);
   const std::size_t folds = static_cast<std::size_t>(o.calibration_folds);
   for (std::size_t f = 0; f < folds; ++f) {
     std::vector<std::size_t> fit, held;
@@ -311,11 +386,12 @@ Result<HeldOut> HeldOutInterviews(const EncodedCorpus& corpus,
     SCREENER_ASSIGN_OR_RETURN(
         AnswerModel::Parameters p,
         FitUncalibrated(corpus, fit, num_questions, o, DeriveSeed(seed, 10 + f)));
+    SCREENER_ASSIGN_OR_RETURN(out.outlook.models, AtEverySpread(p));
     SCREENER_ASSIGN_OR_RETURN(AnswerModel model, AnswerModel::Create(std::move(p)));
     std::sort(held.begin(), held.end());
     for (std::size_t h : held) {
       DrawInterviews(corpus, model, h, o, &rng, &out.interviews);
-      DrawPaths(corpus, model, h, o, &path_rng, &out.paths);
+      DrawPaths(corpus, model, h, o, &path_rng, &out.paths, &out.outlook);
     }
   }
   return out;
@@ -407,8 +483,11 @@ Result<AnswerModel> FitAnswerModel(const EncodedCorpus& corpus,
   // Platt models P(MCI) = 1 / (1 + exp(A f + B)).
   p.calibration_a = -sig.a;
   p.calibration_b = -sig.b;
+  double coverage = 0;
+  p.outlook_spread = ChooseSpread(held_out.outlook, &coverage);
   SCREENER_ASSIGN_OR_RETURN(AnswerModel model, AnswerModel::Create(std::move(p)));
   if (report) {
+    report->outlook_coverage = coverage;
     for (PartialInterview& h : held) h.p_mci = sig.Probability(h.log_odds);
     report->held_out = std::move(held);
     for (HeldOutPath& path : held_out.paths)

@@ -17,7 +17,12 @@
 //      way), person variance by the method of moments;
 //   4. calibration: the same fit on K-1 (stratified) folds, log-odds of random partial
 //      interviews (k answers, k in calibration_k) of the held-out fold, and
-//      Platt scaling of those log-odds.
+//      Platt scaling of those log-odds;
+//   5. the outlook's spread: on the same folds' held-out paths (random orders
+//      of a held-out participant's answers, each question once), the outlook after k = 1, 2, 3,
+//      5, 8, 12, 20 answers over the questions the path asks next, against
+//      the path's final P(MCI); the smallest spread in 0.7, 0.8, ..., 3.0
+//      whose ranges hold the outlook's 80% (docs/method.md, "The outlook").
 //
 // Thread-safety: a pure function of its arguments.
 #pragma once
@@ -72,6 +77,9 @@ struct HeldOutPath {
 struct AnswerModelFitReport {
   std::vector<PartialInterview> held_out;  // the calibration's interviews
   std::vector<HeldOutPath> paths;          // for the stop rule (stop_rule_fit.h)
+  // Stage 5: the share of held-out paths' final P(MCI) within the outlook at
+  // the chosen spread (AnswerModel::Parameters::outlook_spread).
+  double outlook_coverage = 0;
 };
 
 // The options of a pipeline profile (models/trainer/agent_pipeline.h):

@@ -89,6 +89,21 @@ TEST(AnswerModelTest, SerializeRoundTripsAndRefusesDamage) {
   EXPECT_EQ(AnswerModel::Deserialize(bytes.substr(0, bytes.size() - 3)).status().code(),
             StatusCode::kCorruption);
   EXPECT_EQ(AnswerModel::Deserialize("garbage").status().code(), StatusCode::kCorruption);
+  // The outlook spread round-trips; a file written before it existed (the
+  // same bytes without its last 8) reads with spread 1.
+  AnswerModel::Parameters p = TwoQuestions();
+  p.outlook_spread = 1.7;
+  auto wide = AnswerModel::Create(p);
+  ASSERT_TRUE(wide.ok());
+  auto wide_back = AnswerModel::Deserialize(wide->Serialize());
+  ASSERT_TRUE(wide_back.ok());
+  EXPECT_EQ(wide_back->parameters().outlook_spread, 1.7);
+  const std::string old = wide->Serialize().substr(0, wide->Serialize().size() - 8);
+  auto old_back = AnswerModel::Deserialize(old);
+  ASSERT_TRUE(old_back.ok()) << old_back.status().ToString();
+  EXPECT_EQ(old_back->parameters().outlook_spread, 1.0);
+  p.outlook_spread = 0.0;
+  EXPECT_EQ(AnswerModel::Create(p).status().code(), StatusCode::kInvalidArgument);
 }
 
 // Found by tests/fuzz/binary_readers_fuzzer.cpp: finite but extreme

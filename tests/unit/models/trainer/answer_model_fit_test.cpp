@@ -85,6 +85,42 @@ TEST(AnswerModelFitTest, PredictionsOfNewPeopleAreCalibratedAndInformative) {
   EXPECT_LT(brier, base);
 }
 
+// Stage 5: the spread fitted on held-out training paths makes the outlook
+// hold about its 80% for new people of the same corpus.
+TEST(AnswerModelFitTest, TheOutlookSpreadIsFittedSoTheRangeHoldsForNewPeople) {
+  const std::size_t questions = 12, signal = 4;
+  const EncodedCorpus train = OneQuestionCarriesTheLabel(60, questions, signal, 3, 31);
+  const EncodedCorpus test = OneQuestionCarriesTheLabel(600, questions, signal, 1, 32);
+  AnswerModelFitReport report;
+  auto m = FitAnswerModel(train, All(train), questions, {}, 5, &report);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  const double spread = m->parameters().outlook_spread;
+  EXPECT_GE(spread, 0.7);
+  EXPECT_LE(spread, 3.0);
+  EXPECT_TRUE(report.outlook_coverage >= 0.8 || spread == 3.0) << report.outlook_coverage;
+  // New people answer every question once: the outlook after 2 answers over
+  // the 10 they answer next, against P(MCI) after all 12.
+  int inside = 0;
+  for (const EncodedParticipant& p : test.participants) {
+    const std::vector<EncodedTurn>& turns = p.conversations[0].turns;
+    AnswerModel::Evidence e;
+    std::vector<std::size_t> next;
+    AnswerModel::Range r;
+    for (std::size_t i = 0; i < turns.size(); ++i) {
+      if (i == 2) {
+        for (std::size_t j = 2; j < turns.size(); ++j) next.push_back(turns[j].question);
+        r = m->Outlook(e, next, static_cast<int>(next.size()), 0.8);
+      }
+      e = m->Add(e, turns[i].question, m->Score(turns[i].question, test.vector(turns[i].row)));
+    }
+    const double final_p = m->ProbabilityMci(e);
+    inside += final_p >= r.low && final_p <= r.high;
+  }
+  const double coverage = static_cast<double>(inside) / test.participants.size();
+  EXPECT_GT(coverage, 0.72) << "spread " << spread;
+  EXPECT_LT(coverage, 0.92) << "spread " << spread;
+}
+
 TEST(AnswerModelFitTest, RefusesTooFewPeopleOfALabel) {
   EncodedCorpus c = OneQuestionCarriesTheLabel(6, 3, 0, 1, 1);
   for (auto& p : c.participants) p.label = 0;
