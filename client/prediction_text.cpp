@@ -12,6 +12,8 @@ std::string PredictionSummary(double p_mci, const std::string& label, int answer
   return buf;
 }
 
+std::string ShortId(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
+
 std::string PredictionSummary(const api::PredictionBody& p) {
   if (p.label.empty()) return "no prediction yet";
   return PredictionSummary(p.p_mci, p.label, p.answers, p.early_stop);

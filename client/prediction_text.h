@@ -18,5 +18,7 @@ namespace screener::client {
 std::string PredictionSummary(double p_mci, const std::string& label, int answers, bool early_stop);
 // The same for a Prediction body; "no prediction yet" before any answer.
 std::string PredictionSummary(const api::PredictionBody& p);
+// A bundle id as the terminal shows it: its first 12 characters.
+std::string ShortId(const std::string& id);
 
 }  // namespace screener::client

@@ -47,8 +47,6 @@ void CompareVectors(const std::vector<float>& stored, const std::vector<float>& 
                   "value " + FormatNumber(recomputed[at]) + " (largest of the differences)");
 }
 
-std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
-
 // The report of `session` before any turn is replayed.
 ReplaySessionReport SessionHeader(const SessionRecord& session,
                                   const std::vector<TurnRecord>& turns) {
@@ -244,12 +242,12 @@ std::string ReplayReportText(const ReplayReport& report) {
   std::ostringstream o;
   const int n = static_cast<int>(report.sessions.size());
   o << "replayed " << n << " session" << (n == 1 ? "" : "s") << " through bundle "
-    << Short(report.bundle_id) << " (P(MCI) tolerance " << report.p_tolerance << ")\n";
+    << ShortId(report.bundle_id) << " (P(MCI) tolerance " << report.p_tolerance << ")\n";
   for (const ReplaySessionReport& s : report.sessions) {
     o << "  " << s.session_id << " " << s.mode << " " << s.status;
     if (!s.end_reason.empty()) o << " (" << s.end_reason << ")";
     o << ", " << s.stored_turns << " turn" << (s.stored_turns == 1 ? "" : "s");
-    if (s.bundle_id != report.bundle_id) o << ", served by " << Short(s.bundle_id);
+    if (s.bundle_id != report.bundle_id) o << ", served by " << ShortId(s.bundle_id);
     o << ": ";
     if (!s.not_replayed.empty()) {
       o << "not replayed: " << s.not_replayed << "\n";

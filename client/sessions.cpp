@@ -24,8 +24,6 @@ std::string FormatTime(std::int64_t ms) {
   return buf;
 }
 
-std::string Short(const std::string& id) { return id.size() > 12 ? id.substr(0, 12) : id; }
-
 // The sessions to export: all of the store's (--all), or the given IDs
 // without repeats, in order.
 Result<std::vector<std::string>> SessionsToExport(ScreeningApi& api, const ExportOptions& options) {
@@ -82,7 +80,7 @@ Status RunSessionsList(ScreeningApi& api, bool json, std::ostream& out) {
   for (const api::SessionListItemBody& s : sessions) {
     std::snprintf(line, sizeof line, "%-32s %-20s %-9s %-6s %9d %-20s %s\n", s.session_id.c_str(),
                   s.participant_ref.c_str(), s.mode.c_str(), s.status.c_str(), s.max_turns,
-                  FormatTime(s.created_ms).c_str(), Short(s.bundle_id).c_str());
+                  FormatTime(s.created_ms).c_str(), ShortId(s.bundle_id).c_str());
     out << line;
   }
   out << sessions.size() << " session" << (sessions.size() == 1 ? "" : "s") << "\n";
@@ -100,7 +98,7 @@ Status RunSessionsShow(ScreeningApi& api, const std::string& session_id, bool js
   out << "session " << s.session_id << "\n";
   out << "  participant_ref " << s.participant_ref << ", " << s.mode;
   if (!s.simulator.empty()) out << " (simulator " << s.simulator << ")";
-  out << ", " << s.status << ", max_turns " << s.max_turns << ", bundle " << Short(s.bundle_id)
+  out << ", " << s.status << ", max_turns " << s.max_turns << ", bundle " << ShortId(s.bundle_id)
       << ", created " << FormatTime(s.created_ms) << "\n";
   if (d.prediction)
     out << "  prediction: " << PredictionSummary(*d.prediction) << ", tau " << d.prediction->tau
