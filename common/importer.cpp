@@ -166,6 +166,10 @@ Status ReadChat(const std::string& path, std::uint32_t file_index, const std::st
     ++report->lines_read;
     auto role = options.speakers.find(u.speaker);
     if (role == options.speakers.end()) {
+      if (!options.strict_speakers) {
+        ++report->unmapped_speakers[u.speaker];
+        continue;
+      }
       SCREENER_RETURN_IF_ERROR(c->Problem(path, u.line,
                                           "unknown speaker \"" + u.speaker +
                                               "\" (map it with --speakers " + u.speaker +
@@ -198,8 +202,9 @@ std::string ChatConversationId(const std::string& path, const std::map<std::stri
   return folder.empty() ? fs::path(p).replace_extension().string() : folder + "/" + stem;
 }
 
-// Checks that `out_dir` is absent, empty, or holds only earlier import output.
-Status CheckOutputDir(const std::string& out_dir) {
+// Checks that `out_dir` is absent, empty, or holds only earlier import
+// output, which it replaces only with `force`.
+Status CheckOutputDir(const std::string& out_dir, bool force) {
   std::error_code ec;
   if (!fs::exists(out_dir, ec)) {
     fs::create_directories(out_dir, ec);
@@ -215,6 +220,10 @@ Status CheckOutputDir(const std::string& out_dir) {
                                         ": not empty and not an earlier import's output (found \"" +
                                         name + "\"); choose another --out");
   }
+  if (!force && fs::exists(fs::path(out_dir) / kTranscriptsFile, ec))
+    return Status::FailedPrecondition(out_dir + " holds an earlier import (" +
+                                      std::string(kTranscriptsFile) +
+                                      "); pass --force to replace it");
   return Status::Ok();
 }
 
@@ -428,7 +437,7 @@ Status WriteImportOutputs(const std::string& out_dir, const ImportOptions& optio
                           const QuestionCatalogue& catalogue, const ImportReport& report,
                           const std::string& transcripts,
                           const std::map<std::string, Label>& kept_labels) {
-  SCREENER_RETURN_IF_ERROR(CheckOutputDir(out_dir));
+  SCREENER_RETURN_IF_ERROR(CheckOutputDir(out_dir, options.force));
   const std::string dir = fs::path(out_dir).string();
   const std::string labels_text = FormatLabels(kept_labels);
   const std::string report_text = report.ToJson(options, catalogue);
@@ -478,6 +487,12 @@ Status ParseSpeakerRoles(const std::string& spec, std::map<std::string, SpeakerR
   return Status::Ok();
 }
 
+std::int64_t ImportReport::UnmappedLines() const {
+  std::int64_t n = 0;
+  for (const auto& [code, lines] : unmapped_speakers) n += lines;
+  return n;
+}
+
 std::string ImportReport::ToJson(const ImportOptions& options,
                                  const QuestionCatalogue& catalogue) const {
   nlohmann::ordered_json j;
@@ -492,6 +507,7 @@ std::string ImportReport::ToJson(const ImportOptions& options,
                  {"utterances", utterances},
                  {"merged_lines", merged},
                  {"other_speaker_lines", other_speaker_lines},
+                 {"unmapped_speaker_lines", UnmappedLines()},
                  {"excluded_lines", excluded_lines},
                  {"participants", participants},
                  {"conversations", conversations},
@@ -501,6 +517,7 @@ std::string ImportReport::ToJson(const ImportOptions& options,
   j["mapping"] = {{"given_question_ids", given_question_ids}, {"mapped", mapped},
                   {"below_threshold", below_threshold},       {"mean_score", mean_score},
                   {"score_histogram", score_histogram},       {"per_category", per_category}};
+  j["unmapped_speakers"] = unmapped_speakers;
   j["labels"] = labels;
   j["labels_without_transcripts"] = labels_without_transcripts;
   nlohmann::ordered_json skips = nlohmann::ordered_json::array();

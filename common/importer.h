@@ -35,15 +35,22 @@ struct ImportOptions {
   std::vector<std::string> inputs;  // files (.jsonl, .cha) or directories of them
   std::string labels_path;          // labels.csv; empty: no labels
   // CHAT speaker code -> role. Default: INV interviewer, PAR participant.
-  // Codes mapped to kOther are dropped (counted in the report); a code that is
-  // used but not mapped is an "unknown speaker" error.
+  // Codes mapped to kOther are dropped (counted in the report). A code that
+  // is used but not mapped (real CHILDES files have extra speakers: COL,
+  // RIC, ...) is dropped too and counted per code in the report's
+  // unmapped_speakers, unless `strict_speakers`: then it is an "unknown
+  // speaker" error naming file and line.
   std::map<std::string, SpeakerRole> speakers = {{"INV", SpeakerRole::kInterviewer},
                                                  {"PAR", SpeakerRole::kParticipant}};
   // For CHAT files: participant id = first capture group of this ECMAScript
   // regex matched against the file stem (e.g. "^(\\d+)-" for Pitt's 001-0.cha);
   // empty: the stem itself. The conversation id is always the stem.
   std::string participant_pattern;
+  bool strict_speakers = false;
   bool skip_bad = false;
+  // An `out_dir` that holds an earlier import is replaced only with `force`
+  // (otherwise kFailedPrecondition naming --force).
+  bool force = false;
   // What the transcripts are, as the importer's user says: "synthetic" (made
   // by a generator such as screener-lab synth), "real" (people's
   // conversations) or "unrecorded" (not said). Written to the report, read
@@ -69,7 +76,9 @@ struct ImportReport {
   std::int64_t utterances = 0;           // after merging consecutive same-speaker lines
   std::int64_t merged = 0;               // lines merged into a previous one
   std::int64_t other_speaker_lines = 0;  // CHAT lines of speakers mapped to "other"
-  std::int64_t excluded_lines = 0;       // CHAT lines with [+ exc] (kept, counted)
+  // CHAT lines of speakers --speakers did not map (dropped), per code.
+  std::map<std::string, std::int64_t> unmapped_speakers;
+  std::int64_t excluded_lines = 0;  // CHAT lines with [+ exc] (kept, counted)
   int participants = 0;
   int conversations = 0;
   std::int64_t turns = 0;                 // interviewer utterances (questions)
@@ -85,6 +94,8 @@ struct ImportReport {
   std::vector<std::string> labels_without_transcripts;
   std::vector<ImportProblem> skipped;
 
+  // Lines of unmapped_speakers, all codes.
+  std::int64_t UnmappedLines() const;
   // The import-report.json document.
   std::string ToJson(const ImportOptions& options, const QuestionCatalogue& catalogue) const;
 };

@@ -11,9 +11,22 @@ namespace {
 struct ImportArgs {
   std::vector<std::string> inputs;
   std::string out, labels, speakers, pattern, catalogue, source = "unrecorded";
-  bool skip_bad = false, verbatim = false, json = false;
+  bool skip_bad = false, verbatim = false, json = false, strict_speakers = false, force = false;
   double threshold = QuestionMapperOptions{}.threshold;
 };
+
+// On stderr: the CHAT speakers --speakers did not map, which were dropped.
+void WarnUnmapped(const ImportReport& r) {
+  if (r.unmapped_speakers.empty()) return;
+  std::string codes;
+  for (const auto& [code, lines] : r.unmapped_speakers)
+    codes += (codes.empty() ? "" : ", ") + code + " (" + std::to_string(lines) + " lines)";
+  std::fprintf(stderr,
+               "screener-lab import: warning: speakers not mapped by --speakers were dropped: %s; "
+               "map them with --speakers CODE=interviewer|participant|other, or pass "
+               "--strict-speakers to make this an error\n",
+               codes.c_str());
+}
 
 int RunImport(const ImportArgs& a) {
   auto cat = LoadCatalogue(a.catalogue);
@@ -23,6 +36,8 @@ int RunImport(const ImportArgs& a) {
   o.labels_path = a.labels;
   o.participant_pattern = a.pattern;
   o.skip_bad = a.skip_bad;
+  o.strict_speakers = a.strict_speakers;
+  o.force = a.force;
   o.source = a.source;
   o.chat.verbatim = a.verbatim;
   o.mapper.threshold = a.threshold;
@@ -34,6 +49,7 @@ int RunImport(const ImportArgs& a) {
   auto report = ImportCorpus(*cat, o, a.out);
   if (!report.ok()) return Fail(report.status());
   const double secs = SecondsSince(t0);
+  WarnUnmapped(*report);
   if (a.json) {
     std::cout << report->ToJson(o, *cat);
     return kExitOk;
@@ -74,7 +90,7 @@ LabCommand AddImportCommand(CLI::App* app, const std::string* catalogue) {
   imp->add_option("--labels", ia->labels, "labels.csv (participant,label with MCI or NL)");
   imp->add_option("--speakers", ia->speakers,
                   "CHAT speaker roles, e.g. MOT=interviewer,CHI=participant,COL=other "
-                  "(default INV=interviewer,PAR=participant)");
+                  "(default INV=interviewer,PAR=participant; other speakers are dropped)");
   imp->add_option("--participant-pattern", ia->pattern,
                   "regex whose first group of a CHAT file stem is the participant id");
   imp->add_option("--threshold", ia->threshold, "question-mapping similarity threshold")
@@ -84,6 +100,10 @@ LabCommand AddImportCommand(CLI::App* app, const std::string* catalogue) {
                   "the report and in bundles trained on the corpus")
       ->check(CLI::IsMember({"synthetic", "real", "unrecorded"}));
   imp->add_flag("--skip-bad", ia->skip_bad, "skip bad lines and report them instead of failing");
+  imp->add_flag("--strict-speakers", ia->strict_speakers,
+                "CHAT: a speaker --speakers does not map is an error (default: dropped, counted "
+                "in the report, with a warning)");
+  imp->add_flag("--force", ia->force, "replace an earlier import in --out");
   imp->add_flag("--verbatim", ia->verbatim, "CHAT: keep retraced words and original forms");
   imp->add_flag("--json", ia->json, "print the import report as JSON");
   return {imp, [ia, catalogue] {

@@ -74,12 +74,27 @@ check "failed import writes nothing" test ! -e "$TMP/badout/transcripts.jsonl"
 expect_exit 0 "skip-bad imports the rest" "$LAB" import "$TMP/bad.jsonl" --out "$TMP/badout" --skip-bad
 check "skip reported" grep -q '"problem"' "$TMP/badout/import-report.json"
 
-# CHAT: eve.cha needs a speaker mapping; with it, zero errors.
-expect_exit 1 "eve without roles" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" --out "$TMP/eve"
+# CHAT: eve.cha imports with its two main roles mapped; its extra speakers
+# (COL, RIC) are dropped with a warning and counted, or refused with
+# --strict-speakers.
+expect_exit 1 "eve strict without all roles" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" \
+  --speakers MOT=interviewer,CHI=participant --strict-speakers --out "$TMP/eve"
 check "unknown speaker named" err_has "unknown speaker"
-expect_exit 0 "eve with roles" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" \
-  --speakers MOT=interviewer,CHI=participant,COL=other,RIC=other --out "$TMP/eve" --json
+expect_exit 0 "eve with the main roles" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" \
+  --speakers MOT=interviewer,CHI=participant --out "$TMP/eve" --json
 check "eve zero skips" grep -q '"skipped": \[\]' "$TMP/out"
+check "eve's extra speakers are warned of" err_has "speakers not mapped by --speakers were dropped: COL"
+check "eve's extra speakers are counted" /usr/bin/python3 -c "import json,sys
+d = json.load(open(sys.argv[1]))
+assert d['unmapped_speakers'].get('COL', 0) > 0, d['unmapped_speakers']
+assert d['counts']['unmapped_speaker_lines'] == sum(d['unmapped_speakers'].values()), d" "$TMP/eve/import-report.json"
+check "eve's report matches schema" $V "$SRC/schema/import-report.schema.json" "$TMP/eve/import-report.json"
+expect_exit 1 "re-import without --force" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" \
+  --speakers MOT=interviewer,CHI=participant,COL=other,RIC=other --out "$TMP/eve"
+check "re-import names --force" err_has "holds an earlier import (transcripts.jsonl); pass --force"
+expect_exit 0 "re-import with --force" "$LAB" import "$SRC/tests/fixtures/chat/eve.cha" \
+  --speakers MOT=interviewer,CHI=participant,COL=other,RIC=other --out "$TMP/eve" --force --json
+check "every speaker mapped: nothing unmapped" grep -q '"unmapped_speakers": {}' "$TMP/out"
 
 # Usage errors: exit 2.
 expect_exit 2 "missing --out" "$LAB" import "$TMP/bad.jsonl"

@@ -272,10 +272,28 @@ TEST_F(ImporterTest, ChatUnknownSpeakerAndMissingBeginNameFileAndLine) {
   WriteText(dir_.File("eve.cha"), *ReadFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
   ImportOptions o;
   o.inputs = {dir_.File("eve.cha")};
+  o.strict_speakers = true;
   auto r = ImportCorpus(*cat_, o, Out());  // default roles: INV/PAR only
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.status().message(), HasSubstr("eve.cha:"));
   EXPECT_THAT(r.status().message(), HasSubstr("unknown speaker \""));
+  // Not strict (the default): the speakers --speakers does not map are
+  // dropped and counted per code.
+  o.strict_speakers = false;
+  ASSERT_TRUE(ParseSpeakerRoles("MOT=interviewer,CHI=participant", &o.speakers).ok());
+  r = ImportCorpus(*cat_, o, dir_.File("eve-out"));
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_GT(r->unmapped_speakers["COL"], 0);
+  EXPECT_EQ(r->unmapped_speakers.count("MOT"), 0u);
+  EXPECT_GT(r->UnmappedLines(), 0);
+  // An earlier import is replaced only with force.
+  r = ImportCorpus(*cat_, o, dir_.File("eve-out"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_THAT(r.status().message(), HasSubstr("pass --force"));
+  o.force = true;
+  EXPECT_TRUE(ImportCorpus(*cat_, o, dir_.File("eve-out")).ok());
+  o = ImportOptions{};
+  o.strict_speakers = true;
 
   std::string no_begin = kChat;
   no_begin.erase(no_begin.find("@Begin\n"), 7);
