@@ -7,6 +7,7 @@ namespace screener {
 namespace {
 
 constexpr const char* kHelpCommand = "help";
+constexpr const char* kCompletionCommand = "completion";
 
 // The words of the (sub)command path of `cmd`, "" for the top-level app.
 std::string CommandPath(const CLI::App* cmd) {
@@ -72,13 +73,61 @@ int PrintHelpOf(const std::string& binary, CLI::App* app, const std::vector<std:
   return 0;
 }
 
+// The words that may follow command `cmd`: its subcommands, then its flags.
+std::string WordsOf(const CLI::App* cmd) {
+  std::string words;
+  const auto add = [&](const std::string& w) { words += (words.empty() ? "" : " ") + w; };
+  for (const CLI::App* sub : cmd->get_subcommands({})) add(sub->get_name());
+  for (const CLI::Option* o : cmd->get_options()) {
+    for (const std::string& n : o->get_lnames()) add("--" + n);
+    for (const std::string& n : o->get_snames()) add("-" + n);
+  }
+  return words;
+}
+
+// One case arm per command path: `"PATH") echo "WORDS" ;;`, depth first.
+void CaseArms(const CLI::App* cmd, std::string* out) {
+  *out += "    \"" + CommandPath(cmd) + "\") echo \"" + WordsOf(cmd) + "\" ;;\n";
+  for (const CLI::App* sub : cmd->get_subcommands({})) CaseArms(sub, out);
+}
+
+// A shell function name for `binary` (screener-lab -> _screener_lab).
+std::string FunctionName(const std::string& binary) {
+  std::string f = "_" + binary;
+  for (char& c : f)
+    if (c == '-') c = '_';
+  return f;
+}
+
 }  // namespace
+
+std::string BashCompletion(const CLI::App& app, const std::string& binary) {
+  const std::string f = FunctionName(binary);
+  std::string s = "# bash completion for " + binary + ", generated from its command line (" +
+                  binary + " completion bash)\n";
+  s += f + "_words() {\n  case \"$1\" in\n";
+  CaseArms(&app, &s);
+  s += "  esac\n}\n";
+  s += f + "() {\n  local cur=${COMP_WORDS[COMP_CWORD]} path=\"\" w i\n";
+  s += "  for ((i = 1; i < COMP_CWORD; i++)); do\n    w=${COMP_WORDS[i]}\n";
+  s += "    [[ $w == -* ]] && continue\n";
+  s +=
+      "    case \" $(" + f + "_words \"$path\") \" in *\" $w \"*) path=${path:+$path }$w ;; esac\n";
+  s += "  done\n";
+  s += "  mapfile -t COMPREPLY < <(compgen -W \"$(" + f + "_words \"$path\")\" -- \"$cur\")\n";
+  s += "  [[ ${#COMPREPLY[@]} -eq 0 ]] && mapfile -t COMPREPLY < <(compgen -f -- \"$cur\")\n";
+  s += "  return 0\n}\ncomplete -F " + f + " " + binary + "\n";
+  return s;
+}
 
 void AddCliConventions(CLI::App* app, const std::string& version_line) {
   app->set_version_flag("--version", version_line, "print the version and exit");
   CLI::App* help = app->add_subcommand(kHelpCommand, "show the help of a command: help COMMAND...");
   help->add_option("command", "the command (and subcommand)")
       ->expected(0, CLI::detail::expected_max_vector_size);
+  CLI::App* completion = app->add_subcommand(
+      kCompletionCommand, "print a bash completion script: completion bash (docs/cli.md)");
+  completion->add_option("shell", "the shell (bash)")->check(CLI::IsMember({"bash"}))->required();
 }
 
 std::optional<int> ParseCommandLine(CLI::App* app, const std::string& binary, int argc,
@@ -97,6 +146,11 @@ std::optional<int> ParseCommandLine(CLI::App* app, const std::string& binary, in
   }
   if (auto unknown = FirstUnknown(app))
     return UnknownArgument(binary, unknown->first, unknown->second);
+  CLI::App* completion = app->get_subcommand(kCompletionCommand);
+  if (completion->parsed()) {
+    std::cout << BashCompletion(*app, binary);
+    return 0;
+  }
   CLI::App* help = app->get_subcommand(kHelpCommand);
   if (help->parsed()) {
     std::vector<std::string> words;

@@ -106,6 +106,16 @@ expect_exit 2 "missing flag" "$LAB" import "$TMP/bad.jsonl"
 check "missing flag has the prefix" err_has "screener-lab: error: import: --out is required"
 expect_exit 0 "help import" "$LAB" help import
 check "help import is import's help" grep -q -- "--speakers" "$TMP/out"
+# Bash completion generated from the command line, run by bash itself.
+expect_exit 0 "completion bash" "$LAB" completion bash
+cp "$TMP/out" "$TMP/completion.bash"
+complete_words() {  # complete_words WORD... -> the candidates for the last word
+  bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _screener_lab; echo "${COMPREPLY[*]}"' _ "$TMP/completion.bash" "$@"
+}
+check "completes a command" test "$(complete_words screener-lab im)" = import
+check "completes a command's flag" test "$(complete_words screener-lab import --out x --str)" = --strict-speakers
+check "completes a subcommand" test "$(complete_words screener-lab embed "")" = "train --help -h"
+expect_exit 2 "completion of another shell" "$LAB" completion zsh
 expect_exit 0 "--version" "$LAB" --version
 check "--version names the commit" grep -q "(commit " "$TMP/out"
 expect_exit 0 "version --json" "$LAB" version --json

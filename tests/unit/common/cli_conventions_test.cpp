@@ -100,5 +100,21 @@ TEST(CliConventionsTest, VersionAndHelpExitZero) {
   EXPECT_THAT(bad.err, HasSubstr("tool: error: run: unknown command 'nope'"));
 }
 
+TEST(CliConventionsTest, TheBashCompletionListsEveryCommandsWords) {
+  Tool t;
+  const std::string script = BashCompletion(t.app, "my-tool");
+  EXPECT_THAT(script,
+              HasSubstr("    \"\") echo \"help completion run things --help -h --version\" ;;"));
+  EXPECT_THAT(script, HasSubstr("    \"run\") echo \"--help -h --server --json\" ;;"));
+  EXPECT_THAT(script, HasSubstr("    \"things\") echo \"list --help -h\" ;;"));
+  EXPECT_THAT(script, HasSubstr("    \"things list\") echo \"--help -h\" ;;"));
+  EXPECT_THAT(script, HasSubstr("complete -F _my_tool my-tool\n"));
+  // `completion bash` prints it; another shell is a usage error.
+  const Outcome bash = Parse({"completion", "bash"});
+  EXPECT_EQ(bash.rc, 0);
+  EXPECT_EQ(bash.out, BashCompletion(Tool().app, "tool"));
+  EXPECT_EQ(Parse({"completion", "zsh"}).rc, 2);
+}
+
 }  // namespace
 }  // namespace screener
