@@ -77,6 +77,7 @@ if(SCREENER_FUZZ)
   return()
 endif()
 add_subdirectory(client)
+include(cmake/install.cmake)
 
 if(SCREENER_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -303,9 +304,17 @@ std::optional<std::size_t> QuestionCatalogue::UnspecifiedFor(std::string_view to
   return std::nullopt;
 }
 
+std::string ShippedDir(const std::string& name, const std::string& fallback) {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return fallback;
+  const std::filesystem::path installed = exe.parent_path().parent_path() / "share/screener" / name;
+  return std::filesystem::is_directory(installed, ec) ? installed.string() : fallback;
+}
+
 std::string DefaultCataloguePath() {
   const char* env = std::getenv("SCREENER_SCHEMA_DIR");
-  std::string dir = env && *env ? env : SCREENER_SCHEMA_DIR_DEFAULT;
+  const std::string dir = env && *env ? env : ShippedDir("schema", SCREENER_SCHEMA_DIR_DEFAULT);
   return dir + "/questions.json";
 }
 

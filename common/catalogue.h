@@ -105,8 +105,15 @@ class QuestionCatalogue {
   std::string content_hash_;
 };
 
-// Path of the catalogue shipped with the product (schema/questions.json in the
-// source tree; overridable with the SCREENER_SCHEMA_DIR environment variable).
+// A directory of files shipped with the product (`name` "schema" or "web"),
+// for a binary that was installed (cmake --install): PREFIX/share/screener/
+// NAME, found from the running executable (PREFIX/bin/BINARY), when that
+// directory exists; otherwise `fallback` (the source or build tree's).
+std::string ShippedDir(const std::string& name, const std::string& fallback);
+
+// Path of the catalogue shipped with the product: $SCREENER_SCHEMA_DIR when
+// set and non-empty, else the installed schema directory (ShippedDir), else
+// schema/questions.json in the source tree.
 std::string DefaultCataloguePath();
 
 }  // namespace screener

@@ -111,7 +111,8 @@ struct Service {
 // the build's page when it is there and none was named; none for "none".
 Status OpenWebRoot(const ServeArgs& a, Service* svc, spdlog::logger& boot) {
   if (a.web_root == "none") return Status::Ok();
-  const std::string dir = a.web_root.empty() ? SCREENER_WEB_DIR_DEFAULT : a.web_root;
+  const std::string dir =
+      a.web_root.empty() ? ShippedDir("web", SCREENER_WEB_DIR_DEFAULT) : a.web_root;
   auto web = WebRoot::Load(dir);
   if (!web.ok()) {
     if (!a.web_root.empty())
