@@ -29,6 +29,8 @@ function(screener_unit_tests folder library)
   add_executable(unit_${_name} ${_srcs})
   target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} screener_test_paths
                                                GTest::gtest GTest::gtest_main GTest::gmock)
+  screener_precompile(unit_${_name} ${SCREENER_PCH_COMMON} <gtest/gtest.h> <gmock/gmock.h>
+                      <filesystem> <fstream>)
   math(EXPR _last "${ARG_SHARDS} - 1")
   foreach(_i RANGE ${_last})
     set(_test unit.${_name})

@@ -31,7 +31,11 @@ def clang_args(entry):
     it = iter(argv[1:])
     for a in it:
         if a in TAKES_VALUE:
-            out += [a, next(it)]
+            value = next(it)
+            # CMake's precompiled header (GCC's .gch, which clang cannot read).
+            if a == "-include" and value.endswith("cmake_pch.hxx"):
+                continue
+            out += [a, value]
         elif a.startswith(KEEP_PREFIXES):
             out.append(a)
     return out
