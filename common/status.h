@@ -28,6 +28,7 @@ enum class StatusCode {
   kInternal,            // a bug: an invariant did not hold
   kCancelled,           // the user stopped the operation (Ctrl-C)
   kUnauthenticated,     // the caller's credentials are missing, unknown or revoked
+  kPermissionDenied,    // the caller is known but may not do this
 };
 
 // Returns a stable lower-case name for `code`, e.g. "invalid_argument".
@@ -55,6 +56,9 @@ class [[nodiscard]] Status {
   static Status Unavailable(std::string msg) { return {StatusCode::kUnavailable, std::move(msg)}; }
   static Status Internal(std::string msg) { return {StatusCode::kInternal, std::move(msg)}; }
   static Status Cancelled(std::string msg) { return {StatusCode::kCancelled, std::move(msg)}; }
+  static Status PermissionDenied(std::string msg) {
+    return {StatusCode::kPermissionDenied, std::move(msg)};
+  }
   static Status Unauthenticated(std::string msg) {
     return {StatusCode::kUnauthenticated, std::move(msg)};
   }

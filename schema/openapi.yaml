@@ -37,6 +37,8 @@ tags:
     description: Screening sessions, their transcripts and their end.
   - name: turns
     description: The turn protocol of a session (question, answer, prediction).
+  - name: administration
+    description: Operations on stored data that only an admin token may call.
 security:
   - bearer: []
 paths:
@@ -333,6 +335,35 @@ paths:
         "503": {$ref: "#/components/responses/Problem"}
         "415": {$ref: "#/components/responses/Problem"}
         "405": {$ref: "#/components/responses/MethodNotAllowed"}
+  /v1/participant-deletions:
+    post:
+      operationId: deleteParticipant
+      tags: [administration]
+      summary: Delete every session of a participant
+      description: "Deletes every session whose participant_ref is the one given, with its turns and episode, from the store and from the running server, in one transaction, and records it in the audit log (the session ids and counts, never the reference or any answer). Admin tokens only (403 otherwise). A reference with no sessions deletes nothing and answers 200 with zero counts."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              required: [participant_ref]
+              properties:
+                participant_ref: {type: string, minLength: 1, maxLength: 200, description: characters (code points)}
+      responses:
+        "200":
+          description: Deleted.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/ParticipantDeleted"}
+        "400": {$ref: "#/components/responses/Problem"}
+        "401": {$ref: "#/components/responses/Problem"}
+        "403": {$ref: "#/components/responses/Problem"}
+        "429": {$ref: "#/components/responses/Problem"}
+        "503": {$ref: "#/components/responses/Problem"}
+        "415": {$ref: "#/components/responses/Problem"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
@@ -368,7 +399,7 @@ components:
             401 https://screener.invalid/problems/token-missing: no
             `Authorization: Bearer` header.
             401 https://screener.invalid/problems/token-invalid: the token is
-            unknown or revoked.
+            unknown, revoked or expired.
             409 https://screener.invalid/problems/turn-conflict: this turn
             number is already recorded with other content (a retry must send
             the same question_id and response_text).
@@ -523,6 +554,19 @@ components:
           required: [next_question]
           properties:
             next_question: {$ref: "#/components/schemas/NextQuestion"}
+    ParticipantDeleted:
+      type: object
+      required: [deleted]
+      additionalProperties: false
+      properties:
+        deleted:
+          type: object
+          required: [sessions, turns, episodes]
+          additionalProperties: false
+          properties:
+            sessions: {type: integer, minimum: 0}
+            turns: {type: integer, minimum: 0}
+            episodes: {type: integer, minimum: 0}
     SessionEnded:
       allOf:
         - {$ref: "#/components/schemas/SessionSummary"}

@@ -119,6 +119,9 @@ HttpResponse ProblemOf(const Status& s) {
     case StatusCode::kUnauthenticated:
       m = {401, "Unauthorized"};
       break;
+    case StatusCode::kPermissionDenied:
+      m = {403, "Forbidden"};
+      break;
     case StatusCode::kNotFound:
       m = {404, "Not Found"};
       break;
@@ -202,6 +205,11 @@ struct Api::Impl {
     if (!body.ok()) return ProblemOf(body.status());
     return Reply(service->EndSession(r.caller, r.id, *body));
   }
+  HttpResponse DeleteParticipant(const RouteRequest& r) {
+    auto body = api::ParseParticipantDeletionRequest(r.http.body, r.http.Header("content-type"));
+    if (!body.ok()) return ProblemOf(body.status());
+    return Reply(service->DeleteParticipant(r.caller, *body));
+  }
 };
 
 // Every route, once. Methods of one pattern are listed in Allow's order;
@@ -222,6 +230,7 @@ const Api::Impl::Route Api::Impl::kRoutes[] = {
     {"POST", "/v1/sessions/{id}/turns", &Api::Impl::PostTurn},
     {"GET", "/v1/sessions/{id}/prediction", &Api::Impl::Prediction},
     {"POST", "/v1/sessions/{id}/end", &Api::Impl::EndSession},
+    {"POST", "/v1/participant-deletions", &Api::Impl::DeleteParticipant},
 };
 
 Api::Impl::Match Api::Impl::Find(const std::string& method, const Target& t) {

@@ -22,8 +22,10 @@
 #include "common/cli_conventions.h"
 #include "models/runtime/bundle.h"
 #include "models/torchscript/any_encoder.h"
+#include "server/admin_cli.h"
 #include "server/api.h"
 #include "server/http_server.h"
+#include "server/store/backup.h"
 #include "server/store/store.h"
 
 namespace screener::server {
@@ -100,7 +102,8 @@ Status MakeHttpOptions(const ServeArgs& a, HttpServerOptions* ho) {
 // What the service runs on; `api` points into the other three, which must
 // outlive it.
 struct Service {
-  std::unique_ptr<WebRoot> web;  // nullptr: no page
+  std::unique_ptr<ServeLock> lock;  // held while serving (see server_cli.h)
+  std::unique_ptr<WebRoot> web;     // nullptr: no page
   std::unique_ptr<QuestionCatalogue> catalogue;
   std::unique_ptr<Bundle> bundle;
   std::unique_ptr<Store> store;
@@ -134,6 +137,9 @@ Status OpenService(const ServeArgs& a, Service* svc) {
   svc->bundle = std::move(bundle).value();
   StoreOptions so;
   so.synchronous_full = a.sync == "full";
+  auto lock = ServeLock::Acquire(a.db);
+  if (!lock.ok()) return lock.status();
+  svc->lock = std::move(lock).value();
   auto store = Store::Open(a.db, so);
   if (!store.ok()) return store.status();
   svc->store = std::move(store).value();
@@ -264,93 +270,6 @@ void AddServeOptions(CLI::App& app, ServeArgs* a) {
       ->check(CLI::IsMember({"full", "normal"}));
 }
 
-// The "token" subcommand's arguments and its sub-subcommands.
-struct TokenCommand {
-  std::string db, role, label;
-  std::int64_t id = 0;
-  bool json = false;
-  CLI::App* token = nullptr;
-  CLI::App* create = nullptr;
-  CLI::App* list = nullptr;
-  CLI::App* revoke = nullptr;
-};
-
-void AddTokenCommands(CLI::App& app, TokenCommand* t) {
-  t->token = app.add_subcommand("token", "manage bearer tokens");
-  t->create = t->token->add_subcommand(
-      "create", "create a token (printed once: the last word, or the field token of --json)");
-  t->create->add_option("--db", t->db, "SQLite session store")->required();
-  t->create->add_option("--role", t->role, "clinician or admin")
-      ->required()
-      ->check(CLI::IsMember({"clinician", "admin"}));
-  t->create->add_option("--label", t->label, "who the token is for");
-  t->create->add_flag("--json", t->json, "print {id, role, label, token} as JSON");
-  t->list = t->token->add_subcommand("list", "list tokens (never their values)");
-  t->list->add_option("--db", t->db, "SQLite session store")->required();
-  t->list->add_flag("--json", t->json, "print {tokens: [...]} as JSON");
-  t->revoke = t->token->add_subcommand("revoke", "revoke a token by id");
-  t->revoke->add_option("--db", t->db, "SQLite session store")->required();
-  t->revoke->add_option("--id", t->id, "token id")->required();
-  t->token->require_subcommand(1);
-}
-
-nlohmann::ordered_json TokenJson(const TokenRecord& r) {
-  return {{"id", r.id},
-          {"role", r.role},
-          {"label", r.label},
-          {"status", r.revoked ? "revoked" : "active"},
-          {"created_ms", r.created_ms},
-          {"revoked_ms", r.revoked ? nlohmann::ordered_json(r.revoked_ms) : nullptr}};
-}
-
-int CreateToken(Store& store, const TokenCommand& t) {
-  auto token = store.CreateToken(t.role, t.label);
-  if (!token.ok()) return Fail(token.status().message());
-  (void)store.Audit(std::nullopt, "token.create", "", t.role);
-  auto record = store.FindToken(*token);
-  if (!record.ok() || !record->has_value()) return Fail("the new token is not in the store");
-  if (t.json) {
-    nlohmann::ordered_json j = TokenJson(**record);
-    j["token"] = *token;
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << "created " << t.role << " token " << (*record)->id
-              << " (store it now; it is not shown again): " << *token << "\n";
-  }
-  return 0;
-}
-
-int ListTokens(Store& store, bool json) {
-  auto ts = store.ListTokens();
-  if (!ts.ok()) return Fail(ts.status().message());
-  if (json) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const auto& r : *ts) list.push_back(TokenJson(r));
-    std::cout << nlohmann::ordered_json{{"tokens", list}}.dump(2) << "\n";
-    return 0;
-  }
-  std::cout << "ID\tROLE\tSTATUS\tLABEL\n";
-  for (const auto& r : *ts)
-    std::cout << r.id << "\t" << r.role << "\t" << (r.revoked ? "revoked" : "active") << "\t"
-              << r.label << "\n";
-  return 0;
-}
-
-// Runs the chosen token subcommand; nullopt if none was chosen.
-std::optional<int> RunTokenCommand(const TokenCommand& t) {
-  auto store = Store::Open(t.db);
-  if (!store.ok()) return Fail(store.status().message());
-  if (*t.create) return CreateToken(**store, t);
-  if (*t.list) return ListTokens(**store, t.json);
-  if (*t.revoke) {
-    Status s = (*store)->RevokeToken(t.id);
-    if (!s.ok()) return Fail(s.message());
-    (void)(*store)->Audit(std::nullopt, "token.revoke", "", std::to_string(t.id));
-    return 0;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 int RunServerCli(int argc, char** argv) {
@@ -358,12 +277,9 @@ int RunServerCli(int argc, char** argv) {
   AddCliConventions(&app, VersionLine("screener-server"));
   ServeArgs a;
   AddServeOptions(app, &a);
-  TokenCommand t;
-  AddTokenCommands(app, &t);
+  AdminCommands admin(app);
   if (std::optional<int> rc = ParseCommandLine(&app, "screener-server", argc, argv)) return *rc;
-  if (*t.token) {
-    if (std::optional<int> rc = RunTokenCommand(t)) return *rc;
-  }
+  if (std::optional<int> rc = admin.Run()) return *rc;
   if (a.bundle.empty() || a.db.empty()) {
     std::cerr << "screener-server: error: --bundle and --db are required to serve\n"
               << "Run 'screener-server --help' for more information.\n";

@@ -237,6 +237,12 @@ std::string ToJson(const ReadyBody& body) {
   return json{{"status", "ready"}, {"bundle_id", body.bundle_id}}.dump();
 }
 
+std::string ToJson(const ParticipantDeletedBody& body) {
+  return json{{"deleted",
+               {{"sessions", body.sessions}, {"turns", body.turns}, {"episodes", body.episodes}}}}
+      .dump();
+}
+
 std::string ToJson(const EpisodeBody& body) {
   json j;
   j["session_id"] = body.session_id;
@@ -310,6 +316,15 @@ Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
   EndSessionRequest r;
   r.reason = OptionalString(j, "reason");
   return r;
+}
+
+Result<ParticipantDeletionRequest> ParseParticipantDeletionRequest(std::string_view body,
+                                                                   std::string_view content_type) {
+  SCREENER_ASSIGN_OR_RETURN(json j, ParseObject(body, content_type, {"participant_ref"}, false));
+  SCREENER_RETURN_IF_ERROR(ExpectString(j, "participant_ref"));
+  if (!j.contains("participant_ref"))
+    return Status::InvalidArgument("field 'participant_ref' is required");
+  return ParticipantDeletionRequest{j["participant_ref"].get<std::string>()};
 }
 
 std::string ToJson(const CreateSessionRequest& request) {

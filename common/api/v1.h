@@ -153,6 +153,11 @@ struct ReadyBody {
   std::string bundle_id;
 };
 
+// POST /v1/participant-deletions (admins only): what was deleted.
+struct ParticipantDeletedBody {
+  std::int64_t sessions = 0, turns = 0, episodes = 0;
+};
+
 // The episode stored when a session ends (not an API body, but the same
 // kind of record: the store keeps its JSON text).
 struct EpisodeTurnBody {
@@ -187,6 +192,7 @@ std::string ToJson(const SessionListBody& body);
 std::string ToJson(const QuestionListBody& body);
 std::string ToJson(const HealthBody& body);
 std::string ToJson(const ReadyBody& body);
+std::string ToJson(const ParticipantDeletedBody& body);
 std::string ToJson(const EpisodeBody& body);
 std::string ToJson(const ProblemBody& body);
 
@@ -252,6 +258,12 @@ struct EndSessionRequest {
   std::optional<std::string> reason;
 };
 
+// POST /v1/participant-deletions: every session, turn and episode of this
+// participant_ref (required) is deleted.
+struct ParticipantDeletionRequest {
+  std::string participant_ref;
+};
+
 // The Status reason of a body sent with another Content-Type than
 // application/json (the server answers 415 Unsupported Media Type).
 inline constexpr char kReasonUnsupportedMediaType[] = "unsupported-media-type";
@@ -264,6 +276,8 @@ Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
 Result<TurnRequest> ParseTurnRequest(std::string_view body, std::string_view content_type);
 Result<EndSessionRequest> ParseEndSessionRequest(std::string_view body,
                                                  std::string_view content_type);
+Result<ParticipantDeletionRequest> ParseParticipantDeletionRequest(std::string_view body,
+                                                                   std::string_view content_type);
 
 // The request bodies as the client sends them: absent optionals are omitted,
 // and so is an empty TurnRequest.response_text (a simulated turn has none),

@@ -50,6 +50,15 @@ bool IsWriteFailure(const Status& s) {
   return s.code() == StatusCode::kUnavailable || s.code() == StatusCode::kIOError;
 }
 
+// Whether a cached token has passed its expiry time (the store's FindToken
+// refuses it then; the cache must not outlive that).
+bool TokenExpired(const TokenRecord& t) {
+  if (t.expires_ms == 0) return false;
+  const auto now = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::system_clock::now().time_since_epoch());
+  return now.count() >= t.expires_ms;
+}
+
 // The token of an Authorization header value: the scheme "Bearer" in any
 // case (RFC 7235), then one or more spaces or tabs; "" when none.
 std::string_view BearerToken(std::string_view authorization) {
@@ -472,13 +481,15 @@ Result<Caller> ScreeningService::Authenticate(std::string_view authorization,
   {
     MutexLock lock(&impl_->token_mu);
     auto it = impl_->token_cache.find(key);
-    if (it != impl_->token_cache.end() && now < it->second.expires)
+    if (it != impl_->token_cache.end() && now < it->second.expires &&
+        !TokenExpired(it->second.token))
       return caller_of(it->second.token);
   }
   SCREENER_ASSIGN_OR_RETURN(std::optional<TokenRecord> rec, impl_->store->FindToken(plaintext));
   if (!rec) {
     impl_->NoteFailedAuthentication(remote);
-    return Status::Unauthenticated("unknown or revoked token").WithReason(reason::kTokenInvalid);
+    return Status::Unauthenticated("unknown, revoked or expired token")
+        .WithReason(reason::kTokenInvalid);
   }
   MutexLock lock(&impl_->token_mu);
   if (impl_->token_cache.size() > kMaxCachedTokens) impl_->token_cache.clear();
@@ -632,6 +643,29 @@ Result<api::SessionListBody> ScreeningService::ListSessions(const Caller& caller
         {r.id, r.participant_ref, r.mode, r.status, r.max_turns, r.bundle_id, r.created_ms});
   out.next = page.next_cursor;
   return out;
+}
+
+Result<api::ParticipantDeletedBody> ScreeningService::DeleteParticipant(
+    const Caller& caller, const api::ParticipantDeletionRequest& request) {
+  if (!caller.admin) return Status::PermissionDenied("deleting a participant needs an admin token");
+  const std::string& ref = request.participant_ref;
+  SCREENER_RETURN_IF_ERROR(CheckText(ref, kMaxParticipantRefChars, "participant_ref", false));
+  WriterMutexLock sessions_lock(&impl_->sessions_mu);
+  Result<ParticipantDeletion> deleted =
+      impl_->store->DeleteParticipant(ref, SessionAudit{caller.token_id, "participant.delete", ""});
+  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(deleted.status()));
+  const ParticipantDeletion& d = *deleted;
+  for (const std::string& id : d.session_ids) {
+    auto it = impl_->sessions.find(id);
+    if (it == impl_->sessions.end()) continue;
+    MutexLock lock(&it->second->mu);
+    it->second->engine.reset();
+    it->second->turns.clear();
+    it->second->stale = "session " + id + " was deleted";
+    impl_->sessions.erase(it);
+  }
+  return api::ParticipantDeletedBody{static_cast<std::int64_t>(d.session_ids.size()), d.turns,
+                                     d.episodes};
 }
 
 int ScreeningService::resumed_sessions() const { return impl_->resumed; }

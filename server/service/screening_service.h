@@ -8,7 +8,8 @@
 // responses; nothing here knows of HTTP.
 //
 // Errors are Status values; the edge maps their codes to HTTP statuses:
-//   kInvalidArgument 400, kUnauthenticated 401, kNotFound 404 (also for a
+//   kInvalidArgument 400, kUnauthenticated 401, kPermissionDenied 403,
+//   kNotFound 404 (also for a
 //   session of another caller: sessions are invisible across tokens, admins
 //   see all), kFailedPrecondition / kAlreadyExists 409, kUnavailable /
 //   kIOError 503 (the store; retry), anything else 500.
@@ -172,6 +173,17 @@ class ScreeningService {
   // kInvalidArgument: limit outside 1..page_max, unknown cursor.
   Result<api::SessionListBody> ListSessions(const Caller& caller, std::optional<int> limit,
                                             std::string_view after);
+
+  // Deletes every session of request.participant_ref (admins only), with
+  // its turns and episode, from the store and from memory, and audits it
+  // ("participant.delete": session ids and counts, never the reference).
+  // Creating and finding sessions waits while it runs; a request already
+  // working on one of those sessions then finds it gone (kNotFound from the
+  // store, or kFailedPrecondition kSessionStale). kPermissionDenied: not an
+  // admin; kInvalidArgument: reference empty, over 200 characters or not
+  // UTF-8; the store's (nothing deleted).
+  Result<api::ParticipantDeletedBody> DeleteParticipant(
+      const Caller& caller, const api::ParticipantDeletionRequest& request);
 
   int resumed_sessions() const;  // sessions loaded by Create
   int open_sessions() const;     // sessions not yet ended

@@ -50,5 +50,5 @@ endif()
 # Library ---------------------------------------------------------------------
 screener_library(screener_store
   DEPS screener_common
-  PRIVATE_DEPS SQLite::SQLite3 OpenSSL::Crypto Threads::Threads)
+  PRIVATE_DEPS SQLite::SQLite3 OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(screener_store PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <type_traits>
 #include <unordered_map>
 #include <utility>
@@ -527,6 +528,7 @@ TokenRecord ReadToken(const Stmt& s) {
   r.created_ms = s.Int64(3);
   r.revoked = !s.IsNull(4);
   r.revoked_ms = s.Int64(4);
+  r.expires_ms = s.Int64(5);
   return r;
 }
 
@@ -564,8 +566,12 @@ class SqliteStore final : public Store {
 
   // --- Tokens ---------------------------------------------------------------
 
-  Result<std::string> CreateToken(std::string_view role, std::string_view label) override {
+  Result<std::string> CreateToken(std::string_view role, std::string_view label,
+                                  std::int64_t expires_ms) override {
     constexpr std::string_view kWhat = "CreateToken";
+    if (expires_ms != 0 && expires_ms <= Now()) {
+      return Status::InvalidArgument("CreateToken: the expiry time must be in the future");
+    }
     std::array<unsigned char, kTokenRandomBytes> random{};
     if (RAND_bytes(random.data(), static_cast<int>(random.size())) != 1) {
       return Status::Internal("CreateToken: OpenSSL RAND_bytes failed");
@@ -574,12 +580,14 @@ class SqliteStore final : public Store {
     MutexLock lock(&mu_);
     return WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Result<std::string> {
       SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("INSERT INTO tokens (token_sha256, role, label, "
-                                                "created_at) VALUES (?1, ?2, ?3, ?4)",
+                                                "created_at, expires_at) VALUES (?1, ?2, ?3, ?4, "
+                                                "nullif(?5, 0))",
                                                 kWhat));
       s.Bind(1, Sha256Hex(plaintext));
       s.Bind(2, role);
       s.Bind(3, label);
       s.Bind(4, Now());
+      s.Bind(5, expires_ms);
       SCREENER_RETURN_IF_ERROR(s.Run());
       return plaintext;
     });
@@ -592,14 +600,16 @@ class SqliteStore final : public Store {
     }
     MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("FindToken", /*write=*/false));
-    SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at "
-                                              "FROM tokens WHERE token_sha256 = ?1",
+    SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at, "
+                                              "expires_at FROM tokens WHERE token_sha256 = ?1",
                                               "FindToken"));
     s.Bind(1, Sha256Hex(plaintext));
     SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
     if (!row) return std::optional<TokenRecord>();
     TokenRecord r = ReadToken(s);
-    if (r.revoked) return std::optional<TokenRecord>();
+    if (r.revoked || (r.expires_ms != 0 && Now() >= r.expires_ms)) {
+      return std::optional<TokenRecord>();
+    }
     return std::optional<TokenRecord>(std::move(r));
   }
 
@@ -632,7 +642,8 @@ class SqliteStore final : public Store {
     MutexLock lock(&mu_);
     SCREENER_RETURN_IF_ERROR(ConnectLocked("ListTokens", /*write=*/false));
     SCREENER_ASSIGN_OR_RETURN(
-        Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at FROM tokens ORDER BY id",
+        Stmt s, Prepare("SELECT id, role, label, created_at, revoked_at, expires_at FROM tokens "
+                        "ORDER BY id",
                         "ListTokens"));
     std::vector<TokenRecord> out;
     while (true) {
@@ -1012,6 +1023,56 @@ class SqliteStore final : public Store {
   }
 
   // One audit entry inside the caller's transaction.
+  Result<ParticipantDeletion> DeleteParticipant(std::string_view participant_ref,
+                                                const SessionAudit& audit) override {
+    constexpr std::string_view kWhat = "DeleteParticipant";
+    if (participant_ref.empty()) {
+      return Status::InvalidArgument("DeleteParticipant: participant_ref must not be empty");
+    }
+    MutexLock lock(&mu_);
+    return WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Result<ParticipantDeletion> {
+      Transaction tx(db_, kWhat);
+      SCREENER_RETURN_IF_ERROR(tx.Begin());
+      SCREENER_ASSIGN_OR_RETURN(ParticipantDeletion d, DeleteSessionsLocked(participant_ref));
+      const nlohmann::json detail = {
+          {"sessions", d.session_ids}, {"turns", d.turns}, {"episodes", d.episodes}};
+      SCREENER_RETURN_IF_ERROR(AuditOneLocked(audit.token_id, audit.action, "", detail.dump()));
+      SCREENER_RETURN_IF_ERROR(tx.Commit());
+      return d;
+    });
+  }
+
+  // The deletions of DeleteParticipant, inside its transaction.
+  Result<ParticipantDeletion> DeleteSessionsLocked(std::string_view participant_ref) REQUIRES(mu_) {
+    constexpr std::string_view kWhat = "DeleteParticipant";
+    ParticipantDeletion d;
+    {
+      SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare("SELECT id FROM sessions WHERE participant_ref "
+                                                "= ?1 ORDER BY created_at, id",
+                                                kWhat));
+      s.Bind(1, participant_ref);
+      while (true) {
+        SCREENER_ASSIGN_OR_RETURN(bool row, s.Step());
+        if (!row) break;
+        d.session_ids.push_back(s.Text(0));
+      }
+    }
+    static const char* const kDeletes[] = {
+        "DELETE FROM turns WHERE session_id IN (SELECT id FROM sessions WHERE participant_ref = "
+        "?1)",
+        "DELETE FROM episodes WHERE session_id IN "
+        "(SELECT id FROM sessions WHERE participant_ref = ?1)",
+        "DELETE FROM sessions WHERE participant_ref = ?1"};
+    std::int64_t* counts[] = {&d.turns, &d.episodes, nullptr};
+    for (int i = 0; i < 3; ++i) {
+      SCREENER_ASSIGN_OR_RETURN(Stmt s, Prepare(kDeletes[i], kWhat));
+      s.Bind(1, participant_ref);
+      SCREENER_RETURN_IF_ERROR(s.Run());
+      if (counts[i] != nullptr) *counts[i] = sqlite3_changes(db_);
+    }
+    return d;
+  }
+
   Status AuditOneLocked(std::optional<std::int64_t> token_id, std::string_view action,
                         std::string_view session_id, std::string_view detail) REQUIRES(mu_) {
     constexpr std::string_view kWhat = "Audit";

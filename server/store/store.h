@@ -79,6 +79,7 @@ struct TokenRecord {
   std::int64_t created_ms = 0;
   bool revoked = false;
   std::int64_t revoked_ms = 0;  // 0 when not revoked
+  std::int64_t expires_ms = 0;  // 0: never expires; else it stops authenticating at this time
 };
 
 struct SessionRecord {
@@ -135,6 +136,13 @@ struct SessionAudit {
   std::optional<std::int64_t> token_id;  // the caller; nullopt: none
   std::string action;                    // 1..100 bytes, e.g. "session.create"
   std::string detail;
+};
+
+// What DeleteParticipant removed.
+struct ParticipantDeletion {
+  std::vector<std::string> session_ids;  // by (created_ms, id)
+  std::int64_t turns = 0;
+  std::int64_t episodes = 0;
 };
 
 // One page of ListSessions.
@@ -208,11 +216,19 @@ class Store {
 
   // Creates a token with `role` ("clinician" | "admin") and a free-text
   // `label` (<= 200 bytes) and returns its plaintext, which is not stored (only
-  // its SHA-256 is): the caller shows it once. kInvalidArgument: bad role or
-  // label. The caller records the creation in the audit log.
-  virtual Result<std::string> CreateToken(std::string_view role, std::string_view label) = 0;
+  // its SHA-256 is): the caller shows it once. `expires_ms`: 0 for a token
+  // that never expires, else the time (ms since the epoch) from which it no
+  // longer authenticates. kInvalidArgument: bad role or label, or
+  // `expires_ms` not after now. The caller records the creation in the audit
+  // log.
+  virtual Result<std::string> CreateToken(std::string_view role, std::string_view label,
+                                          std::int64_t expires_ms) = 0;
+  Result<std::string> CreateToken(std::string_view role, std::string_view label) {
+    return CreateToken(role, label, 0);
+  }
   // The live token whose plaintext is `plaintext`; nullopt when there is none,
-  // it is revoked, or `plaintext` is malformed.
+  // it is revoked or expired (by the store's clock), or `plaintext` is
+  // malformed.
   virtual Result<std::optional<TokenRecord>> FindToken(std::string_view plaintext) = 0;
   // Revokes token `id`; revoking a revoked token is OK and keeps the first
   // revocation time. kNotFound: no such token.
@@ -257,6 +273,18 @@ class Store {
   }
   // The episode of ended session `session_id`, or nullopt.
   virtual Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view session_id) = 0;
+
+  // Deletes every session whose participant_ref is `participant_ref`
+  // (non-empty), with their turns and episodes, in one transaction that
+  // also appends an audit entry of `audit`'s token and action whose detail
+  // the store writes (what was deleted: {"sessions": [ids], "turns": n,
+  // "episodes": n}; neither the reference nor any content; `audit.detail` is
+  // ignored). Audit entries already naming those sessions stay
+  // (the log is append-only; it holds no answers). Deleting a reference with
+  // no sessions deletes nothing and still records the audit entry.
+  // kInvalidArgument: empty reference or a bad audit entry.
+  virtual Result<ParticipantDeletion> DeleteParticipant(std::string_view participant_ref,
+                                                        const SessionAudit& audit) = 0;
 
   // --- Turns ------------------------------------------------------------------
 

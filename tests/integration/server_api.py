@@ -531,7 +531,7 @@ def load(idx):
     try:
         while not stop.is_set():
             st, n, _ = call(srv, "GET", f"/v1/sessions/{sess}/next-question", token=ADMIN, conn=conn)
-            if n.get("done"):
+            if st != 200 or n.get("done"):  # done, or refused (429 when the workers outrun the limit)
                 return
             st, res, _ = call(srv, "POST", f"/v1/sessions/{sess}/turns", token=ADMIN,
                               body={"turn": t, "question_id": n["question"]["id"]}, conn=conn)
@@ -574,6 +574,82 @@ if not n.get("done"):
 else:
     check("a resumed session continues where it was", True)
 srv.stop()
+
+# ---------------------------------------------------------------- backup under load, restore
+srv = Server(DB)
+acked, stop = {}, threading.Event()
+workers = [threading.Thread(target=load, args=(100 + i,)) for i in range(4)]
+for w in workers:
+    w.start()
+time.sleep(0.7)
+with lock:
+    before_backup = dict(acked)
+r = run(SERVER, "backup", "--db", DB, "--out", f"{TMP}/backup.db", "--json")
+time.sleep(0.3)
+stop.set()
+for w in workers:
+    w.join()
+check("backup under load", r.returncode == 0, r.stderr)
+report = json.loads(r.stdout) if r.returncode == 0 else {}
+check("backup --json reports the copy", report.get("file") == f"{TMP}/backup.db" and report.get("pages", 0) > 0,
+      r.stdout)
+check("turns were acknowledged before the backup", sum(before_backup.values()) > 0, str(before_backup))
+r = run(SERVER, "backup", "--db", DB, "--out", f"{TMP}/backup.db")
+check("backup does not replace a file without --force", r.returncode == 1 and "--force" in r.stderr, r.stderr)
+r = run(SERVER, "restore", "--from", f"{TMP}/backup.db", "--db", DB, "--force")
+check("restore is refused while the server runs", r.returncode == 1 and "stop it" in r.stderr, r.stderr)
+srv.stop()
+r = run(SERVER, "restore", "--from", f"{TMP}/backup.db", "--db", DB)
+check("restore does not replace the store without --force", r.returncode == 1 and "--force" in r.stderr, r.stderr)
+r = run(SERVER, "restore", "--from", f"{TMP}/backup.db", "--db", DB, "--force")
+check("restore with --force", r.returncode == 0, r.stderr)
+srv = Server(DB)
+lost = []
+for sess, t in before_backup.items():
+    s, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
+    if s != 200 or len(b["transcript"]) < t:
+        lost.append((sess, t, s))
+check("the restored store holds every turn acknowledged before the backup", not lost, str(lost))
+with sqlite3.connect(DB) as db:
+    check("integrity_check ok after restore", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
+
+# ---------------------------------------------------------------- deleting a participant's data
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "DEL-1"})
+gone = b["session_id"]
+call(srv, "POST", f"/v1/sessions/{gone}/turns", token=A,
+     body={"turn": 1, "question_id": b["next_question"]["question"]["id"], "response_text": "hello"})
+s, b, _ = call(srv, "POST", "/v1/sessions", token=A, body={"participant_ref": "KEEP-1"})
+kept = b["session_id"]
+s, b, _ = call(srv, "POST", "/v1/participant-deletions", token=A, body={"participant_ref": "DEL-1"})
+problem("a clinician may not delete a participant", s, b, 403)
+s, b, _ = call(srv, "POST", "/v1/participant-deletions", token=ADMIN, body={"participant_ref": "DEL-1"})
+check("an admin deletes a participant", s == 200 and b["deleted"]["sessions"] == 1 and b["deleted"]["turns"] == 1,
+      str((s, b)))
+schema_ok("participant deletion", b, "ParticipantDeleted")
+s, b, _ = call(srv, "POST", "/v1/participant-deletions", token=ADMIN, body={})
+problem("a deletion needs participant_ref", s, b, 400)
+s, b, _ = call(srv, "GET", f"/v1/sessions/{gone}", token=A)
+problem("a deleted session is gone", s, b, 404)
+s, b, _ = call(srv, "GET", f"/v1/sessions/{kept}", token=A)
+check("other participants' sessions stay", s == 200, str(s))
+with sqlite3.connect(DB) as db:
+    left = db.execute("SELECT count(*) FROM sessions WHERE participant_ref = 'DEL-1'").fetchone()[0]
+    check("nothing of the participant is left in the file", left == 0, str(left))
+    action, detail = db.execute("SELECT action, detail FROM audit_log ORDER BY id DESC LIMIT 1").fetchone()
+    check("the deletion is audited without the reference", action == "participant.delete"
+          and gone in detail and "DEL-1" not in detail, str((action, detail)))
+srv.stop()
+
+# ---------------------------------------------------------------- tokens that expire
+r = run(SERVER, "token", "create", "--db", DB, "--role", "clinician", "--expires", "30d", "--json")
+made = json.loads(r.stdout) if r.returncode == 0 else {}
+check("token create --expires 30d", r.returncode == 0 and made.get("expires_ms", 0) > made.get("created_ms", 0)
+      + 29 * 86400000, r.stdout + r.stderr)
+r = run(SERVER, "token", "create", "--db", DB, "--role", "clinician", "--expires", "soon")
+check("--expires names what it expects", r.returncode == 1 and "followed by d, h or m" in r.stderr, r.stderr)
+r = run(SERVER, "token", "list", "--db", DB)
+check("token list shows expiry", r.returncode == 0 and r.stdout.startswith("ID\tROLE\tSTATUS\tEXPIRES\tLABEL")
+      and "never" in r.stdout, r.stdout)
 
 # ---------------------------------------------------------------- rate limit
 srv = Server(DB, "--rate", "1", "--burst", "3")

@@ -22,8 +22,10 @@ class FaultyStore final : public Store {
   std::optional<AppendOutcome::Kind> fake_outcome;  // AppendTurn answers this, writes nothing
 
   Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
-  Result<std::string> CreateToken(std::string_view r, std::string_view l) override {
-    return inner_->CreateToken(r, l);
+  using Store::CreateToken;
+  Result<std::string> CreateToken(std::string_view r, std::string_view l,
+                                  std::int64_t expires_ms) override {
+    return inner_->CreateToken(r, l, expires_ms);
   }
   Result<std::optional<TokenRecord>> FindToken(std::string_view p) override {
     return inner_->FindToken(p);
@@ -49,6 +51,11 @@ class FaultyStore final : public Store {
   }
   Result<std::optional<EpisodeRecord>> GetEpisode(std::string_view id) override {
     return inner_->GetEpisode(id);
+  }
+  Result<ParticipantDeletion> DeleteParticipant(std::string_view ref,
+                                                const SessionAudit& a) override {
+    if (fail_writes) return Full();
+    return inner_->DeleteParticipant(ref, a);
   }
   Result<AppendOutcome> AppendTurn(const TurnRecord& t) override {
     if (fail_writes || fail_appends) return Full();

@@ -389,5 +389,49 @@ TEST_F(ScreeningServiceTest, ARestartResumesOpenSessions) {
   EXPECT_EQ(next->question.id, t->body.next_question.question.id);
 }
 
+TEST_F(ScreeningServiceTest, AnAdminDeletesAParticipantFromTheStoreAndFromMemory) {
+  const api::SessionCreatedBody mine = NewSession();
+  ASSERT_TRUE(
+      service_->PostTurn(caller_, mine.summary.session_id, Answer(1, mine.next_question)).ok());
+  api::CreateSessionRequest other_ref;
+  other_ref.participant_ref = "someone else";
+  auto kept = service_->CreateSession(caller_, other_ref);
+  ASSERT_TRUE(kept.ok());
+
+  const api::ParticipantDeletionRequest request{"p"};
+  auto refused = service_->DeleteParticipant(caller_, request);
+  EXPECT_EQ(refused.status().code(), StatusCode::kPermissionDenied);
+  EXPECT_TRUE(service_->GetSession(caller_, mine.summary.session_id).ok());
+
+  const Caller admin{caller_.token_id, true};
+  store_->fail_writes = true;  // a failed deletion deletes nothing
+  EXPECT_EQ(service_->DeleteParticipant(admin, request).status().code(), StatusCode::kUnavailable);
+  EXPECT_TRUE(service_->GetSession(caller_, mine.summary.session_id).ok());
+  store_->fail_writes = false;
+
+  auto deleted = service_->DeleteParticipant(admin, request);
+  ASSERT_TRUE(deleted.ok()) << deleted.status().ToString();
+  EXPECT_EQ(deleted->sessions, 1);
+  EXPECT_EQ(deleted->turns, 1);
+  EXPECT_EQ(service_->GetSession(caller_, mine.summary.session_id).status().code(),
+            StatusCode::kNotFound);
+  EXPECT_FALSE(store_->GetSession(mine.summary.session_id)->has_value());
+  EXPECT_EQ(service_->open_sessions(), 1);
+  EXPECT_TRUE(service_->GetSession(caller_, kept->summary.session_id).ok());
+  EXPECT_EQ(service_->DeleteParticipant(admin, {""}).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(ScreeningServiceTest, AnExpiredTokenIsRefusedEvenWhenCached) {
+  const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+  auto short_lived = store_->CreateToken("clinician", "short", now_ms + 300);
+  ASSERT_TRUE(short_lived.ok());
+  ASSERT_TRUE(service_->Authenticate("Bearer " + *short_lived).ok());  // now cached for 5 s
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  auto expired = service_->Authenticate("Bearer " + *short_lived);
+  EXPECT_EQ(expired.status().reason(), reason::kTokenInvalid);
+}
+
 }  // namespace
 }  // namespace screener::service

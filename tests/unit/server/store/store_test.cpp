@@ -368,7 +368,7 @@ TEST_F(StoreTest, CreateTokenRejectsBadRole) {
 
 TEST_F(StoreTest, CreateSessionRejectsInvalidFields) {
   const std::int64_t token = NewToken();
-  auto code = [&](SessionRecord s) { return store_->CreateSession(s).code(); };
+  auto code = [&](const SessionRecord& s) { return store_->CreateSession(s).code(); };
   SessionRecord bad_mode = MakeSession("a", token);
   bad_mode.mode = "batch";
   EXPECT_EQ(code(bad_mode), StatusCode::kInvalidArgument);
@@ -1100,7 +1100,7 @@ TEST(StoreFailureTest, FullDiskIsUnavailableAndStoreRecovers) {
         rlimit old{};
         getrlimit(RLIMIT_FSIZE, &old);
         rlimit tight = old;
-        tight.rlim_cur = largest + 16 * 1024;
+        tight.rlim_cur = largest + rlim_t{16} * 1024;
         CHILD_CHECK(setrlimit(RLIMIT_FSIZE, &tight) == 0, "setrlimit");
 
         TurnRecord big = MakeTurn("s", 2);
@@ -1220,6 +1220,7 @@ TEST(StoreConcurrencyTest, ThreadsShareOneStore) {
   constexpr int kTurns = 25;
   std::atomic<int> failures{0};
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       const std::string sid = "s" + std::to_string(t);
@@ -1273,6 +1274,79 @@ TEST_F(StoreTest, KeepsWhoChoseEachQuestionAndTheTextAsked) {
   TurnRecord reworded = picked;
   reworded.question_text = "do you still have the dog?";
   EXPECT_EQ(store_->AppendTurn(reworded)->kind, AppendOutcome::kConflict);
+}
+
+TEST_F(StoreTest, ExpiredTokensNoLongerAuthenticateButStayListed) {
+  const std::int64_t in_an_hour = clock_.now + 3'600'000;
+  Result<std::string> expiring = store_->CreateToken("clinician", "locum", in_an_hour);
+  ASSERT_TRUE(expiring.ok()) << expiring.status().ToString();
+  Result<std::string> forever = store_->CreateToken("clinician", "staff");
+  ASSERT_TRUE(forever.ok());
+  auto found = store_->FindToken(*expiring);
+  ASSERT_TRUE(found.ok() && found->has_value());
+  EXPECT_EQ((*found)->expires_ms, in_an_hour);
+
+  clock_.now = in_an_hour - 1;
+  EXPECT_TRUE(store_->FindToken(*expiring)->has_value());
+  clock_.now = in_an_hour;  // expiry is the first instant it no longer works
+  EXPECT_FALSE(store_->FindToken(*expiring)->has_value());
+  EXPECT_TRUE(store_->FindToken(*forever)->has_value());
+
+  auto all = store_->ListTokens();
+  ASSERT_TRUE(all.ok());
+  ASSERT_EQ(all->size(), 2u);
+  EXPECT_EQ((*all)[0].expires_ms, in_an_hour);
+  EXPECT_EQ((*all)[1].expires_ms, 0);
+  // An expiry that is not in the future is refused, and nothing is stored.
+  EXPECT_EQ(store_->CreateToken("admin", "x", clock_.now).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->ListTokens()->size(), 2u);
+}
+
+TEST_F(StoreTest, DeleteParticipantRemovesTheirSessionsTurnsAndEpisodesOnly) {
+  const std::int64_t token = NewToken();
+  NewSessionWithTurns("a1", token, 3);
+  NewSessionWithTurns("a2", token, 2);
+  ASSERT_TRUE(store_->EndSession("a2", "done", "{}", "bundle-2024-01").ok());
+  SessionRecord other = MakeSession("b1", token);
+  other.participant_ref = "P-0043";
+  ASSERT_TRUE(store_->CreateSession(other).ok());
+  ASSERT_EQ(store_->AppendTurn(MakeTurn("b1", 1))->kind, AppendOutcome::kInserted);
+
+  Result<ParticipantDeletion> d =
+      store_->DeleteParticipant("P-0042", SessionAudit{token, "participant.delete", "ignored"});
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  EXPECT_EQ(d->session_ids, (std::vector<std::string>{"a1", "a2"}));
+  EXPECT_EQ(d->turns, 5);
+  EXPECT_EQ(d->episodes, 1);
+  EXPECT_FALSE(store_->GetSession("a1")->has_value());
+  EXPECT_FALSE(store_->GetSession("a2")->has_value());
+  EXPECT_TRUE(store_->GetTurns("a1")->empty());
+  EXPECT_FALSE(store_->GetEpisode("a2")->has_value());
+  EXPECT_TRUE(store_->GetSession("b1")->has_value());
+  EXPECT_EQ(store_->GetTurns("b1")->size(), 1u);
+  EXPECT_TRUE(store_->IntegrityCheck().ok());
+
+  // The audit entry says what went, not whose it was or what they said.
+  auto log = store_->AuditLog(1);
+  ASSERT_TRUE(log.ok() && log->size() == 1u);
+  EXPECT_EQ((*log)[0].action, "participant.delete");
+  EXPECT_EQ((*log)[0].token_id, token);
+  EXPECT_EQ((*log)[0].detail, R"({"episodes":1,"sessions":["a1","a2"],"turns":5})");
+  EXPECT_EQ((*log)[0].detail.find("P-0042"), std::string::npos);
+
+  // Again: nothing left to delete, still audited; an empty reference is refused.
+  Result<ParticipantDeletion> again =
+      store_->DeleteParticipant("P-0042", SessionAudit{token, "participant.delete", ""});
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->session_ids.empty());
+  auto newest = store_->AuditLog(1);
+  ASSERT_TRUE(newest.ok() && newest->size() == 1u);
+  EXPECT_GT((*newest)[0].id, (*log)[0].id);
+  EXPECT_EQ((*newest)[0].detail, R"({"episodes":0,"sessions":[],"turns":0})");
+  EXPECT_EQ(
+      store_->DeleteParticipant("", SessionAudit{token, "participant.delete", ""}).status().code(),
+      StatusCode::kInvalidArgument);
 }
 
 }  // namespace

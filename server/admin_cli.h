@@ -1,0 +1,50 @@
+// screener-server's store administration commands (docs/server.md,
+// "Tokens" and "Backup and restore"):
+//   screener-server token create --db FILE --role clinician|admin [--label L]
+//                                [--expires 90d] [--json]
+//   screener-server token list --db FILE [--json]
+//   screener-server token revoke --db FILE --id N
+//   screener-server backup --db FILE --out BACKUP [--force] [--json]
+//   screener-server restore --from BACKUP --db FILE [--force] [--json]
+// Each opens the store itself; none needs the bundle. Errors are printed as
+// "screener-server: error: ..." and exit 1.
+//
+// Ownership: AdminCommands keeps pointers to the subcommands it adds to the
+// app, which must outlive it. Not thread-safe (a command line).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace screener::server {
+
+class AdminCommands {
+ public:
+  // Adds the subcommands to `app`.
+  explicit AdminCommands(CLI::App& app);
+  // After parsing: runs the chosen command and returns its exit code;
+  // nullopt when none of these was chosen.
+  std::optional<int> Run() const;
+
+ private:
+  std::optional<int> RunToken() const;
+  int CreateToken() const;
+  int ListTokens() const;
+  int Backup() const;
+  int Restore() const;
+
+  std::string db_, role_, label_, expires_, out_, from_;
+  std::int64_t id_ = 0;
+  bool json_ = false;
+  bool force_ = false;
+  CLI::App* token_ = nullptr;
+  CLI::App* create_ = nullptr;
+  CLI::App* list_ = nullptr;
+  CLI::App* revoke_ = nullptr;
+  CLI::App* backup_ = nullptr;
+  CLI::App* restore_ = nullptr;
+};
+
+}  // namespace screener::server
