@@ -110,6 +110,7 @@ if(SCREENER_FUZZ)
 endif()
 add_subdirectory(client)
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(SCREENER_BUILD_TESTS)
   enable_testing()

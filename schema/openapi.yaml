@@ -112,15 +112,21 @@ paths:
       operationId: getMetrics
       tags: [operations]
       security: []
-      summary: Prometheus metrics (text exposition format 0.0.4)
-      description: "Prometheus text exposition format 0.0.4; needs no token, so keep the port internal or restrict /metrics in a proxy (docs/server.md)."
+      summary: Prometheus metrics (text exposition format 0.0.4, or OpenMetrics 1.0)
+      description: "Prometheus text exposition format 0.0.4, or OpenMetrics 1.0 when Accept lists application/openmetrics-text with a q above 0; needs no token, so keep the port internal or restrict /metrics in a proxy (docs/server.md)."
       responses:
         "200":
           description: >
             Requests by method, route and code, latency histograms, the
             build, open sessions and the process_* metrics.
+          headers:
+            Vary:
+              description: Always "Accept" (the format follows it).
+              schema: {type: string}
           content:
             text/plain; version=0.0.4; charset=utf-8:
+              schema: {type: string}
+            application/openmetrics-text; version=1.0.0; charset=utf-8:
               schema: {type: string}
         "405": {$ref: "#/components/responses/MethodNotAllowed"}
   /v1/questions:

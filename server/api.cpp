@@ -176,9 +176,11 @@ struct Api::Impl {
     if (Status w = service->Ready(); !w.ok()) return ProblemOf(w);
     return JsonResponse(200, api::ToJson(api::ReadyBody{service->bundle().bundle_id}));
   }
-  HttpResponse Metrics(const RouteRequest&) {
-    HttpResponse r = JsonResponse(200, metrics.Text(service->open_sessions()));
-    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+  HttpResponse Metrics(const RouteRequest& req) {
+    const MetricsFormat format = NegotiateMetricsFormat(req.http.Header("accept"));
+    HttpResponse r = JsonResponse(200, metrics.Text(service->open_sessions(), format));
+    r.content_type = std::string(MetricsContentType(format));
+    r.headers.emplace_back("Vary", "Accept");
     return r;
   }
   HttpResponse Questions(const RouteRequest&) {

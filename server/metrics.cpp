@@ -1,5 +1,7 @@
 #include "server/metrics.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <iterator>
 #include <sstream>
 #include <string_view>
@@ -34,6 +36,42 @@ std::string Escaped(const std::string& v) {
   return out;
 }
 
+// A bucket bound: as printed by default in Prometheus text; with a decimal
+// point in OpenMetrics, which wants the canonical form ("1.0", not "1").
+std::string BoundText(double bound, MetricsFormat format) {
+  std::ostringstream o;
+  o << bound;
+  std::string s = o.str();
+  if (format == MetricsFormat::kOpenMetrics && s.find_first_of(".e") == std::string::npos)
+    s += ".0";
+  return s;
+}
+
+// Prometheus text as OpenMetrics: a counter family is named without its
+// _total suffix in # HELP and # TYPE (its samples keep it), and # EOF ends it.
+std::string ToOpenMetrics(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  std::vector<std::string> counters;
+  for (std::string line; std::getline(in, line);) {
+    constexpr std::string_view kType = "# TYPE ";
+    if (line.starts_with(kType) && line.ends_with("_total counter"))
+      counters.push_back(line.substr(kType.size(), line.size() - kType.size() - 8));
+    lines.push_back(std::move(line));
+  }
+  std::string out;
+  for (std::string& line : lines) {
+    for (const std::string& name : counters) {
+      for (std::string_view prefix : {"# HELP ", "# TYPE "}) {
+        const std::string head = std::string(prefix) + name + " ";
+        if (line.starts_with(head)) line.erase(prefix.size() + name.size() - 6, 6);
+      }
+    }
+    out += line + "\n";
+  }
+  return out + "# EOF\n";
+}
+
 std::string BuildInfoText() {
   const BuildInfo& b = GetBuildInfo();
   return "# HELP screener_build_info The build of this server (always 1).\n"
@@ -44,6 +82,26 @@ std::string BuildInfoText() {
 }
 
 }  // namespace
+
+MetricsFormat NegotiateMetricsFormat(std::string_view accept) {
+  std::size_t at = accept.find("application/openmetrics-text");
+  while (at != std::string_view::npos) {
+    const std::size_t end = std::min(accept.find(',', at), accept.size());
+    const std::string_view item = accept.substr(at, end - at);
+    const std::size_t q = item.find("q=");
+    if (q == std::string_view::npos ||
+        std::strtod(std::string(item.substr(q + 2)).c_str(), nullptr) > 0)
+      return MetricsFormat::kOpenMetrics;
+    at = accept.find("application/openmetrics-text", end);
+  }
+  return MetricsFormat::kPrometheus;
+}
+
+std::string_view MetricsContentType(MetricsFormat format) {
+  return format == MetricsFormat::kOpenMetrics
+             ? "application/openmetrics-text; version=1.0.0; charset=utf-8"
+             : "text/plain; version=0.0.4; charset=utf-8";
+}
 
 void RequestMetrics::Observe(const std::string& method, const std::string& route, int status,
                              double seconds) {
@@ -59,7 +117,7 @@ void RequestMetrics::Observe(const std::string& method, const std::string& route
   ++l.count;
 }
 
-std::string RequestMetrics::Text(int open_sessions) const {
+std::string RequestMetrics::Text(int open_sessions, MetricsFormat format) const {
   std::ostringstream o;
   {
     MutexLock lock(&mu_);
@@ -75,7 +133,7 @@ std::string RequestMetrics::Text(int open_sessions) const {
       for (std::size_t i = 0; i < std::size(kLatencyBuckets); ++i) {
         cum += l.buckets[i];
         o << "screener_http_request_duration_seconds_bucket{" << labels << ",le=\""
-          << kLatencyBuckets[i] << "\"} " << cum << "\n";
+          << BoundText(kLatencyBuckets[i], format) << "\"} " << cum << "\n";
       }
       cum += l.buckets.back();
       o << "screener_http_request_duration_seconds_bucket{" << labels << ",le=\"+Inf\"} " << cum
@@ -89,7 +147,7 @@ std::string RequestMetrics::Text(int open_sessions) const {
        "# TYPE screener_open_sessions gauge\n"
     << "screener_open_sessions " << open_sessions << "\n";
   o << ProcessMetricsText();
-  return o.str();
+  return format == MetricsFormat::kOpenMetrics ? ToOpenMetrics(o.str()) : o.str();
 }
 
 }  // namespace screener::server

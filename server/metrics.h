@@ -6,18 +6,31 @@
 // methods are the standard ones (others count as "other"; "" for the
 // transport's own answers), so the label sets stay small.
 //
+// The same metrics are also served as OpenMetrics 1.0 text to a scraper
+// that asks for it (Accept: application/openmetrics-text): counter families
+// named without their _total suffix, canonical bucket bounds, and # EOF.
+//
 // Thread-safety: Observe and Text may be called concurrently.
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "common/mutex.h"
 
 namespace screener::server {
+
+enum class MetricsFormat { kPrometheus, kOpenMetrics };
+
+// OpenMetrics when `accept` (a request's Accept header) lists
+// application/openmetrics-text with a q above 0; Prometheus text otherwise.
+MetricsFormat NegotiateMetricsFormat(std::string_view accept);
+// The Content-Type of a body in `format`.
+std::string_view MetricsContentType(MetricsFormat format);
 
 class RequestMetrics {
  public:
@@ -27,7 +40,8 @@ class RequestMetrics {
       EXCLUDES(mu_);
   // The counters and histograms, the build, `open_sessions` as a gauge and
   // the process metrics.
-  std::string Text(int open_sessions) const EXCLUDES(mu_);
+  std::string Text(int open_sessions, MetricsFormat format = MetricsFormat::kPrometheus) const
+      EXCLUDES(mu_);
 
  private:
   // The label text of a (method, route): method="...",route="...".

@@ -3,7 +3,8 @@
 # a temporary prefix, the binaries run from there and find the installed
 # schema (not the source tree's: a damaged installed copy is what they
 # report), and the bash completions
-# and man pages are installed.
+# and man pages are installed; then the Debian package (cpack), unpacked,
+# runs `screener-server --version` and declares the shared libraries it needs.
 # Usage: install_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 BIN=$(cd "$1" && pwd)
@@ -32,4 +33,15 @@ else
   check "a damaged installed schema is what the installed binary reads" \
     grep -q "$P/share/screener/schema/questions.json" "$TMP/err"
 fi
+
+# The .deb: built by cpack, unpacked without root (dpkg-deb -x), run from there.
+check "cpack builds the .deb" cpack --config "$BIN/../CPackConfig.cmake" -B "$TMP/pkg"
+deb=$(ls "$TMP"/pkg/screener_*.deb)
+check "the .deb depends on the libraries the binaries link" \
+  sh -c "dpkg-deb -f '$deb' Depends | grep -q libsqlite3"
+dpkg-deb -c "$deb" >"$TMP/contents"
+check "the .deb installs under /usr" grep -q './usr/bin/screener-server$' "$TMP/contents"
+dpkg-deb -x "$deb" "$TMP/debroot"
+check "the packaged screener-server runs" sh -c "'$TMP/debroot/usr/bin/screener-server' --version | grep -q screener-server"
+check "the packaged schema is where the binaries look" test -s "$TMP/debroot/usr/share/screener/schema/questions.json"
 finish

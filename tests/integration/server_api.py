@@ -21,6 +21,7 @@ import time
 
 import jsonschema
 import yaml
+from prometheus_client.openmetrics.parser import text_string_to_metric_families
 
 BIN, SRC = sys.argv[1], sys.argv[2]
 LAB = os.path.join(BIN, "screener-lab")
@@ -492,6 +493,28 @@ st = re.search(r"^process_start_time_seconds ([0-9.e+]+)$", m, re.M)
 check("process start time is within the last hour", st is not None and time.time() - 3600 < float(st.group(1)) <= time.time() + 5)
 check("metrics has latency histograms", "screener_http_request_duration_seconds_bucket" in m)
 check("metrics has open sessions", re.search(r"^screener_open_sessions \d+", m, re.M) is not None)
+check("metrics say they vary by Accept", r.getheader("Vary") == "Accept", str(r.getheader("Vary")))
+# A scraper that asks for OpenMetrics (as Prometheus does) gets it, checked by
+# prometheus_client's strict parser (it raises on any violation, # EOF included).
+PROM_ACCEPT = ("application/openmetrics-text;version=1.0.0,application/openmetrics-text;version=0.0.1;q=0.75,"
+               "text/plain;version=0.0.4;q=0.5,*/*;q=0.1")
+s, om, r = call(srv, "GET", "/metrics", headers={"Accept": PROM_ACCEPT})
+check("OpenMetrics on request", s == 200 and r.getheader("Content-Type")
+      == "application/openmetrics-text; version=1.0.0; charset=utf-8", str(r.getheader("Content-Type")))
+try:
+    families = {f.name: f for f in text_string_to_metric_families(om)}
+    check("OpenMetrics parses strictly", True)
+except ValueError as e:
+    families = {}
+    check("OpenMetrics parses strictly", False, str(e))
+check("OpenMetrics names counter families without _total",
+      families.get("screener_http_requests") is not None and families["screener_http_requests"].type == "counter"
+      and families.get("process_cpu_seconds") is not None, str(sorted(families))[:300])
+check("OpenMetrics histograms", families.get("screener_http_request_duration_seconds") is not None
+      and families["screener_http_request_duration_seconds"].type == "histogram")
+s, pm, r = call(srv, "GET", "/metrics", headers={"Accept": "application/openmetrics-text;q=0, text/plain"})
+check("q=0 for OpenMetrics gives Prometheus text", r.getheader("Content-Type").startswith("text/plain")
+      and "# EOF" not in pm, str(r.getheader("Content-Type")))
 log = srv.logtext()
 check("one log line per request with route and status", 'route="GET /healthz" status=200' in log)
 check("logs never contain response text", "walk in the park" not in log and "a bit tired" not in log)
