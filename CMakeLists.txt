@@ -8,10 +8,9 @@ option(SCREENER_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench"
 # with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage;
 # builds only the libraries without libtorch and the harnesses in tests/fuzz.
 option(SCREENER_FUZZ "Build only the libFuzzer harnesses (tests/fuzz); needs clang" OFF)
-# Precompiled headers (GCC only): each target parses its heavy third-party
-# headers (nlohmann-json, CLI11, GoogleTest...) once instead of once per file,
-# which is most of a cold build's time (docs/architecture.md, "Build time").
-option(SCREENER_PCH "Precompile the heavy third-party headers of each target (GCC)" ON)
+# The sanitizer builds of the tests (scripts/test --sanitize LIST; clang):
+# "address,undefined" or "thread". Any report aborts the test.
+set(SCREENER_SANITIZE "" CACHE STRING "clang sanitizers for every object: address,undefined or thread")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,13 +21,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(SCREENER_PCH AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(SCREENER_PCH OFF)
-endif()
-if(SCREENER_PCH)
-  # Lets ccache cache files compiled with a precompiled header (with
-  # CCACHE_SLOPPINESS=pch_defines,time_macros, which scripts/build sets).
-  add_compile_options(-fpch-preprocess)
+if(SCREENER_SANITIZE)
+  add_compile_options(-g -fno-omit-frame-pointer -fsanitize=${SCREENER_SANITIZE}
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SCREENER_SANITIZE})
 endif()
 if(SCREENER_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -58,34 +54,14 @@ find_package(Threads REQUIRED)
 #
 # screener_library(NAME [TORCH] DEPS ...): the *.cpp of the current folder
 # (not its subfolders, not *_main.cpp) as the static library NAME.
-# PCH: headers to precompile for it (default: SCREENER_PCH_COMMON below).
 function(screener_library name)
-  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS;PCH" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER _srcs EXCLUDE REGEX "_main\\.cpp$")
   add_library(${name} STATIC ${_srcs})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_definitions(${name} PRIVATE SCREENER_VERSION="${PROJECT_VERSION}")
-  if(NOT ARG_PCH)
-    set(ARG_PCH ${SCREENER_PCH_COMMON})
-  endif()
-  list(LENGTH _srcs _count)
-  if(_count GREATER 2)
-    screener_precompile(${name} ${ARG_PCH})
-  endif()
-endfunction()
-
-# The headers nearly every file includes, directly or through our own.
-set(SCREENER_PCH_COMMON <nlohmann/json.hpp> <string> <vector> <map> <memory> <optional>
-                        <functional> <iostream> <sstream>)
-# screener_precompile(TARGET HEADER...): precompiles HEADERs for TARGET's
-# files (each file then starts as if it included them; they must be safe to
-# include anywhere). Nothing without SCREENER_PCH.
-function(screener_precompile target)
-  if(SCREENER_PCH)
-    target_precompile_headers(${target} PRIVATE ${ARGN})
-  endif()
 endfunction()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -29,8 +29,6 @@ function(screener_unit_tests folder library)
   add_executable(unit_${_name} ${_srcs})
   target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} screener_test_paths
                                                GTest::gtest GTest::gtest_main GTest::gmock)
-  screener_precompile(unit_${_name} ${SCREENER_PCH_COMMON} <gtest/gtest.h> <gmock/gmock.h>
-                      <filesystem> <fstream>)
   math(EXPR _last "${ARG_SHARDS} - 1")
   foreach(_i RANGE ${_last})
     set(_test unit.${_name})
@@ -87,3 +85,10 @@ if(SCREENER_BUILD_BENCHMARKS)
     add_subdirectory(bench)
   endif()
 endif()
+
+# Slow suites (label slow): not part of scripts/test; scripts/slow-tests runs
+# them (docs/reliability.md records their last run).
+add_test(NAME slow.crash_loop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/crash_loop.py
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 50)
+set_tests_properties(slow.crash_loop PROPERTIES LABELS slow TIMEOUT 1800)

@@ -31,11 +31,7 @@ def clang_args(entry):
     it = iter(argv[1:])
     for a in it:
         if a in TAKES_VALUE:
-            value = next(it)
-            # CMake's precompiled header (GCC's .gch, which clang cannot read).
-            if a == "-include" and value.endswith("cmake_pch.hxx"):
-                continue
-            out += [a, value]
+            out += [a, next(it)]
         elif a.startswith(KEEP_PREFIXES):
             out.append(a)
     return out
