@@ -348,10 +348,12 @@ Status ReadWords(const Ctx& ctx, const Json& j, WordLists* w) {
       {"wages", &w->wages},
       {"durations", &w->durations}};
   if (!j.is_object()) return ctx.Error("words", "expected an object, got " + Shown(j));
-  for (const auto& [key, value] : j.items())
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();  // (clang 14 cannot capture a structured binding)
     if (std::none_of(std::begin(lists), std::end(lists),
                      [&](const auto& l) { return l.first == key; }))
       return ctx.Error("words." + key, "unknown field");
+  }
   for (const auto& [name, out] : lists) {
     if (!j.contains(name)) return ctx.Error(Join("words", name), "missing field");
     SCREENER_RETURN_IF_ERROR(ReadStrings(ctx, j, "words", name, Text::kPlain, out));

@@ -12,7 +12,6 @@ import re
 import signal
 import socket
 import sqlite3
-import ssl
 import subprocess
 import sys
 import tempfile
@@ -23,6 +22,10 @@ import jsonschema
 import yaml
 from prometheus_client.openmetrics.parser import text_string_to_metric_families
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import server_lib as lib  # noqa: E402
+from server_lib import Server, call, check, finish, run, train_tiny_bundle  # noqa: E402
+
 BIN, SRC = sys.argv[1], sys.argv[2]
 LAB = os.path.join(BIN, "screener-lab")
 SERVER = os.path.join(BIN, "screener-server")
@@ -32,16 +35,6 @@ OPENAPI = yaml.safe_load(open(os.path.join(SRC, "schema/openapi.yaml")))
 # file, which is checked directly (Debian's jsonschema 4.10 resolves the
 # file's internal #/$defs against the OpenAPI document instead).
 MANIFEST_SCHEMA = json.load(open(os.path.join(SRC, "schema/bundle-manifest.schema.json")))
-passed, failed = 0, 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {name} {detail}")
 
 
 def schema_ok(name, body, schema_name):
@@ -55,63 +48,6 @@ def schema_ok(name, body, schema_name):
         check(name + " matches " + schema_name, True)
     except jsonschema.ValidationError as e:
         check(name + " matches " + schema_name, False, e.message)
-
-
-def run(*args, **kw):
-    return subprocess.run(list(args), capture_output=True, text=True, **kw)
-
-
-class Server:
-    def __init__(self, db, *extra, tls=None):
-        self.db, self.extra, self.tls = db, extra, tls
-        cmd = [SERVER, "--bundle", f"{TMP}/bundle", "--db", db, "--listen", "127.0.0.1:0",
-               "--threads", "2", *extra]
-        if tls:
-            cmd += ["--tls-cert", tls[0], "--tls-key", tls[1]]
-        self.log = open(f"{TMP}/server-{time.time_ns()}.log", "w+")
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self.log, text=True)
-        line = self.proc.stdout.readline()
-        m = re.match(r"listening on 127\.0\.0\.1:(\d+)", line)
-        if not m:
-            raise RuntimeError("server did not start: " + line + open(self.log.name).read())
-        self.port = int(m.group(1))
-
-    def conn(self):
-        if self.tls:
-            ctx = ssl.create_default_context(cafile=self.tls[0])
-            ctx.check_hostname = False
-            return http.client.HTTPSConnection("127.0.0.1", self.port, context=ctx, timeout=10)
-        return http.client.HTTPConnection("127.0.0.1", self.port, timeout=10)
-
-    def stop(self, sig=signal.SIGTERM):
-        self.proc.send_signal(sig)
-        code = self.proc.wait(timeout=20)
-        self.log.flush()
-        return code
-
-    def logtext(self):
-        self.log.flush()
-        return open(self.log.name).read()
-
-
-def call(server, method, path, token=None, body=None, raw=None, headers=None, conn=None):
-    c = conn or server.conn()
-    h = dict(headers or {})
-    if token:
-        h["Authorization"] = "Bearer " + token
-    data = raw if raw is not None else (json.dumps(body) if body is not None else None)
-    if data is not None and "Content-Type" not in h:
-        h["Content-Type"] = "application/json"
-    c.request(method, path, body=data, headers=h)
-    r = c.getresponse()
-    text = r.read().decode()
-    try:
-        parsed = json.loads(text) if text and r.getheader("Content-Type", "").find("json") >= 0 else text
-    except ValueError:
-        parsed = text
-    if conn is None:
-        c.close()
-    return r.status, parsed, r
 
 
 def raw_request(server, data):
@@ -146,15 +82,8 @@ def problem(name, status, body, want, kind=None):
 
 
 # ---------------------------------------------------------------- setup
-r = run(LAB, "synth", "--participants", "10", "--mci-fraction", "0.4", "--seed", "3",
-        "--out", f"{TMP}/raw")
-assert r.returncode == 0, r.stderr
-r = run(LAB, "import", f"{TMP}/raw/transcripts.jsonl", "--labels", f"{TMP}/raw/labels.csv",
-        "--out", f"{TMP}/c")
-assert r.returncode == 0, r.stderr
-r = run(LAB, "train", "--corpus", f"{TMP}/c", "--out", f"{TMP}/bundle", "--profile", "quick",
-        "--episodes", "2", "--simulator-hidden", "16", "--dqn-hidden", "16", "--quiet")
-assert r.returncode == 0, r.stderr
+lib.SERVER, lib.LOG_DIR = SERVER, TMP
+lib.BUNDLE = train_tiny_bundle(LAB, TMP)
 DB = f"{TMP}/screener.db"
 tokens = {}
 for name, role in (("a", "clinician"), ("b", "clinician"), ("admin", "admin")):
@@ -737,6 +666,5 @@ check("TLS needs both files", r.returncode == 1 and "tls-key" in r.stderr, r.std
 r = run(SERVER, "--bundle", f"{TMP}/nope", "--db", DB, "--listen", "127.0.0.1:0")
 check("a missing bundle is a clear error", r.returncode == 1 and "manifest" in r.stderr, r.stderr)
 
-print(f"{passed} passed, {failed} failed")
 subprocess.run(["rm", "-rf", TMP])
-sys.exit(1 if failed else 0)
+finish()

@@ -1,0 +1,308 @@
+// Fault injection in the store (docs/reliability.md, "Fault injection"): an
+// SQLite VFS shim, registered as the process's default VFS, that passes every
+// call to the real one and can fail the N-th write, sync or truncate with an
+// I/O error, a full disk or a short write, until the fault is cleared. A
+// scripted workload (token, session, turns, end) is run once to count its
+// I/O points, then once per point with a fault starting there. After each
+// failure: the call reports kUnavailable or kIOError (the server's 503);
+// when the fault goes away the same call succeeds (or finds its write
+// already durable: a duplicate); and reopening the file finds every
+// acknowledged write, no partial one, and PRAGMA integrity_check ok.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "server/store/store.h"
+#include "tests/unit/test_paths.h"
+
+namespace screener {
+namespace {
+
+using screener::testing::TempDir;
+
+// --- The VFS shim --------------------------------------------------------------
+
+enum class Fault { kIoError, kDiskFull, kShortWrite };
+
+struct FaultState {
+  std::atomic<long> points{0};     // write, sync and truncate calls so far
+  std::atomic<long> fail_from{0};  // 0: no fault; else fail every point >= this
+  Fault fault = Fault::kIoError;
+};
+FaultState g_faults;
+sqlite3_vfs* g_real = nullptr;
+
+struct ShimFile {
+  sqlite3_file base;
+  sqlite3_file* real;  // allocated right after this struct
+};
+
+sqlite3_file* Real(sqlite3_file* f) { return reinterpret_cast<ShimFile*>(f)->real; }
+
+// Counts one I/O point; the error to return for it, or SQLITE_OK.
+int Point(int io_error) {
+  const long n = ++g_faults.points;
+  const long from = g_faults.fail_from.load();
+  if (from == 0 || n < from) return SQLITE_OK;
+  return g_faults.fault == Fault::kDiskFull ? SQLITE_FULL : io_error;
+}
+
+int ShimWrite(sqlite3_file* f, const void* data, int n, sqlite3_int64 offset) {
+  const int rc = Point(SQLITE_IOERR_WRITE);
+  if (rc == SQLITE_OK) return Real(f)->pMethods->xWrite(Real(f), data, n, offset);
+  if (g_faults.fault == Fault::kShortWrite && n > 1)  // half of it reaches the file
+    (void)Real(f)->pMethods->xWrite(Real(f), data, n / 2, offset);
+  return rc;
+}
+int ShimSync(sqlite3_file* f, int flags) {
+  const int rc = Point(SQLITE_IOERR_FSYNC);
+  return rc != SQLITE_OK ? rc : Real(f)->pMethods->xSync(Real(f), flags);
+}
+int ShimTruncate(sqlite3_file* f, sqlite3_int64 size) {
+  const int rc = Point(SQLITE_IOERR_TRUNCATE);
+  return rc != SQLITE_OK ? rc : Real(f)->pMethods->xTruncate(Real(f), size);
+}
+int ShimClose(sqlite3_file* f) { return Real(f)->pMethods->xClose(Real(f)); }
+int ShimRead(sqlite3_file* f, void* out, int n, sqlite3_int64 offset) {
+  return Real(f)->pMethods->xRead(Real(f), out, n, offset);
+}
+int ShimFileSize(sqlite3_file* f, sqlite3_int64* size) {
+  return Real(f)->pMethods->xFileSize(Real(f), size);
+}
+int ShimLock(sqlite3_file* f, int level) { return Real(f)->pMethods->xLock(Real(f), level); }
+int ShimUnlock(sqlite3_file* f, int level) { return Real(f)->pMethods->xUnlock(Real(f), level); }
+int ShimCheckReservedLock(sqlite3_file* f, int* out) {
+  return Real(f)->pMethods->xCheckReservedLock(Real(f), out);
+}
+int ShimFileControl(sqlite3_file* f, int op, void* arg) {
+  return Real(f)->pMethods->xFileControl(Real(f), op, arg);
+}
+int ShimSectorSize(sqlite3_file* f) { return Real(f)->pMethods->xSectorSize(Real(f)); }
+int ShimDeviceCharacteristics(sqlite3_file* f) {
+  return Real(f)->pMethods->xDeviceCharacteristics(Real(f));
+}
+int ShimShmMap(sqlite3_file* f, int page, int size, int extend, void volatile** out) {
+  return Real(f)->pMethods->xShmMap(Real(f), page, size, extend, out);
+}
+int ShimShmLock(sqlite3_file* f, int offset, int n, int flags) {
+  return Real(f)->pMethods->xShmLock(Real(f), offset, n, flags);
+}
+void ShimShmBarrier(sqlite3_file* f) { Real(f)->pMethods->xShmBarrier(Real(f)); }
+int ShimShmUnmap(sqlite3_file* f, int del) { return Real(f)->pMethods->xShmUnmap(Real(f), del); }
+
+const sqlite3_io_methods kShimMethods = {
+    2,  // no xFetch / xUnfetch: the store does not use memory-mapped I/O
+    ShimClose,
+    ShimRead,
+    ShimWrite,
+    ShimTruncate,
+    ShimSync,
+    ShimFileSize,
+    ShimLock,
+    ShimUnlock,
+    ShimCheckReservedLock,
+    ShimFileControl,
+    ShimSectorSize,
+    ShimDeviceCharacteristics,
+    ShimShmMap,
+    ShimShmLock,
+    ShimShmBarrier,
+    ShimShmUnmap,
+    nullptr,
+    nullptr};
+
+int ShimOpen(sqlite3_vfs* vfs, const char* name, sqlite3_file* f, int flags, int* out_flags) {
+  auto* shim = reinterpret_cast<ShimFile*>(f);
+  shim->real = reinterpret_cast<sqlite3_file*>(shim + 1);
+  const int rc = g_real->xOpen(g_real, name, shim->real, flags, out_flags);
+  shim->base.pMethods =
+      rc == SQLITE_OK && shim->real->pMethods != nullptr ? &kShimMethods : nullptr;
+  (void)vfs;
+  return rc;
+}
+
+// Registers the shim as the default VFS (once per process).
+void InstallShim() {
+  static sqlite3_vfs shim;
+  if (g_real != nullptr) return;
+  g_real = sqlite3_vfs_find(nullptr);
+  shim = *g_real;
+  shim.zName = "screener-faults";
+  shim.szOsFile = static_cast<int>(sizeof(ShimFile)) + g_real->szOsFile;
+  shim.xOpen = ShimOpen;
+  ASSERT_EQ(sqlite3_vfs_register(&shim, /*makeDflt=*/1), SQLITE_OK);
+}
+
+// --- The workload ----------------------------------------------------------------
+
+constexpr int kTurns = 6;
+
+TurnRecord Turn(int n) {
+  TurnRecord t;
+  t.session_id = "s";
+  t.turn = n;
+  t.question_id = "q" + std::to_string(n);
+  t.response_text = "answer number " + std::to_string(n) + std::string(200, 'x');
+  t.response_vector.assign(64, 0.5f * static_cast<float>(n));
+  t.p_mci = 0.25;
+  t.p_nl = 0.75;
+  t.bundle_id = "b";
+  return t;
+}
+
+// What the workload had acknowledged when it stopped.
+struct Acknowledged {
+  bool token = false, session = false, ended = false;
+  int turns = 0;
+  int failures = 0;       // calls that failed under the fault
+  bool recovered = true;  // every failed call succeeded once the fault went away
+  std::string first_error;
+};
+
+bool Transient(StatusCode c) { return c == StatusCode::kUnavailable || c == StatusCode::kIOError; }
+
+// Runs `op` (returns a Status); on a failure checks it is transient, clears
+// the fault and runs it again. False when the retry failed too.
+template <typename Op>
+bool Step(Acknowledged* ack, Op op) {
+  Status st = op();
+  if (st.ok()) return true;
+  ++ack->failures;
+  if (ack->first_error.empty()) ack->first_error = st.ToString();
+  if (!Transient(st.code())) {
+    ack->recovered = false;
+    return false;
+  }
+  g_faults.fail_from = 0;  // the fault goes away
+  st = op();
+  if (!st.ok()) ack->recovered = false;
+  return st.ok();
+}
+
+Acknowledged RunWorkload(Store& store) {
+  Acknowledged ack;
+  std::int64_t token_id = 0;
+  ack.token = Step(&ack, [&]() -> Status {
+    auto t = store.CreateToken("clinician", "fault test");
+    if (!t.ok()) return t.status();
+    auto found = store.FindToken(*t);
+    if (!found.ok()) return found.status();
+    token_id = (*found)->id;
+    return Status::Ok();
+  });
+  if (!ack.token) return ack;
+  SessionRecord s;
+  s.id = "s";
+  s.token_id = token_id;
+  s.participant_ref = "P-1";
+  s.mode = "live";
+  s.max_turns = 50;
+  s.bundle_id = "b";
+  ack.session = Step(&ack, [&]() -> Status {
+    Status st = store.CreateSession(s);
+    return st.code() == StatusCode::kAlreadyExists ? Status::Ok() : st;  // durable before it failed
+  });
+  if (!ack.session) return ack;
+  for (int n = 1; n <= kTurns; ++n) {
+    const bool ok = Step(&ack, [&]() -> Status {
+      auto r = store.AppendTurn(Turn(n));
+      return r.ok() ? Status::Ok() : r.status();
+    });
+    if (!ok) return ack;
+    ack.turns = n;
+  }
+  ack.ended = Step(&ack, [&]() -> Status {
+    Status st = store.EndSession("s", "done", "{}", "b");
+    return st.code() == StatusCode::kFailedPrecondition ? Status::Ok() : st;  // ended already
+  });
+  return ack;
+}
+
+// Reopens the file with no fault and checks it holds what was acknowledged.
+void CheckFile(const std::string& path, const Acknowledged& ack, const std::string& where) {
+  g_faults.fail_from = 0;
+  auto store = Store::Open(path);
+  ASSERT_TRUE(store.ok()) << where << store.status().ToString();
+  EXPECT_TRUE((*store)->IntegrityCheck().ok()) << where;
+  if (!ack.session) return;
+  auto session = (*store)->GetSession("s");
+  ASSERT_TRUE(session.ok() && session->has_value()) << where << "acknowledged session lost";
+  auto turns = (*store)->GetTurns("s");
+  ASSERT_TRUE(turns.ok()) << where;
+  ASSERT_GE(static_cast<int>(turns->size()), ack.turns) << where << "acknowledged turn lost";
+  for (std::size_t i = 0; i < turns->size(); ++i) {
+    const TurnRecord want = Turn(static_cast<int>(i) + 1);
+    const TurnRecord& got = (*turns)[i];
+    EXPECT_EQ(got.turn, want.turn) << where;
+    EXPECT_EQ(got.response_text, want.response_text) << where << "a partial turn";
+    EXPECT_EQ(got.response_vector, want.response_vector) << where << "a partial turn";
+  }
+  if (ack.ended) {
+    EXPECT_EQ((*session)->status, "ended") << where;
+  }
+}
+
+class StoreFaultTest : public ::testing::TestWithParam<Fault> {
+ protected:
+  void SetUp() override { InstallShim(); }
+  void TearDown() override { g_faults.fail_from = 0; }
+};
+
+TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecovers) {
+  g_faults.fault = GetParam();
+  long total = 0;
+  {
+    TempDir dir;
+    auto store = Store::Open(dir.File("db"));
+    ASSERT_TRUE(store.ok());
+    const long before = g_faults.points;
+    const Acknowledged clean = RunWorkload(**store);
+    total = g_faults.points - before;
+    ASSERT_TRUE(clean.ended && clean.failures == 0) << clean.first_error;
+  }
+  ASSERT_GT(total, 10);
+  int failed_points = 0;
+  for (long k = 1; k <= total; ++k) {
+    TempDir dir;
+    const std::string path = dir.File("db");
+    const std::string where = "fault from I/O point " + std::to_string(k) + ": ";
+    Acknowledged ack;
+    {
+      auto store = Store::Open(path);
+      ASSERT_TRUE(store.ok()) << where << store.status().ToString();
+      g_faults.fail_from = g_faults.points + k;
+      ack = RunWorkload(**store);
+      g_faults.fail_from = 0;
+    }
+    failed_points += ack.failures > 0 ? 1 : 0;
+    EXPECT_TRUE(ack.recovered) << where << ack.first_error;
+    EXPECT_TRUE(ack.ended) << where << "the workload did not finish after the fault went away";
+    CheckFile(path, ack, where);
+  }
+  // Most points make a call fail (a few, such as a checkpoint's, fail silently
+  // and are retried by SQLite later).
+  EXPECT_GT(failed_points, total / 2) << failed_points << " of " << total;
+  std::printf("fault sweep: %ld I/O points, %d made a call fail\n", total, failed_points);
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, StoreFaultTest,
+                         ::testing::Values(Fault::kIoError, Fault::kDiskFull, Fault::kShortWrite),
+                         [](const auto& info) {
+                           switch (info.param) {
+                             case Fault::kIoError:
+                               return std::string("EIO");
+                             case Fault::kDiskFull:
+                               return std::string("ENOSPC");
+                             case Fault::kShortWrite:
+                               return std::string("ShortWrite");
+                           }
+                           return std::string("unknown");
+                         });
+
+}  // namespace
+}  // namespace screener
