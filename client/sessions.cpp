@@ -1,6 +1,5 @@
 // screener sessions list | show | export.
 #include <cstdio>
-#include <ctime>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
@@ -8,6 +7,7 @@
 
 #include "client/commands.h"
 #include "client/prediction_text.h"
+#include "common/utc_time.h"
 
 namespace screener::client {
 namespace {
@@ -15,14 +15,7 @@ namespace {
 using ordered_json = nlohmann::ordered_json;
 
 // "2026-12-14 10:11:12Z" for a time in ms since the epoch (UTC).
-std::string FormatTime(std::int64_t ms) {
-  const std::time_t t = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%SZ", &tm);
-  return buf;
-}
+std::string FormatTime(std::int64_t ms) { return FormatUtcMs(ms, ' '); }
 
 // The sessions to export: all of the store's (--all), or the given IDs
 // without repeats, in order.

@@ -2,13 +2,13 @@
 
 #include <charconv>
 #include <chrono>
-#include <ctime>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
 #include "common/status.h"
+#include "common/utc_time.h"
 #include "server/store/backup.h"
 #include "server/store/store.h"
 
@@ -49,15 +49,7 @@ std::string_view TokenStatus(const TokenRecord& r) {
 }
 
 // "2026-12-17T23:40:27Z" for a time in ms since the epoch; "never" for 0.
-std::string UtcTimeOrNever(std::int64_t ms) {
-  if (ms == 0) return "never";
-  const std::time_t t = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string UtcTimeOrNever(std::int64_t ms) { return ms == 0 ? "never" : FormatUtcMs(ms); }
 
 nlohmann::ordered_json TokenJson(const TokenRecord& r) {
   return {{"id", r.id},

@@ -509,11 +509,19 @@ with sqlite3.connect(DB) as db:
     check("integrity_check ok after kill -9", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
 srv = Server(DB)
 check("restart resumes open sessions", "resumed_sessions=" in srv.logtext())
-lost = []
-for sess, t in acked.items():
-    s, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
-    if s != 200 or len(b["transcript"]) < t:
-        lost.append((sess, t, s))
+
+
+def missing_turns(srv, acknowledged):
+    """The (session, turns acknowledged, status) whose transcript holds fewer turns."""
+    out = []
+    for sess, t in acknowledged.items():
+        st, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
+        if st != 200 or len(b["transcript"]) < t:
+            out.append((sess, t, st))
+    return out
+
+
+lost = missing_turns(srv, acked)
 check("every acknowledged turn survives kill -9", not lost, str(lost))
 sess = next(iter(acked))
 s, n, _ = call(srv, "GET", f"/v1/sessions/{sess}/next-question", token=ADMIN)
@@ -556,11 +564,7 @@ check("restore does not replace the store without --force", r.returncode == 1 an
 r = run(SERVER, "restore", "--from", f"{TMP}/backup.db", "--db", DB, "--force")
 check("restore with --force", r.returncode == 0, r.stderr)
 srv = Server(DB)
-lost = []
-for sess, t in before_backup.items():
-    s, b, _ = call(srv, "GET", f"/v1/sessions/{sess}", token=ADMIN)
-    if s != 200 or len(b["transcript"]) < t:
-        lost.append((sess, t, s))
+lost = missing_turns(srv, before_backup)
 check("the restored store holds every turn acknowledged before the backup", not lost, str(lost))
 with sqlite3.connect(DB) as db:
     check("integrity_check ok after restore", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
