@@ -54,14 +54,15 @@ DB="$TMP/screener.db"
 TOKEN=$(awk '{w=$NF} END {print w}' "$TMP/token.out")
 run 0 "token create --json" "$SERVER" token create --db "$DB" --role admin --label json-test --json
 json_ok "token create --json gives the token as a field" "$TMP/out" "
-assert set(d) == {'id', 'role', 'label', 'status', 'created_ms', 'revoked_ms', 'token'}, d
+assert set(d) == {'id', 'role', 'label', 'status', 'created_ms', 'revoked_ms', 'expires_ms', 'token'}, d
+assert d['expires_ms'] is None, d
 assert d['role'] == 'admin' and d['label'] == 'json-test' and d['status'] == 'active', d
 assert d['token'].startswith('scr_') and isinstance(d['id'], int), d
 "
 ADMIN_ID=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['id'])" "$TMP/out")
 run 0 "token revoke" "$SERVER" token revoke --db "$DB" --id "$ADMIN_ID"
 run 0 "token list" "$SERVER" token list --db "$DB"
-check "token list has a header" bash -c "head -1 '$TMP/out' | grep -qx 'ID.ROLE.STATUS.LABEL'"
+check "token list has a header" bash -c "head -1 '$TMP/out' | grep -qx 'ID.ROLE.STATUS.EXPIRES.LABEL'"
 check "token list has both tokens" test "$(wc -l <"$TMP/out")" -eq 3
 run 0 "token list --json" "$SERVER" token list --db "$DB" --json
 json_ok "token list --json" "$TMP/out" "

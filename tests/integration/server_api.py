@@ -12,11 +12,13 @@ import re
 import signal
 import socket
 import sqlite3
+import ssl
 import subprocess
 import sys
 import tempfile
 import threading
 import time
+import warnings
 
 import jsonschema
 import yaml
@@ -451,6 +453,17 @@ check("logs never contain participant refs", "P-001" not in log and "SIM-0" not 
 check("the logged session segment is escaped", "session=a\\xffb" in log and "a\ufffdb" not in log)
 check("every log line is printable ASCII", all(32 <= ord(ch) < 127 for line in log.splitlines()
                                                for ch in line), "")
+# Security properties (issue 14, 5): no token value in a log line, no participant
+# reference in the metrics, unguessable session ids.
+check("logs never contain a token", all(t not in log for t in (A, B, ADMIN)) and "scr_" not in log)
+check("metrics never contain a participant reference", "P-001" not in m and "SIM-" not in m
+      and "P-001" not in om)
+ids_seen = [sid] + sim_ids
+check("session ids are 128 random bits (32 hex digits), all distinct",
+      all(re.fullmatch(r"[0-9a-f]{32}", x) for x in ids_seen) and len(set(ids_seen)) == len(ids_seen),
+      str(ids_seen))
+s, b, _ = call(srv, "GET", "/v1/questions", token="scr_" + "x" * 43)
+check("a refused token is not echoed in the error body", "x" * 43 not in json.dumps(b), str(b))
 
 # ---------------------------------------------------------------- SIGTERM drain
 code = srv.stop(signal.SIGTERM)
@@ -664,6 +677,45 @@ try:
     check("plain HTTP to the TLS port fails", False)
 except (http.client.HTTPException, ConnectionError, OSError):
     check("plain HTTP to the TLS port fails", True)
+
+
+def tls_handshake(max_version, port=None):
+    """Whether a client limited to `max_version` (down to TLS 1.0, at OpenSSL's
+    security level 0 so that the client side allows it) completes a handshake
+    with the server on `port` (default: srv's)."""
+    warnings.simplefilter("ignore", DeprecationWarning)  # TLS 1.0 and 1.1 are, which is the point
+    ctx = ssl.SSLContext(ssl.PROTOCOL_TLS_CLIENT)
+    ctx.check_hostname, ctx.verify_mode = False, ssl.CERT_NONE
+    ctx.set_ciphers("DEFAULT:@SECLEVEL=0")
+    ctx.minimum_version, ctx.maximum_version = ssl.TLSVersion.TLSv1, max_version
+    try:
+        with socket.create_connection(("127.0.0.1", port or srv.port), timeout=5) as sock:
+            with ctx.wrap_socket(sock):
+                return True
+    except (ssl.SSLError, OSError):
+        return False
+
+
+# The control: the same client completes a TLS 1.1 handshake with a server
+# that allows it (openssl s_server), so a refusal below is the server's.
+with socket.socket() as probe:
+    probe.bind(("127.0.0.1", 0))
+    legacy_port = probe.getsockname()[1]
+legacy = subprocess.Popen(["openssl", "s_server", "-accept", f"127.0.0.1:{legacy_port}", "-cert", cert,
+                           "-key", key, "-tls1_1", "-cipher", "DEFAULT@SECLEVEL=0", "-quiet"],
+                          stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+for _ in range(50):
+    try:
+        socket.create_connection(("127.0.0.1", legacy_port), timeout=1).close()
+        break
+    except OSError:
+        time.sleep(0.1)
+check("control: this client can speak TLS 1.1", tls_handshake(ssl.TLSVersion.TLSv1_1, legacy_port))
+legacy.kill()
+legacy.wait()
+check("TLS 1.2 is accepted", tls_handshake(ssl.TLSVersion.TLSv1_2))
+check("TLS 1.1 and 1.0 are refused", not tls_handshake(ssl.TLSVersion.TLSv1_1)
+      and not tls_handshake(ssl.TLSVersion.TLSv1))
 srv.stop()
 r = run(SERVER, "--bundle", f"{TMP}/bundle", "--db", DB, "--listen", "127.0.0.1:0", "--tls-cert", cert)
 check("TLS needs both files", r.returncode == 1 and "tls-key" in r.stderr, r.stderr)
