@@ -92,3 +92,7 @@ add_test(NAME slow.crash_loop
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/crash_loop.py
                  ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 50)
 set_tests_properties(slow.crash_loop PROPERTIES LABELS slow TIMEOUT 1800)
+add_test(NAME slow.soak
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/soak.py
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 1800 1000)
+set_tests_properties(slow.soak PROPERTIES LABELS slow TIMEOUT 2700)

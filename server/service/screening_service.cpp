@@ -50,6 +50,13 @@ bool IsWriteFailure(const Status& s) {
   return s.code() == StatusCode::kUnavailable || s.code() == StatusCode::kIOError;
 }
 
+// The next question of a session that asks no more.
+api::NextQuestionBody DoneBody() {
+  api::NextQuestionBody b;
+  b.done = true;
+  return b;
+}
+
 // Whether a cached token has passed its expiry time (the store's FindToken
 // refuses it then; the cache must not outlive that).
 bool TokenExpired(const TokenRecord& t) {
@@ -96,7 +103,11 @@ struct LiveSession {
   const std::int64_t owner;
   Mutex mu;
   SessionRecord record GUARDED_BY(mu);
-  std::optional<ScreeningSession> engine GUARDED_BY(mu);  // absent when stale
+  // Absent when stale, and released once the session has ended (its last
+  // prediction is kept in final_prediction): an ended session keeps only its
+  // record and transcript in memory, not the engine's state and vectors.
+  std::optional<ScreeningSession> engine GUARDED_BY(mu);
+  std::optional<api::PredictionBody> final_prediction GUARDED_BY(mu);
   std::vector<TurnRecord> turns GUARDED_BY(mu);
   std::string stale GUARDED_BY(mu);  // why new turns are refused, "" when fine
 };
@@ -233,6 +244,16 @@ struct ScreeningService::Impl {
     return b;
   }
 
+  // What an ended session keeps: its final prediction instead of its engine,
+  // and its transcript without the answers' vectors (nothing reads them once
+  // the episode is stored).
+  static void Retire(LiveSession& s, const std::optional<api::PredictionBody>& last)
+      REQUIRES(s.mu) {
+    s.final_prediction = last;
+    s.engine.reset();
+    for (TurnRecord& t : s.turns) std::vector<float>().swap(t.response_vector);
+  }
+
   static api::SessionSummaryBody SummaryOf(const LiveSession& s) REQUIRES(s.mu) {
     const SessionRecord& r = s.record;
     return {r.id,     r.participant_ref, r.mode,       r.simulator,   r.max_turns,
@@ -315,7 +336,7 @@ struct ScreeningService::Impl {
 
   // Whether `s` takes a new turn at all.
   static Status CheckAcceptsTurns(const LiveSession& s) REQUIRES(s.mu) {
-    if (!s.engine) return Conflict(s.stale, reason::kSessionStale);
+    if (!s.stale.empty()) return Conflict(s.stale, reason::kSessionStale);
     if (s.record.status != "open")
       return Conflict("session " + s.record.id + " has ended", reason::kSessionEnded);
     if (s.engine->done())
@@ -340,6 +361,8 @@ Result<TurnResult> ScreeningService::Impl::PostTurnLocked(LiveSession& s, TurnRe
   const TurnRecord* at = turn.turn <= stored ? &s.turns[turn.turn - 1] : nullptr;
   const AppendOutcome::Kind kind = ClassifyAppend(stored, at, turn);
   if (kind == AppendOutcome::kDuplicate) {
+    if (!s.engine && s.final_prediction)  // ended: answered with what it said last
+      return TurnResult{{turn.turn, *s.final_prediction, DoneBody()}, /*replay=*/true};
     if (!s.engine) return Conflict(s.stale, reason::kSessionStale);
     return TurnResult{CurrentOf(s, turn.turn), /*replay=*/true};
   }
@@ -584,6 +607,7 @@ Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
   s->record.end_reason = why;
   api::SessionEndedBody out{Impl::SummaryOf(*s), std::nullopt};
   if (s->engine) out.prediction = PredictionBodyOf(s->engine->prediction());
+  Impl::Retire(*s, out.prediction);
   return out;
 }
 
@@ -604,6 +628,9 @@ Result<api::SessionDetailBody> ScreeningService::GetSession(const Caller& caller
   if (s->engine) {
     out.prediction = PredictionBodyOf(s->engine->prediction());
     out.next_question = impl_->NextBodyOf(*s->engine);
+  } else if (s->record.status != "open" && s->final_prediction) {
+    out.prediction = s->final_prediction;
+    out.next_question = DoneBody();
   }
   out.stale = s->stale;
   return out;
@@ -613,8 +640,8 @@ Result<api::NextQuestionBody> ScreeningService::NextQuestion(const Caller& calle
                                                              std::string_view session_id) {
   SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
   MutexLock lock(&s->mu);
-  if (!s->engine) return Conflict(s->stale, reason::kSessionStale);
-  if (s->record.status != "open") return api::NextQuestionBody{.done = true};
+  if (!s->stale.empty()) return Conflict(s->stale, reason::kSessionStale);
+  if (s->record.status != "open") return DoneBody();
   return impl_->NextBodyOf(*s->engine);
 }
 
@@ -622,6 +649,7 @@ Result<api::PredictionBody> ScreeningService::Prediction(const Caller& caller,
                                                          std::string_view session_id) {
   SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
   MutexLock lock(&s->mu);
+  if (!s->engine && s->final_prediction) return *s->final_prediction;  // ended
   if (!s->engine) return Conflict(s->stale, reason::kSessionStale);
   return PredictionBodyOf(s->engine->prediction());
 }

@@ -321,6 +321,15 @@ TEST_F(ScreeningServiceTest, AnEndedSessionRefusesTurnsAndASecondEnd) {
   ASSERT_TRUE(ended.ok()) << ended.status().ToString();
   EXPECT_EQ(ended->summary.status, "ended");
   EXPECT_TRUE(service_->NextQuestion(caller_, id)->done);
+  // The ended session's engine is released; what it said last is kept.
+  ASSERT_TRUE(ended->prediction.has_value());
+  auto last = service_->Prediction(caller_, id);
+  ASSERT_TRUE(last.ok()) << last.status().ToString();
+  EXPECT_EQ(last->p_mci, ended->prediction->p_mci);
+  auto detail = service_->GetSession(caller_, id);
+  ASSERT_TRUE(detail.ok() && detail->prediction && detail->next_question);
+  EXPECT_EQ(detail->prediction->turns, ended->prediction->turns);
+  EXPECT_TRUE(detail->next_question->done);
   EXPECT_EQ(service_->PostTurn(caller_, id, Answer(1, s.next_question)).status().reason(),
             reason::kSessionEnded);
   EXPECT_EQ(service_->EndSession(caller_, id, {}).status().reason(), reason::kSessionEnded);
