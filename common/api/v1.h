@@ -230,6 +230,9 @@ Result<SessionEndedBody> ParseSessionEndedBody(std::string_view json);
 Result<SessionListBody> ParseSessionListBody(std::string_view json);
 Result<ModelBody> ParseModelBody(std::string_view json);
 Result<QuestionListBody> ParseQuestionListBody(std::string_view json);
+// The prediction of a stored episode (EpisodeBody's JSON); nullopt when it
+// has none (a stale session's).
+Result<std::optional<PredictionBody>> ParseEpisodePrediction(std::string_view json);
 
 // --- Bodies the server reads ------------------------------------------------
 

@@ -281,6 +281,11 @@ Result<SessionEndedBody> ParseSessionEndedBody(std::string_view text) {
   return e;
 }
 
+Result<std::optional<PredictionBody>> ParseEpisodePrediction(std::string_view text) {
+  SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "Episode"));
+  return ReadNested(FieldReader(j, "Episode"), "prediction", false, &ReadPrediction);
+}
+
 Result<SessionListBody> ParseSessionListBody(std::string_view text) {
   SCREENER_ASSIGN_OR_RETURN(json j, ParseText(text, "SessionList"));
   const FieldReader r(j, "SessionList");

@@ -315,11 +315,39 @@ struct ScreeningService::Impl {
 
   // The session, or kNotFound when absent or not visible to `caller`.
   Result<std::shared_ptr<LiveSession>> Find(std::string_view id, const Caller& caller) const {
-    ReaderMutexLock lock(&sessions_mu);
-    auto it = sessions.find(std::string(id));
-    if (it == sessions.end() || (!caller.admin && it->second->owner != caller.token_id))
-      return Status::NotFound("no session " + PrintableExcerpt(id, 64));
-    return it->second;
+    {
+      ReaderMutexLock lock(&sessions_mu);
+      auto it = sessions.find(std::string(id));
+      if (it != sessions.end()) {
+        if (!caller.admin && it->second->owner != caller.token_id) return NotFoundStatus(id);
+        return it->second;
+      }
+    }
+    return LoadEnded(id, caller);
+  }
+
+  static Status NotFoundStatus(std::string_view id) {
+    return Status::NotFound("no session " + PrintableExcerpt(id, 64));
+  }
+
+  // An ended session is not held in memory: it is read from the store
+  // (record, transcript, the episode's prediction) when asked for. Ended
+  // sessions do not change, so each caller may get its own copy.
+  Result<std::shared_ptr<LiveSession>> LoadEnded(std::string_view id, const Caller& caller) const {
+    SCREENER_ASSIGN_OR_RETURN(std::optional<SessionRecord> r, store->GetSession(id));
+    if (!r || r->status != "ended" || (!caller.admin && r->token_id != caller.token_id))
+      return NotFoundStatus(id);
+    auto s = std::make_shared<LiveSession>(std::move(*r));
+    MutexLock lock(&s->mu);
+    SCREENER_ASSIGN_OR_RETURN(s->turns, store->GetTurns(id));
+    SCREENER_ASSIGN_OR_RETURN(std::optional<EpisodeRecord> episode, store->GetEpisode(id));
+    if (episode) {
+      SCREENER_ASSIGN_OR_RETURN(s->final_prediction,
+                                api::ParseEpisodePrediction(episode->episode_json));
+    }
+    if (!s->final_prediction) s->stale = "session " + s->record.id + " ended without a prediction";
+    Retire(*s, s->final_prediction);
+    return s;
   }
 
   static Status CheckTurnRequest(const api::TurnRequest& in) {
@@ -597,17 +625,26 @@ Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
   SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
   const std::string why = request.reason.value_or("ended");
   SCREENER_RETURN_IF_ERROR(CheckText(why, kMaxReasonChars, "reason", false));
-  MutexLock lock(&s->mu);
-  if (s->record.status != "open")
-    return Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded);
-  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(impl_->store->EndSession(
-      s->record.id, why, api::ToJson(impl_->EpisodeOf(*s, why)), impl_->bundle->bundle_id,
-      SessionAudit{caller.token_id, "session.end", why})));
-  s->record.status = "ended";
-  s->record.end_reason = why;
-  api::SessionEndedBody out{Impl::SummaryOf(*s), std::nullopt};
-  if (s->engine) out.prediction = PredictionBodyOf(s->engine->prediction());
-  Impl::Retire(*s, out.prediction);
+  api::SessionEndedBody out;
+  {
+    MutexLock lock(&s->mu);
+    if (s->record.status != "open")
+      return Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded);
+    SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(impl_->store->EndSession(
+        s->record.id, why, api::ToJson(impl_->EpisodeOf(*s, why)), impl_->bundle->bundle_id,
+        SessionAudit{caller.token_id, "session.end", why})));
+    s->record.status = "ended";
+    s->record.end_reason = why;
+    out.summary = Impl::SummaryOf(*s);
+    if (s->engine) out.prediction = PredictionBodyOf(s->engine->prediction());
+    Impl::Retire(*s, out.prediction);
+  }
+  // From now on it is read from the store (Impl::LoadEnded); a request that
+  // still holds this copy sees the same ended session. (Not under s->mu:
+  // DeleteParticipant takes sessions_mu before a session's mutex.)
+  WriterMutexLock sessions_lock(&impl_->sessions_mu);
+  auto it = impl_->sessions.find(std::string(session_id));
+  if (it != impl_->sessions.end() && it->second == s) impl_->sessions.erase(it);
   return out;
 }
 

@@ -1,11 +1,12 @@
 // The screening service: screener-server's core, apart from HTTP and JSON.
 //
 // It holds one in-memory ScreeningSession per open session (resumed from the
-// store at start-up), authenticates bearer tokens (with a short cache),
-// applies per-token rate limits, and answers typed calls with the v1 wire
-// structs of common/api/v1.h. The HTTP edge (server/api.h) parses requests
-// into those structs, calls this, and maps the results and Status errors to
-// responses; nothing here knows of HTTP.
+// store at start-up); an ended session leaves memory and is read from the
+// store (record, transcript, the episode's last prediction) when asked for,
+// so memory does not grow with the sessions served; authenticates bearer tokens (with a short
+// cache), applies per-token rate limits, and answers typed calls with the v1 wire structs of
+// common/api/v1.h. The HTTP edge (server/api.h) parses requests into those structs, calls this, and
+// maps the results and Status errors to responses; nothing here knows of HTTP.
 //
 // Errors are Status values; the edge maps their codes to HTTP statuses:
 //   kInvalidArgument 400, kUnauthenticated 401, kPermissionDenied 403,

@@ -430,6 +430,37 @@ TEST_F(ScreeningServiceTest, AnAdminDeletesAParticipantFromTheStoreAndFromMemory
   EXPECT_EQ(service_->DeleteParticipant(admin, {""}).status().code(), StatusCode::kInvalidArgument);
 }
 
+TEST_F(ScreeningServiceTest, AnEndedSessionIsReadFromTheStoreAlsoAfterARestart) {
+  const api::SessionCreatedBody s = NewSession("simulated");
+  const std::string& id = s.summary.session_id;
+  auto t = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(t.ok());
+  auto ended = service_->EndSession(caller_, id, {});
+  ASSERT_TRUE(ended.ok() && ended->prediction);
+  auto restarted = ScreeningService::Create(bundle_, catalogue_, store_.get(), {});
+  ASSERT_TRUE(restarted.ok());
+  EXPECT_EQ((*restarted)->resumed_sessions(), 0);
+  for (ScreeningService* svc : {service_.get(), restarted->get()}) {
+    auto detail = svc->GetSession(caller_, id);
+    ASSERT_TRUE(detail.ok()) << detail.status().ToString();
+    EXPECT_EQ(detail->summary.status, "ended");
+    ASSERT_EQ(detail->transcript.size(), 1u);
+    ASSERT_TRUE(detail->prediction.has_value());
+    EXPECT_EQ(detail->prediction->p_mci, ended->prediction->p_mci);
+    EXPECT_TRUE(detail->next_question && detail->next_question->done);
+    EXPECT_TRUE(svc->NextQuestion(caller_, id)->done);
+    EXPECT_EQ(svc->Prediction(caller_, id)->turns, ended->prediction->turns);
+    // A retry of its last turn is still a replay; a new turn is refused as ended.
+    auto retry = svc->PostTurn(caller_, id, Answer(1, s.next_question));
+    ASSERT_TRUE(retry.ok()) << retry.status().ToString();
+    EXPECT_TRUE(retry->replay);
+    EXPECT_EQ(svc->PostTurn(caller_, id, Answer(2, t->body.next_question)).status().reason(),
+              reason::kSessionEnded);
+    EXPECT_EQ(svc->GetSession(Caller{caller_.token_id + 100, false}, id).status().code(),
+              StatusCode::kNotFound);
+  }
+}
+
 TEST_F(ScreeningServiceTest, AnExpiredTokenIsRefusedEvenWhenCached) {
   const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                           std::chrono::system_clock::now().time_since_epoch())
