@@ -168,25 +168,23 @@ int AdminCommands::ListTokens() const {
 }
 
 int AdminCommands::Backup() const {
-  Result<BackupReport> r = BackupDatabase(db_, out_, force_);
-  if (!r.ok()) return Fail("backup: " + r.status().message());
-  if (json_) {
-    std::cout << BackupJson(*r, out_).dump(2) << "\n";
-  } else {
-    std::cout << "backed up " << db_ << " to " << out_ << " (" << r->pages << " pages, " << r->bytes
-              << " bytes, schema version " << r->schema_version << ")\n";
-  }
-  return 0;
+  return Report("backup", BackupDatabase(db_, out_, force_), out_,
+                "backed up " + db_ + " to " + out_);
 }
 
 int AdminCommands::Restore() const {
-  Result<BackupReport> r = RestoreDatabase(from_, db_, force_);
-  if (!r.ok()) return Fail("restore: " + r.status().message());
+  return Report("restore", RestoreDatabase(from_, db_, force_), db_,
+                "restored " + db_ + " from " + from_);
+}
+
+int AdminCommands::Report(const std::string& command, const Result<BackupReport>& r,
+                          const std::string& file, const std::string& done) const {
+  if (!r.ok()) return Fail(command + ": " + r.status().message());
   if (json_) {
-    std::cout << BackupJson(*r, db_).dump(2) << "\n";
+    std::cout << BackupJson(*r, file).dump(2) << "\n";
   } else {
-    std::cout << "restored " << db_ << " from " << from_ << " (" << r->pages << " pages, schema "
-              << "version " << r->schema_version << ")\n";
+    std::cout << done << " (" << r->pages << " pages, " << r->bytes << " bytes, schema version "
+              << r->schema_version << ")\n";
   }
   return 0;
 }

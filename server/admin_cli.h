@@ -18,6 +18,9 @@
 #include <optional>
 #include <string>
 
+#include "common/status.h"
+#include "server/store/backup.h"
+
 namespace screener::server {
 
 class AdminCommands {
@@ -34,6 +37,10 @@ class AdminCommands {
   int ListTokens() const;
   int Backup() const;
   int Restore() const;
+  // Prints what a backup or restore did (`done`, or JSON of `r` for `file`);
+  // exit code 1 with "COMMAND: error" when it failed.
+  int Report(const std::string& command, const Result<BackupReport>& r, const std::string& file,
+             const std::string& done) const;
 
   std::string db_, role_, label_, expires_, out_, from_;
   std::int64_t id_ = 0;
