@@ -191,26 +191,27 @@ Status LoadPredictionModels(const ComponentLoader& l, const BundleManifest& m,
   return Status::Ok();
 }
 
-// One simulator per participant (simulated sessions).
+// The participants and their population simulator (simulated sessions).
 Status LoadParticipants(const ComponentLoader& l, const BundleManifest& m,
                         const QuestionCatalogue& catalogue, Bundle* b) {
-  const std::size_t c = b->encoder->dim(), h = static_cast<std::size_t>(m.simulator_hidden);
-  for (const BundleManifestParticipant& p : m.participants) {
-    BundleParticipant bp;
-    bp.id = p.id;
-    bp.label = p.mci ? 1 : 0;
-    SCREENER_ASSIGN_OR_RETURN(const std::string* sb, l.Need(p.file));
-    auto sim = UserSimulator::Deserialize(*sb);
-    if (!sim.ok())
-      return Status::Corruption(l.dir() + "/" + p.file + ": " + sim.status().message());
-    bp.simulator = std::move(sim).value();
-    SCREENER_RETURN_IF_ERROR(
-        l.CheckDim(p.file + " questions", bp.simulator.num_questions(), catalogue.size()));
-    SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " dimension", bp.simulator.dim(), c));
-    SCREENER_RETURN_IF_ERROR(l.CheckDim(p.file + " hidden", bp.simulator.hidden(), h));
-    b->participants.push_back(std::move(bp));
+  const std::string file = "simulator.bin";
+  SCREENER_ASSIGN_OR_RETURN(const std::string* sb, l.Need(file));
+  auto sim = PopulationSimulator::Deserialize(*sb);
+  if (!sim.ok()) return Status::Corruption(l.dir() + "/" + file + ": " + sim.status().message());
+  SCREENER_RETURN_IF_ERROR(l.CheckDim(file + " questions", sim->num_questions(), catalogue.size()));
+  SCREENER_RETURN_IF_ERROR(l.CheckDim(file + " dimension", sim->dim(), b->encoder->dim()));
+  SCREENER_RETURN_IF_ERROR(
+      l.CheckDim(file + " participants", sim->participants(), m.participants.size()));
+  for (std::size_t i = 0; i < m.participants.size(); ++i) {
+    const BundleManifestParticipant& p = m.participants[i];
+    if (sim->label(i) != (p.mci ? 1 : 0))
+      return Status::Corruption(l.mpath() + ": participant " + p.id + " is " +
+                                (p.mci ? "MCI" : "NL") + " but " + file + " has label " +
+                                std::to_string(sim->label(i)));
+    b->participants.push_back({p.id, p.mci ? 1 : 0});
   }
   if (b->participants.empty()) return Status::Corruption(l.mpath() + ": no participants");
+  b->simulator.emplace(std::move(sim).value());
   return Status::Ok();
 }
 

@@ -12,7 +12,9 @@
 //   answer_model.bin    the partial-interview answer model (AnswerModel,
 //                       format 2): the served, calibrated P(MCI)
 //   qnet.bin            the Q-network (QPolicy) on the serving-time state
-//   simulators/NNNN.bin one user simulator per participant (UserSimulator)
+//   simulator.bin       the population simulator of simulated sessions
+//                       (PopulationSimulator, format 4): per-class question
+//                       means and one offset vector per participant
 // The manifest lists every file with its SHA-256 and (format 2) holds the
 // early-stop rule ("stop_rule"). LoadBundle checks the format version first
 // (any other than kBundleFormatVersion is refused, naming both), then every
@@ -37,10 +39,10 @@
 #include "models/agent/answer_model.h"
 #include "models/agent/dialogue_env.h"
 #include "models/agent/mci_scorer.h"
+#include "models/agent/population_simulator.h"
 #include "models/agent/q_policy.h"
 #include "models/agent/question_policy.h"
 #include "models/agent/stop_rule.h"
-#include "models/agent/user_simulator.h"
 #include "models/runtime/bundle_manifest.h"
 #include "models/text/encoder.h"
 #include "models/text/encoder_factory.h"
@@ -51,12 +53,14 @@ namespace screener {
 // 2: answer_model.bin and the manifest's stop_rule (format 1 had neither).
 // 3: the manifest's policy (the served policy and how it was chosen); qnet.bin
 //    on the serving-time state (models/agent/evidence_state.h).
-inline constexpr int kBundleFormatVersion = 3;
+// 4: simulator.bin (one population simulator, 280 bytes per participant for
+//    the lexical encoder) instead of simulators/NNNN.bin (one network per
+//    participant, 1.36 MB each).
+inline constexpr int kBundleFormatVersion = 4;
 
 struct BundleParticipant {
   std::string id;
-  int label = 0;            // 1 = MCI, 0 = NL (the training label)
-  UserSimulator simulator;  // answers the participant's simulated sessions
+  int label = 0;  // 1 = MCI, 0 = NL (the training label)
 };
 
 struct Bundle {
@@ -85,6 +89,8 @@ struct Bundle {
   EnvironmentOptions environment;
   std::size_t greeting = 0;
   std::vector<BundleParticipant> participants;
+  // Answers participant i's simulated sessions (participant index i).
+  std::optional<PopulationSimulator> simulator;
   // Index into participants of `id`, or -1.
   int FindParticipant(const std::string& id) const;
 };

@@ -16,7 +16,8 @@ Json EnvironmentJson(const EnvironmentOptions& e) {
 }
 
 Json TrainingJson(const BundleTrainingSummary& t) {
-  return {{"simulator_train_mse_mean", t.simulator_train_mse_mean},
+  return {{"simulator_train_mse", t.simulator_train_mse},
+          {"simulator_baseline_mse", t.simulator_baseline_mse},
           {"scorer_training_auc", t.scorer_training_auc},
           {"agent_episodes", t.agent_episodes},
           {"agent_steps", t.agent_steps},
@@ -78,7 +79,8 @@ EnvironmentOptions ReadEnvironment(const JsonNode& e) {
 
 BundleTrainingSummary ReadTraining(const JsonNode& t) {
   BundleTrainingSummary s;
-  s.simulator_train_mse_mean = t.At("simulator_train_mse_mean").Number();
+  s.simulator_train_mse = t.At("simulator_train_mse").Number();
+  s.simulator_baseline_mse = t.At("simulator_baseline_mse").Number();
   s.scorer_training_auc = t.At("scorer_training_auc").Number();
   s.agent_episodes = static_cast<int>(t.At("agent_episodes").Integer());
   s.agent_steps = t.At("agent_steps").Unsigned();
@@ -119,7 +121,6 @@ void ReadCorpusAndEncoder(const JsonNode& d, BundleManifest* m) {
   const JsonNode dims = d.At("dimensions");
   m->questions = dims.At("questions").Unsigned();
   m->response_dim = dims.At("response").Unsigned();
-  m->simulator_hidden = static_cast<int>(dims.At("simulator_hidden").Integer());
   m->state_dim = dims.At("state").Unsigned();
   m->dqn_hidden = static_cast<int>(dims.At("dqn_hidden").Integer());
 }
@@ -129,7 +130,7 @@ void ReadParticipantsAndFiles(const JsonNode& d, BundleManifest* m) {
   for (std::size_t i = 0; i < ps.Size(); ++i) {
     const JsonNode p = ps.Index(i);
     m->participants.push_back({p.At("id").String(), p.At("label").String() == "MCI",
-                               p.At("file").String(), static_cast<int>(p.At("turns").Integer())});
+                               static_cast<int>(p.At("answers").Integer())});
   }
   const JsonNode files = d.At("files");
   files.ObjectText();  // must be an object
@@ -179,7 +180,6 @@ std::string BundleManifest::ToJson() const {
   m["greeting"] = greeting;
   m["dimensions"] = {{"questions", questions},
                      {"response", response_dim},
-                     {"simulator_hidden", simulator_hidden},
                      {"state", state_dim},
                      {"dqn_hidden", dqn_hidden}};
   m["environment"] = EnvironmentJson(environment);
@@ -191,8 +191,7 @@ std::string BundleManifest::ToJson() const {
   m["versions"] = Json::parse(versions_json);
   Json ps = Json::array();
   for (const BundleManifestParticipant& p : participants)
-    ps.push_back(
-        {{"id", p.id}, {"label", p.mci ? "MCI" : "NL"}, {"file", p.file}, {"turns", p.turns}});
+    ps.push_back({{"id", p.id}, {"label", p.mci ? "MCI" : "NL"}, {"answers", p.answers}});
   m["participants"] = ps;
   Json fs = Json::object();
   for (const auto& [name, hash] : files) fs[name] = hash;

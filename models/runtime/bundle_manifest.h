@@ -21,13 +21,14 @@ namespace screener {
 struct BundleManifestParticipant {
   std::string id;
   bool mci = false;  // the training label
-  std::string file;  // "simulators/NNNN.bin"
-  int turns = 0;     // the simulator's training examples
+  int answers = 0;   // answered turns its simulator.bin offset rests on
 };
 
 // Training-data figures (not test figures; `evaluate` gives those).
 struct BundleTrainingSummary {
-  double simulator_train_mse_mean = 0, scorer_training_auc = 0;
+  // simulator.bin on the answers it was fitted on (per dimension, scaled
+  // space), and the same error of the population's mean answer.
+  double simulator_train_mse = 0, simulator_baseline_mse = 0, scorer_training_auc = 0;
   int agent_episodes = 0;
   std::uint64_t agent_steps = 0, agent_updates = 0;
   double agent_seconds = 0, agent_final_mean_return = 0, agent_final_accuracy = 0;
@@ -87,7 +88,6 @@ struct BundleManifest {
   std::string greeting;  // question id
   // Dimensions.
   std::size_t questions = 0, response_dim = 0;
-  int simulator_hidden = 0;
   std::size_t state_dim = 0;
   int dqn_hidden = 0;
   EnvironmentOptions environment;

@@ -124,8 +124,7 @@ Result<std::vector<float>> ScreeningSession::ResponseVector(std::size_t question
   if (simulated()) {
     if (done()) return Status::FailedPrecondition("the screening is finished");
     SCREENER_RETURN_IF_ERROR(CheckIndex(question));
-    bundle_->participants[static_cast<std::size_t>(options_.simulator)].simulator.Predict(question,
-                                                                                          v.data());
+    bundle_->simulator->Predict(static_cast<std::size_t>(options_.simulator), question, v.data());
     return v;
   }
   if (text.empty()) return Status::InvalidArgument("response_text is empty");

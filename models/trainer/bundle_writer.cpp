@@ -15,6 +15,7 @@
 #include "models/runtime/bundle.h"
 #include "models/text/lexical_encoder.h"
 #include "models/trainer/answer_model_fit.h"
+#include "models/trainer/population_simulator_fit.h"
 #include "models/trainer/stop_rule_fit.h"
 
 namespace screener {
@@ -63,7 +64,8 @@ struct StagedFiles {
 struct TrainedModels {
   std::unique_ptr<Encoder> encoder;
   EncodedCorpus corpus;
-  std::vector<std::optional<UserSimulator>> sims;
+  std::optional<PopulationSimulator> simulator;  // simulated sessions
+  PopulationSimulatorFit simulator_fit;
   std::optional<MciScorer> scorer;
   std::optional<AnswerModel> answer_model;
   AnswerModelOptions answer_options;  // as fitted
@@ -92,18 +94,20 @@ std::vector<std::size_t> AllParticipants(const EncodedCorpus& corpus) {
   return all;
 }
 
-// Stage 1: encode, then simulators and the scorer on every participant.
-Status TrainSimulatorsAndScorer(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
-                                const AgentPipelineOptions& po, const StageProgress& progress,
-                                TrainedModels* t) {
+// Stage 1: encode, then the population simulator and the scorer on every
+// participant.
+Status TrainSimulatorAndScorer(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
+                               const AgentPipelineOptions& po, const StageProgress& progress,
+                               TrainedModels* t) {
   SCREENER_ASSIGN_OR_RETURN(t->encoder, MakePipelineEncoder(po));
   SCREENER_ASSIGN_OR_RETURN(t->corpus,
                             EncodeCorpus(corpus_in, *t->encoder, [&](std::size_t d, std::size_t n) {
                               progress("encode", static_cast<int>(d), static_cast<int>(n));
                             }));
-  SCREENER_ASSIGN_OR_RETURN(t->sims,
-                            TrainSimulators(t->corpus, catalogue.size(), po, nullptr,
-                                            [&](int d, int n) { progress("simulators", d, n); }));
+  SCREENER_ASSIGN_OR_RETURN(
+      PopulationSimulator sim,
+      FitPopulationSimulator(t->corpus, catalogue.size(), {}, &t->simulator_fit));
+  t->simulator = std::move(sim);
   SCREENER_ASSIGN_OR_RETURN(MciScorer scorer, FitScorer(t->corpus, AllParticipants(t->corpus),
                                                         po.classifier, DeriveSeed(po.seed, 200)));
   t->scorer = std::move(scorer);
@@ -167,7 +171,6 @@ Status StageFiles(const TrainedModels& t,
   fs::remove_all(staged->dir, ec);
   fs::create_directories(staged->dir / "encoder", ec);
   if (ec) return Status::IOError(staged->dir.string() + ": " + ec.message());
-  fs::create_directories(staged->dir / "simulators", ec);
   for (const auto& [src, name] : enc_files) {
     SCREENER_ASSIGN_OR_RETURN(std::string bytes, ReadFile(src));
     SCREENER_RETURN_IF_ERROR(staged->Write("encoder/" + name, bytes));
@@ -176,21 +179,18 @@ Status StageFiles(const TrainedModels& t,
   SCREENER_RETURN_IF_ERROR(staged->Write("scorer.bin", t.scorer->Serialize()));
   SCREENER_RETURN_IF_ERROR(staged->Write("answer_model.bin", t.answer_model->Serialize()));
   SCREENER_RETURN_IF_ERROR(staged->Write("qnet.bin", t.policy->Serialize()));
-  for (std::size_t p = 0; p < t.corpus.participants.size(); ++p) {
-    char name[32];
-    std::snprintf(name, sizeof name, "simulators/%04zu.bin", p);
-    SCREENER_RETURN_IF_ERROR(staged->Write(name, t.sims[p]->Serialize()));
+  SCREENER_RETURN_IF_ERROR(staged->Write("simulator.bin", t.simulator->Serialize()));
+  for (std::size_t p = 0; p < t.corpus.participants.size(); ++p)
     m->participants.push_back({t.corpus.participants[p].id, t.corpus.participants[p].label != 0,
-                               name, t.sims[p]->report().turns});
-  }
+                               t.simulator->answers(p)});
   return Status::Ok();
 }
 
 BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
   const std::size_t n = t.corpus.participants.size();
   BundleTrainingSummary s;
-  for (std::size_t p = 0; p < n; ++p)
-    s.simulator_train_mse_mean += t.sims[p]->report().train_mse / n;
+  s.simulator_train_mse = t.simulator_fit.train_mse;
+  s.simulator_baseline_mse = t.simulator_fit.baseline_mse;
   // Training-data fit of the scorer (not a test figure; `evaluate` gives those).
   std::vector<double> p_train;
   for (std::size_t p = 0; p < n; ++p)
@@ -235,7 +235,6 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->greeting = po.greeting_id;
   m->questions = catalogue.size();
   m->response_dim = t.corpus.dim;
-  m->simulator_hidden = po.simulator.hidden;
   m->state_dim = EvidenceState::Dim(catalogue.size());
   m->dqn_hidden = t.policy->hidden();
   m->environment = po.environment;
@@ -281,7 +280,7 @@ Result<BundleManifest> TrainBundle(const Corpus& corpus_in, const QuestionCatalo
   SCREENER_ASSIGN_OR_RETURN(auto enc_files, EncoderFiles(po.encoder));
   SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
   TrainedModels trained;
-  SCREENER_RETURN_IF_ERROR(TrainSimulatorsAndScorer(corpus_in, catalogue, po, progress, &trained));
+  SCREENER_RETURN_IF_ERROR(TrainSimulatorAndScorer(corpus_in, catalogue, po, progress, &trained));
   SCREENER_RETURN_IF_ERROR(FitPredictionModels(catalogue, options, &trained));
   SCREENER_RETURN_IF_ERROR(TrainBundleAgent(catalogue, options, greeting, &trained));
 

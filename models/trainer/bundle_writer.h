@@ -1,8 +1,8 @@
-// Writes a screening bundle (models/runtime/bundle.h): trains the user
-// simulators (simulated sessions), the MCI scorer, the answer model with its
+// Writes a screening bundle (models/runtime/bundle.h): fits the population
+// simulator (simulated sessions), the MCI scorer, the answer model with its
 // stop rule and the agent on the serving-time state on every labelled
-// participant of a corpus, records the served policy (format 3), then
-// stages the files and renames them into place.
+// participant of a corpus, records the served policy, then stages the files
+// and renames them into place.
 //
 // Seeds: everything derives from options.pipeline.seed (DeriveSeed streams:
 // 200 the scorer, 300 the agent, 400 the answer model and its held-out paths,

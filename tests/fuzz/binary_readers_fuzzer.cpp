@@ -1,14 +1,16 @@
 // Fuzzes the bundle's binary readers: scaler.bin (ResponseScaler), scorer.bin
-// (MciScorer), qnet.bin (QPolicy), the simulators (UserSimulator) and the
-// answer model (AnswerModel), all on common/binary_io.h. The first byte picks
-// the reader. Properties: what deserializes serializes to bytes that
-// deserialize to the same bytes, and evaluates to finite numbers.
+// (MciScorer), qnet.bin (QPolicy), the simulators (UserSimulator, and the
+// bundle's simulator.bin: PopulationSimulator) and the answer model
+// (AnswerModel), all on common/binary_io.h. The first byte picks the reader
+// (both simulators share one value, told apart by their magic). Properties: what deserializes
+// serializes to bytes that deserialize to the same bytes, and evaluates to finite numbers.
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "models/agent/answer_model.h"
 #include "models/agent/mci_scorer.h"
+#include "models/agent/population_simulator.h"
 #include "models/agent/q_policy.h"
 #include "models/agent/user_simulator.h"
 #include "models/text/response_scaler.h"
@@ -47,6 +49,10 @@ void Evaluate(const UserSimulator& m) {
   if (m.num_questions() == 0) return;
   std::vector<float> out(m.dim());
   m.Predict(m.num_questions() - 1, out.data());
+}
+void Evaluate(const PopulationSimulator& m) {
+  std::vector<float> out(m.dim());
+  m.Predict(m.participants() - 1, m.num_questions() - 1, out.data());
 }
 void Evaluate(const AnswerModel& m) {
   if (m.num_questions() == 0) return;
@@ -89,6 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 3:
       Fuzz<UserSimulator>(bytes);
+      Fuzz<PopulationSimulator>(bytes);
       break;
     default:
       Fuzz<AnswerModel>(bytes);

@@ -137,8 +137,8 @@ s, b, _ = call(srv, "GET", "/v1/model", token=A)
 manifest = json.load(open(f"{TMP}/bundle/manifest.json"))
 check("model is the manifest", s == 200 and b == manifest)
 schema_ok("model", b, "BundleManifest")
-check("bundle format 3: answer model, stop rule, served policy", b.get("format_version") == 3
-      and "answer_model.bin" in b["files"] and "min_answers" in b["stop_rule"]
+check("bundle format 4: answer model, stop rule, served policy, one simulator", b.get("format_version") == 4
+      and "answer_model.bin" in b["files"] and "simulator.bin" in b["files"] and "min_answers" in b["stop_rule"]
       and b["policy"]["served"] in ("dqn", "greedy", "ranked"))
 
 # ---------------------------------------------------------------- a live session

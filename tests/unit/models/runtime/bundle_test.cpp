@@ -76,8 +76,11 @@ TEST_F(BundleTest, RoundTripGivesConsistentComponents) {
   EXPECT_EQ(bundle.parsed_manifest.participants.size(), bundle.participants.size());
   EXPECT_GE(bundle.FindParticipant("S001"), 0);
   EXPECT_EQ(bundle.FindParticipant("nobody"), -1);
-  // Format 3: the served policy and the agent on the serving-time state.
-  EXPECT_EQ(bundle.parsed_manifest.format_version, 3);
+  // Format 4: the served policy, the agent on the serving-time state, one
+  // population simulator.
+  EXPECT_EQ(bundle.parsed_manifest.format_version, 4);
+  ASSERT_TRUE(bundle.simulator.has_value());
+  EXPECT_EQ(bundle.simulator->participants(), bundle.participants.size());
   EXPECT_EQ(bundle.served_policy, bundle.parsed_manifest.policy.policy);
   EXPECT_EQ(bundle.policy.state_dim(), EvidenceState::Dim(catalogue_->size()));
   EXPECT_EQ(bundle.policy.num_actions(), catalogue_->size());
@@ -136,7 +139,7 @@ TEST_F(BundleTest, RefusesFormatOneNamingBothVersions) {
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(b.status().message(), "bundle format 1 in " + d +
-                                      "/manifest.json; this build reads format 3: retrain it "
+                                      "/manifest.json; this build reads format 4: retrain it "
                                       "(scripts/serve does)");
 }
 
@@ -150,7 +153,22 @@ TEST_F(BundleTest, RefusesFormatTwoNamingBothVersions) {
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(b.status().message(), "bundle format 2 in " + d +
-                                      "/manifest.json; this build reads format 3: retrain it "
+                                      "/manifest.json; this build reads format 4: retrain it "
+                                      "(scripts/serve does)");
+}
+
+TEST_F(BundleTest, RefusesFormatThreeNamingBothVersions) {
+  // A format-3 manifest: one simulator network per participant.
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["format_version"] = 3;
+  m["files"].erase("simulator.bin");
+  m["files"]["simulators/0000.bin"] = Sha256Hex("");
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(b.status().message(), "bundle format 3 in " + d +
+                                      "/manifest.json; this build reads format 4: retrain it "
                                       "(scripts/serve does)");
 }
 
@@ -219,10 +237,10 @@ TEST_F(BundleTest, RefusesAChangedFile) {
 
 TEST_F(BundleTest, RefusesAMissingFile) {
   const std::string d = Copy();
-  fs::remove(d + "/simulators/0003.bin");
+  fs::remove(d + "/simulator.bin");
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kNotFound);
-  EXPECT_THAT(b.status().message(), HasSubstr("0003.bin"));
+  EXPECT_THAT(b.status().message(), HasSubstr("simulator.bin"));
   EXPECT_EQ(LoadBundle(scratch_.File("none"), *catalogue_).status().code(), StatusCode::kNotFound);
 }
 
@@ -256,11 +274,42 @@ TEST_F(BundleTest, RefusesAMismatchedEncoder) {
 TEST_F(BundleTest, RefusesInconsistentDimensions) {
   const std::string d = Copy();
   auto m = Manifest(d);
-  m["dimensions"]["simulator_hidden"] = 17;
+  m["dimensions"]["response"] = 17;
   Write(d + "/manifest.json", m.dump());
   auto b = LoadBundle(d, *catalogue_);
   EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
-  EXPECT_THAT(b.status().message(), HasSubstr("simulators/0000.bin hidden is 16"));
+  EXPECT_THAT(b.status().message(), HasSubstr("the manifest says 17"));
+}
+
+TEST_F(BundleTest, RefusesParticipantsTheSimulatorDoesNotHave) {
+  const std::string d = Copy();
+  auto m = Manifest(d);
+  m["participants"].erase(m["participants"].size() - 1);
+  Write(d + "/manifest.json", m.dump());
+  auto b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("simulator.bin participants is"));
+  m = Manifest(dir_->File("bundle"));
+  const bool mci = m["participants"][0]["label"] == "MCI";
+  m["participants"][0]["label"] = mci ? "NL" : "MCI";
+  Write(d + "/manifest.json", m.dump());
+  b = LoadBundle(d, *catalogue_);
+  EXPECT_EQ(b.status().code(), StatusCode::kCorruption);
+  EXPECT_THAT(b.status().message(), HasSubstr("simulator.bin has label"));
+}
+
+TEST_F(BundleTest, APersonCostsOneVectorNotANetwork) {
+  // Issue target: what each training participant adds stays under 10 KB.
+  const std::string d = Copy();
+  const auto one = LoadBundle(d, *catalogue_);
+  ASSERT_TRUE(one.ok()) << one.status().ToString();
+  const PopulationSimulator& sim = *(*one)->simulator;
+  const std::size_t shared = 2 * sim.num_questions() * sim.dim() * sizeof(float);
+  const std::size_t per_person =
+      (fs::file_size(d + "/simulator.bin") - shared) / sim.participants();
+  EXPECT_LT(per_person, 10u * 1024u);
+  EXPECT_GE(per_person, sim.dim() * sizeof(float));
+  EXPECT_FALSE(fs::exists(d + "/simulators"));
 }
 
 TEST_F(BundleTest, RefusesAnUnknownServedPolicy) {

@@ -144,7 +144,7 @@ TEST_F(ScreeningTest, AnotherAskableQuestionIsAnsweredAndTheNextChosenFromThere)
   ASSERT_LT(other, catalogue_->size());
   // The simulator answers the question asked, not the suggestion.
   std::vector<float> expected(dim);
-  bundle_->participants[0].simulator.Predict(other, expected.data());
+  bundle_->simulator->Predict(0, other, expected.data());
   auto v = s->ResponseVector(other, "");
   ASSERT_TRUE(v.ok());
   EXPECT_EQ(*v, expected);
