@@ -8,6 +8,8 @@ option(SCREENER_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench"
 # with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage;
 # builds only the libraries without libtorch and the harnesses in tests/fuzz.
 option(SCREENER_FUZZ "Build only the libFuzzer harnesses (tests/fuzz); needs clang" OFF)
+# Unity builds of the targets listed in cmake/unity.cmake (faster cold builds).
+option(SCREENER_UNITY "Compile the targets of cmake/unity.cmake in batches (unity build)" ON)
 # The sanitizer builds of the tests (scripts/test --sanitize LIST; clang):
 # "address,undefined" or "thread". Any report aborts the test.
 set(SCREENER_SANITIZE "" CACHE STRING "clang sanitizers for every object: address,undefined or thread")
@@ -82,6 +84,7 @@ add_subdirectory(server)
 if(SCREENER_FUZZ)
   enable_testing()
   add_subdirectory(tests/fuzz)
+  include(cmake/unity.cmake)
   return()
 endif()
 add_subdirectory(client)
@@ -93,3 +96,4 @@ if(SCREENER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+include(cmake/unity.cmake)

@@ -4,6 +4,7 @@ foreach(b ${_benches})
   get_filename_component(_name ${b} NAME_WE)
   add_executable(${_name} ${b})
   target_link_libraries(${_name} PRIVATE screener_lab benchmark::benchmark)
+  target_compile_definitions(${_name} PRIVATE SCREENER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
 # The DQN step against PyTorch (scripts/bench runs both on the same file).

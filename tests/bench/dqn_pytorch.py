@@ -5,9 +5,10 @@ usage: dqn_pytorch.py FILE [STEPS] [WARMUP]
 
 A step: the greedy masked action for one state (batch 1, no grad), then one
 minibatch update: batch 32, Huber loss, additive masking of the target's
-next-state values, gamma 0.99, rewards x 0.01, Adam 1e-4, target synchronised
-every 500 steps; network state -> 512 -> 512 -> actions with ReLU, as in
-models/src/dqn.cpp. One thread, like the C++ run.
+next-state values, target synchronised every 500 steps; network state ->
+hidden -> hidden -> actions with ReLU, as in models/trainer/dqn_blas.cpp. The
+sizes, gamma, Adam's learning rate and the reward scale come from the file's
+header (dqn_compare's SHAPE). One thread, like the C++ run.
 """
 import sys
 import time
@@ -20,7 +21,8 @@ path = sys.argv[1]
 steps = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
 warmup = int(sys.argv[3]) if len(sys.argv) > 3 else 50
 with open(path, "rb") as f:
-    count, sd, na = np.frombuffer(f.read(12), dtype="<i4")
+    count, sd, na, hidden = (int(x) for x in np.frombuffer(f.read(16), dtype="<i4"))
+    gamma, lr, scale = (float(x) for x in np.frombuffer(f.read(12), dtype="<f4"))
     rec = np.dtype([("s", "<f4", (sd,)), ("s2", "<f4", (sd,)), ("m", "u1", (na,)),
                     ("a", "<i4"), ("r", "<f4"), ("t", "u1")])
     data = np.frombuffer(f.read(), dtype=rec, count=count)
@@ -28,20 +30,20 @@ S = torch.from_numpy(data["s"].copy())
 S2 = torch.from_numpy(data["s2"].copy())
 M2 = torch.from_numpy(data["m"].astype(np.float32))
 A = torch.from_numpy(data["a"].astype(np.int64))
-R = torch.from_numpy(data["r"].copy()) * 0.01
+R = torch.from_numpy(data["r"].copy()) * scale
 T = torch.from_numpy(data["t"].astype(np.float32))
 
 
 def net():
-    return torch.nn.Sequential(torch.nn.Linear(sd, 512), torch.nn.ReLU(),
-                               torch.nn.Linear(512, 512), torch.nn.ReLU(),
-                               torch.nn.Linear(512, na))
+    return torch.nn.Sequential(torch.nn.Linear(sd, hidden), torch.nn.ReLU(),
+                               torch.nn.Linear(hidden, hidden), torch.nn.ReLU(),
+                               torch.nn.Linear(hidden, na))
 
 
 torch.manual_seed(1)
 online, target = net(), net()
 target.load_state_dict(online.state_dict())
-opt = torch.optim.Adam(online.parameters(), lr=1e-4)
+opt = torch.optim.Adam(online.parameters(), lr=lr)
 rng = np.random.default_rng(2)
 
 
@@ -55,7 +57,7 @@ def step(i):
     with torch.no_grad():
         q2 = target(S2[idx]).masked_fill(M2[idx] == 0, float("-inf")).max(1).values
         q2 = torch.where(T[idx] > 0, torch.zeros_like(q2), q2)
-        y = R[idx] + 0.99 * q2
+        y = R[idx] + gamma * q2
     q = online(S[idx]).gather(1, A[idx].unsqueeze(1)).squeeze(1)
     loss = torch.nn.functional.smooth_l1_loss(q, y)
     opt.zero_grad()
