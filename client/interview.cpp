@@ -17,7 +17,7 @@ namespace {
 
 // The API's limit on response_text (schema/openapi.yaml, PostTurn).
 constexpr std::size_t kMaxAnswerBytes = std::size_t{16} * 1024;
-constexpr int kMaxTurnsGuard = 1000;
+constexpr int kInterviewTurnsGuard = 1000;
 
 std::string Trim(const std::string& s) {
   const char* ws = " \t\r\n\f\v";
@@ -218,7 +218,7 @@ Status AskQuestions(ScreeningApi& api, const InterviewOptions& options, const st
                     std::istream& in, std::ostream& talk, InterviewProgress* progress) {
   if (!progress->next.done) ShowQuestion(*progress, talk);
   for (int guard = 0; !progress->next.done && !Interrupted(options); ++guard) {
-    if (guard >= kMaxTurnsGuard) {
+    if (guard >= kInterviewTurnsGuard) {
       (void)api.EndSession(id, "client error");
       return Status::Internal("the server never finished session " + id);
     }

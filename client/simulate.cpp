@@ -16,7 +16,7 @@ using ordered_json = nlohmann::ordered_json;
 
 // A session that never says done would loop forever on a broken server; the
 // API caps max_turns at 35, so 1 + 35 answered turns is the real maximum.
-constexpr int kMaxTurnsGuard = 1000;
+constexpr int kSimulateTurnsGuard = 1000;
 
 Result<SimulationResult> SimulateOne(ScreeningApi& api,
                                      const api::ModelParticipantBody& participant,
@@ -41,7 +41,7 @@ Result<SimulationResult> SimulateOne(ScreeningApi& api,
   std::string last_question;
   std::optional<api::PredictionBody> prediction;
   for (int guard = 0; !next.done; ++guard) {
-    if (guard >= kMaxTurnsGuard)
+    if (guard >= kSimulateTurnsGuard)
       return abandon(Status::Internal("the server never finished session " + id));
     auto turn = api.PostTurn(id, {next.turn, next.question.id, ""});
     if (!turn.ok()) return abandon(turn.status());
@@ -193,7 +193,7 @@ Status RunSimulate(ScreeningApi& api, const SimulateOptions& options, std::ostre
       auto r = SimulateOne(api, chosen[i], options.max_turns);
       if (!r.ok()) return r.status().WithContext("participant " + chosen[i].id);
       results.push_back(std::move(r).value());
-      bar.Update(static_cast<long long>(i + 1), static_cast<long long>(chosen.size()));
+      bar.Update(static_cast<long long>(i) + 1, static_cast<long long>(chosen.size()));
     }
   }
   const SimulationSummary summary = SummariseSimulations(results);

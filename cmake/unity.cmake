@@ -14,9 +14,13 @@
 # (build/lint-db, SCREENER_UNITY=OFF).
 # SCREENER_UNITY=OFF builds every file on its own.
 set(_screener_unity_targets
-    screener_common screener_api screener_cohort screener_learn screener_runtime
-    screener_torchscript screener_trainer screener_lab screener_store
-    unit_client unit_models_agent unit_models_runtime unit_models_text unit_server)
+    screener_common screener_api screener_text screener_cohort screener_learn screener_agent
+    screener_runtime screener_torchscript screener_trainer screener_lab screener_store
+    screener_server screener_client
+    unit_client unit_models_agent unit_models_cohort unit_models_runtime unit_models_text
+    unit_models_trainer unit_server unit_server_store)
+# Not yet: screener_eval, unit_common, unit_models_learn, unit_models_eval
+# (helpers of the same name in several of their files).
 if(SCREENER_UNITY)
   foreach(_t ${_screener_unity_targets})
     if(TARGET ${_t})

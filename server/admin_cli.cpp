@@ -13,12 +13,15 @@
 #include "server/store/store.h"
 
 namespace screener::server {
-namespace {
 
-int Fail(const std::string& what) {
+int FailWithError(const std::string& what) {
   std::cerr << "screener-server: error: " << what << "\n";
   return 1;
 }
+
+namespace {
+
+int Fail(const std::string& what) { return FailWithError(what); }
 
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -54,4 +54,8 @@ class AdminCommands {
   CLI::App* restore_ = nullptr;
 };
 
+// Prints "screener-server: error: WHAT" on stderr and returns 1, the exit
+// code of a failed command (shared by serving and the admin commands).
+int FailWithError(const std::string& what);
+
 }  // namespace screener::server

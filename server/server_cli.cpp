@@ -38,11 +38,6 @@ void OnSignal(int sig) {
   [[maybe_unused]] const ssize_t n = write(g_signal_pipe[1], &c, 1);
 }
 
-int Fail(const std::string& what) {
-  std::cerr << "screener-server: error: " << what << "\n";
-  return 1;
-}
-
 struct ServeArgs {
   std::string bundle, db, listen = "127.0.0.1:8080", catalogue, tls_cert, tls_key;
   // The clinician's page: "" = the build's (build/web) when it is there;
@@ -223,13 +218,13 @@ void AnnounceListening(const ServeArgs& a, const HttpServerOptions& ho, const Ht
 int Serve(const ServeArgs& a) {
   const ServerLogs logs = MakeServerLogs();
   HttpServerOptions ho;
-  if (Status s = MakeHttpOptions(a, &ho); !s.ok()) return Fail(s.message());
+  if (Status s = MakeHttpOptions(a, &ho); !s.ok()) return FailWithError(s.message());
   Service svc;
-  if (Status s = OpenWebRoot(a, &svc, *logs.boot); !s.ok()) return Fail(s.message());
-  if (Status s = OpenService(a, &svc); !s.ok()) return Fail(s.message());
-  if (Status s = InstallSignalHandlers(); !s.ok()) return Fail(s.message());
+  if (Status s = OpenWebRoot(a, &svc, *logs.boot); !s.ok()) return FailWithError(s.message());
+  if (Status s = OpenService(a, &svc); !s.ok()) return FailWithError(s.message());
+  if (Status s = InstallSignalHandlers(); !s.ok()) return FailWithError(s.message());
   auto server = CreateHttpServer(ho, svc.api.get(), logs.log);
-  if (!server.ok()) return Fail(server.status().message());
+  if (!server.ok()) return FailWithError(server.status().message());
   HttpServer* srv = server->get();
   std::atomic<bool> done{false};
   std::thread signals = StartSignalWatcher(done, srv, logs.log);

@@ -9,7 +9,7 @@
 namespace screener {
 namespace {
 
-constexpr std::string_view kMagic = "SCRANSW1";
+constexpr std::string_view kAnswerModelMagic = "SCRANSW1";
 
 // 10-point Gauss-Hermite rule for the integral of exp(-x^2) f(x).
 constexpr double kHermiteNodes[] = {-3.4361591188377376, -2.5327316742327897, -1.7566836492998818,
@@ -220,7 +220,7 @@ AnswerModel::Range AnswerModel::Outlook(const Evidence& e,
 }
 
 std::string AnswerModel::Serialize() const {
-  binary_io::Writer w(kMagic);
+  binary_io::Writer w(kAnswerModelMagic);
   w.U64(p_.dim);
   w.U64(p_.num_questions);
   for (const auto* v : {&p_.question_mean, &p_.question_sd, &p_.direction, &p_.class_mean[0],
@@ -233,7 +233,7 @@ std::string AnswerModel::Serialize() const {
 }
 
 Result<AnswerModel> AnswerModel::Deserialize(std::string_view bytes) {
-  binary_io::Reader r(bytes, kMagic);
+  binary_io::Reader r(bytes, kAnswerModelMagic);
   Parameters p;
   std::uint64_t dim = 0, nq = 0;
   if (!r.ok() || !r.U64(&dim) || !r.U64(&nq))

@@ -6,7 +6,7 @@
 
 namespace screener {
 namespace {
-constexpr std::string_view kMagic = "SCRMCI1\n";
+constexpr std::string_view kScorerMagic = "SCRMCI1\n";
 }
 
 Result<MciScorer> MciScorer::FromParts(Parts parts) {
@@ -58,7 +58,7 @@ double MciScorer::ProbabilityMci(const float* x) const {
 }
 
 std::string MciScorer::Serialize() const {
-  binary_io::Writer w(kMagic);
+  binary_io::Writer w(kScorerMagic);
   w.Str(kind_);
   w.Array(weights_);
   w.F64(bias_);
@@ -69,7 +69,7 @@ std::string MciScorer::Serialize() const {
 }
 
 Result<MciScorer> MciScorer::Deserialize(std::string_view bytes) {
-  binary_io::Reader r(bytes, kMagic);
+  binary_io::Reader r(bytes, kScorerMagic);
   MciScorer s;
   std::uint64_t platt = 0;
   if (!r.ok() || !r.Str(&s.kind_) || !r.Array(&s.weights_) || !r.F64(&s.bias_) || !r.U64(&platt) ||

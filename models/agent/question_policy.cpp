@@ -34,6 +34,7 @@ RankedPolicy RankedPolicy::FromModel(const AnswerModel& model) {
 
 Result<RankedPolicy> RankedPolicy::FromOrder(std::vector<PolicyCandidate> order) {
   std::vector<std::size_t> seen;
+  seen.reserve(order.size());
   for (const PolicyCandidate& c : order) seen.push_back(c.question);
   std::sort(seen.begin(), seen.end());
   if (std::adjacent_find(seen.begin(), seen.end()) != seen.end())

@@ -9,7 +9,7 @@
 namespace screener {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'U', 'S', 'I', 'M', '1'};
+constexpr char kSimulatorMagic[8] = {'S', 'C', 'R', 'U', 'S', 'I', 'M', '1'};
 
 }  // namespace
 
@@ -58,7 +58,7 @@ std::vector<float> UserSimulator::FirstLayerSummary(std::size_t question) const 
 }
 
 std::string UserSimulator::Serialize() const {
-  std::string out(kMagic, sizeof(kMagic));
+  std::string out(kSimulatorMagic, sizeof(kSimulatorMagic));
   auto put_u64 = [&](std::uint64_t v) { out.append(reinterpret_cast<const char*>(&v), 8); };
   auto put_vec = [&](const std::vector<float>& v) {
     out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
@@ -71,9 +71,10 @@ std::string UserSimulator::Serialize() const {
 }
 
 Result<UserSimulator> UserSimulator::Deserialize(std::string_view bytes) {
-  if (bytes.size() < sizeof(kMagic) + 24 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+  if (bytes.size() < sizeof(kSimulatorMagic) + 24 ||
+      std::memcmp(bytes.data(), kSimulatorMagic, sizeof(kSimulatorMagic)) != 0)
     return Status::Corruption("user simulator: not a serialized simulator (bad magic or size)");
-  std::size_t pos = sizeof(kMagic);
+  std::size_t pos = sizeof(kSimulatorMagic);
   auto get_u64 = [&] {
     std::uint64_t v;
     std::memcpy(&v, bytes.data() + pos, 8);

@@ -318,6 +318,7 @@ std::size_t RepairPartner(const std::vector<int>& topic, const std::vector<std::
 
 std::vector<double> AltWeights(const std::vector<Intent>& intents) {
   std::vector<double> out;
+  out.reserve(intents.size());
   for (const Intent& in : intents) out.push_back(in.src->weight);
   // Rank by default weight, highest first; ties in a seeded order.
   std::vector<std::size_t> rank = PermutedIntents(intents);

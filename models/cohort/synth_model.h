@@ -67,6 +67,8 @@ struct NamedQuestions {
               what_mean = kNone, pet_name = kNone, how_long_pet = kNone, how_many_fit = kNone;
 };
 
+// NOLINTNEXTLINE(bugprone-reserved-identifier): clang's implicit copy of the
+// array members below names its loop variable __i0, not this code.
 struct Model {
   const QuestionCatalogue* cat = nullptr;
   const Lexicon* lex = nullptr;

@@ -47,6 +47,7 @@ std::vector<T> PickDistinct(Rng* rng, const std::vector<T>& pool, std::size_t n)
 template <typename T>
 std::vector<const T*> PickDistinctOf(Rng* rng, const std::vector<T>& pool, std::size_t n) {
   std::vector<const T*> all;
+  all.reserve(pool.size());
   for (const auto& x : pool) all.push_back(&x);
   return PickDistinct(rng, all, n);
 }

@@ -283,6 +283,7 @@ Status RunAllTasks(BaselinesRun* run) {
   };
   std::vector<std::thread> pool;
   const int threads = std::max(1, std::min(o.threads, total));
+  pool.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   return first_error;

@@ -33,8 +33,8 @@ Result<std::vector<Split>> StratifiedShuffleSplits(const std::vector<int>& label
   std::vector<Split> out;
   for (int s = 0; s < options.splits; ++s) {
     Split split;
-    for (int c = 0; c < 2; ++c) {
-      std::vector<std::size_t> members = by_class[c];
+    for (const std::vector<std::size_t>& of_class : by_class) {
+      std::vector<std::size_t> members = of_class;
       rng.Shuffle(&members);
       const double want = options.test_fraction * static_cast<double>(members.size());
       std::size_t n_test = static_cast<std::size_t>(std::floor(want + 0.5));

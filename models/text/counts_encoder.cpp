@@ -13,8 +13,8 @@ namespace screener {
 namespace {
 
 constexpr const char* kFormat = "screener-counts-vocabulary";
-constexpr int kFormatVersion = 1;
-constexpr std::size_t kIdHexDigits = 12;
+constexpr int kCountsFormatVersion = 1;
+constexpr std::size_t kCountsIdHexDigits = 12;
 
 Status CheckOptions(const CountsOptions& o) {
   if (o.min_df < 1)
@@ -49,7 +49,8 @@ CountsEncoder::CountsEncoder(std::vector<std::string> words, CountsOptions optio
     : words_(std::move(words)), options_(options) {
   index_.reserve(words_.size());
   for (std::size_t i = 0; i < words_.size(); ++i) index_.emplace(words_[i], i);
-  id_ = "counts/v1/" + Sha256Hex(CanonicalVocabularyText(words_, options_)).substr(0, kIdHexDigits);
+  id_ = "counts/v1/" +
+        Sha256Hex(CanonicalVocabularyText(words_, options_)).substr(0, kCountsIdHexDigits);
 }
 
 Result<std::unique_ptr<CountsEncoder>> CountsEncoder::Fit(
@@ -89,7 +90,7 @@ Result<std::unique_ptr<CountsEncoder>> CountsEncoder::Fit(
 std::string CountsEncoder::SaveToString() const {
   nlohmann::ordered_json j;
   j["format"] = kFormat;
-  j["version"] = kFormatVersion;
+  j["version"] = kCountsFormatVersion;
   j["min_df"] = options_.min_df;
   j["max_vocab"] = options_.max_vocab;
   j["id"] = id_;
@@ -116,9 +117,9 @@ Result<std::unique_ptr<CountsEncoder>> CountsEncoder::LoadFromString(std::string
     return bad(std::string("\"format\" must be \"") + kFormat + "\"");
   if (!j.contains("version") || !j["version"].is_number_integer())
     return bad("\"version\" must be an integer");
-  if (j["version"].get<std::int64_t>() != kFormatVersion)
+  if (j["version"].get<std::int64_t>() != kCountsFormatVersion)
     return bad("unsupported version " + j["version"].dump() + " (this build reads version " +
-               std::to_string(kFormatVersion) + ")");
+               std::to_string(kCountsFormatVersion) + ")");
   CountsOptions o;
   for (const char* key : {"min_df", "max_vocab"}) {
     if (!j.contains(key) || !j[key].is_number_integer())

@@ -26,8 +26,8 @@ namespace {
 static_assert(std::endian::native == std::endian::little,
               "the cache file format is little-endian; add byte swapping for this platform");
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'C', 'A', 'C', 'H', 'E'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr char kCacheMagic[8] = {'S', 'C', 'R', 'C', 'A', 'C', 'H', 'E'};
+constexpr std::uint32_t kCacheFormatVersion = 1;
 constexpr std::size_t kKeyBytes = 32;
 constexpr std::size_t kMaxIdBytes = 4096;
 
@@ -61,8 +61,8 @@ void Append(std::string* out, const T& v) {
 }
 
 std::string HeaderBytes(std::string_view id, std::uint32_t dim) {
-  std::string h(kMagic, sizeof(kMagic));
-  Append(&h, kFormatVersion);
+  std::string h(kCacheMagic, sizeof(kCacheMagic));
+  Append(&h, kCacheFormatVersion);
   Append(&h, dim);
   Append(&h, static_cast<std::uint32_t>(id.size()));
   h.append(id);
@@ -155,14 +155,15 @@ Status ReadLockedFile(int fd, const std::string& path, std::string* bytes) {
 // format version, another encoder, another dimension, or damage.
 std::string HeaderMismatchReason(const std::string& bytes, const std::string& id) {
   std::string why = "damaged or unknown header";
-  const std::size_t fixed = sizeof(kMagic) + 3 * sizeof(std::uint32_t);
-  if (bytes.size() < fixed || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) return why;
+  const std::size_t fixed = sizeof(kCacheMagic) + 3 * sizeof(std::uint32_t);
+  if (bytes.size() < fixed || std::memcmp(bytes.data(), kCacheMagic, sizeof(kCacheMagic)) != 0)
+    return why;
   std::uint32_t version = 0, dim = 0, id_len = 0;
   std::memcpy(&version, bytes.data() + 8, 4);
   std::memcpy(&dim, bytes.data() + 12, 4);
   std::memcpy(&id_len, bytes.data() + 16, 4);
   const std::size_t full = fixed + id_len + sizeof(std::uint64_t);
-  if (version != kFormatVersion) {
+  if (version != kCacheFormatVersion) {
     why = "format version " + std::to_string(version);
   } else if (id_len <= kMaxIdBytes && bytes.size() >= full) {
     std::uint64_t sum = 0;

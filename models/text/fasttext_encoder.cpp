@@ -26,12 +26,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kIdHexDigits = 12;
+constexpr std::size_t kFasttextIdHexDigits = 12;
 
 // fastText 0.9.x file header (fasttext.cc: FASTTEXT_FILEFORMAT_MAGIC_INT32,
 // FASTTEXT_VERSION). Version 11 files have the same layout for unsupervised
 // models.
-constexpr std::int32_t kMagic = 793712314;
+constexpr std::int32_t kFasttextMagic = 793712314;
 constexpr std::int32_t kMinVersion = 11;
 constexpr std::int32_t kMaxVersion = 12;
 // Args::save: 12 x int32 (dim, ws, epoch, minCount, neg, wordNgrams, loss,
@@ -93,7 +93,7 @@ struct FasttextArgsFields {
 // signModel: the magic number and a supported file-format version.
 Status CheckFasttextSignature(ByteCursor& c, std::size_t total) {
   std::int32_t magic = 0, version = 0;
-  if (!c.Read(&magic) || magic != kMagic)
+  if (!c.Read(&magic) || magic != kFasttextMagic)
     return UnusableModel("bad magic number (not a fastText .bin, or a pre-0.9 model)");
   if (!c.Read(&version)) return TruncatedModel(c, total, "header");
   if (version < kMinVersion || version > kMaxVersion)
@@ -450,7 +450,7 @@ Result<std::unique_ptr<FasttextEncoder>> FasttextEncoder::FromBytes(std::string 
   impl->dim = static_cast<std::size_t>(impl->model.getDimension());
   impl->vocabulary_size = static_cast<std::size_t>(impl->model.getDictionary()->nwords());
   impl->sha256 = Sha256Hex(bytes);
-  impl->id = "fasttext/v1/" + impl->sha256.substr(0, kIdHexDigits);
+  impl->id = "fasttext/v1/" + impl->sha256.substr(0, kFasttextIdHexDigits);
   return std::unique_ptr<FasttextEncoder>(new FasttextEncoder(std::move(impl)));
 }
 

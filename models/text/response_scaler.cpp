@@ -6,7 +6,7 @@
 
 namespace screener {
 namespace {
-constexpr std::string_view kMagic = "SCRSCAL1";
+constexpr std::string_view kScalerMagic = "SCRSCAL1";
 }
 
 ResponseScaler ResponseScaler::Fit(const std::vector<float>& data, std::size_t dim) {
@@ -34,14 +34,14 @@ void ResponseScaler::Apply(float* v) const {
 }
 
 std::string ResponseScaler::Serialize() const {
-  binary_io::Writer w(kMagic);
+  binary_io::Writer w(kScalerMagic);
   w.Array(mean_);
   w.Array(sd_);
   return w.Take();
 }
 
 Result<ResponseScaler> ResponseScaler::Deserialize(std::string_view bytes) {
-  binary_io::Reader r(bytes, kMagic);
+  binary_io::Reader r(bytes, kScalerMagic);
   ResponseScaler s;
   if (!r.ok() || !r.Array(&s.mean_) || !r.Array(&s.sd_) || !r.at_end() ||
       s.mean_.size() != s.sd_.size())

@@ -16,7 +16,8 @@ void TokenizeWords(std::string_view text, std::vector<std::string>* out) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c >= 'A' && c <= 'Z') {
       cur.push_back(static_cast<char>(c - 'A' + 'a'));
-    } else if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9')) {
+    } else if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9')) {  // NOLINT(bugprone-branch-clone)
+      // (the same body as the c >= 0x80 branch below, which must follow the U+2019 one)
       cur.push_back(static_cast<char>(c));
     } else if (c == '\'') {
       cur.push_back('\'');

@@ -29,6 +29,8 @@ const LexicalEncoder& Encoder() {
 // Participant answers of the kind the interviews produce: fillers, repeats,
 // contractions, a few wildcard and -ed matches, ~25 tokens each.
 const std::vector<std::string>& Answers() {
+  // Each answer spans two literals.
+  // NOLINTBEGIN(bugprone-suspicious-missing-comma)
   static const std::vector<std::string> answers = {
       "well i went to the, uh, the store with my daughter on tuesday and we got some things "
       "for the garden you know, nothing special",
@@ -47,6 +49,7 @@ const std::vector<std::string>& Answers() {
       "uh let me think, the the picture shows a boy on a stool reaching for the cookie jar and "
       "his mother is washing dishes",
   };
+  // NOLINTEND(bugprone-suspicious-missing-comma)
   return answers;
 }
 
@@ -92,7 +95,7 @@ BENCHMARK(BM_LexicalEncodeBatch);
 void BM_LexicalEncodeLarge(benchmark::State& state) {
   const auto& enc = Encoder();
   std::string big;
-  for (std::size_t i = 0; big.size() < 100 * 1024; ++i)
+  for (std::size_t i = 0; big.size() < std::size_t{100} * 1024; ++i)
     big += Answers()[i % Answers().size()] + " " + std::to_string(i) + ". ";
   std::vector<float> out(enc.dim());
   for (auto _ : state) {

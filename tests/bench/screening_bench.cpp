@@ -53,7 +53,7 @@ void NextQuestionTurn(benchmark::State& state, const char* policy) {
   so.max_turns = bundle.environment.max_turns;
   std::vector<float> answer(bundle.encoder->dim());
   std::int64_t turns = 0;
-  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
+  for (auto _ : state) {
     state.PauseTiming();
     auto session = ScreeningSession::Start(bundle, f.catalogue, so);
     if (!session.ok()) std::abort();

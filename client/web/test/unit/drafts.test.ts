@@ -1,6 +1,12 @@
 import assert from "node:assert/strict";
+import { webcrypto } from "node:crypto";
 import { test } from "node:test";
 import { clinicianKey, DraftStore } from "../../src/drafts.js";
+
+// Browsers and Node >= 19 have Web Crypto as the global `crypto`; Node 18
+// (Debian 12's nodejs) has it only as node:crypto's webcrypto (found by
+// scripts/fresh-machine-check).
+if (!("crypto" in globalThis)) Object.defineProperty(globalThis, "crypto", { value: webcrypto });
 
 class MemoryStorage {
   readonly map = new Map<string, string>();

@@ -120,7 +120,7 @@ constexpr const char* kEmbeddedCatalogue = R"json({
 // ---------------------------------------------------------------------------
 using testing::TempDir;  // tests/unit/test_paths.h
 
-const QuestionCatalogue& Shipped() {
+const QuestionCatalogue& CohortCatalogue() {
   static const QuestionCatalogue cat = [] {
     auto c = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
     if (!c.ok()) {
@@ -236,8 +236,8 @@ double Mattr(const std::vector<std::string>& words, std::size_t window) {
 TEST(SyntheticCohort, SameSeedGivesByteIdenticalFiles) {
   TempDir a, b;
   SynthOptions o;
-  auto s1 = WriteSyntheticCohort(Shipped(), o, a.path() + "/cohort");
-  auto s2 = WriteSyntheticCohort(Shipped(), o, b.path() + "/cohort");
+  auto s1 = WriteSyntheticCohort(CohortCatalogue(), o, a.path() + "/cohort");
+  auto s2 = WriteSyntheticCohort(CohortCatalogue(), o, b.path() + "/cohort");
   ASSERT_TRUE(s1.ok()) << s1.status().ToString();
   ASSERT_TRUE(s2.ok()) << s2.status().ToString();
   for (const char* f : {"transcripts.jsonl", "labels.csv", "truth.json"}) {
@@ -246,7 +246,7 @@ TEST(SyntheticCohort, SameSeedGivesByteIdenticalFiles) {
     EXPECT_EQ(x, ReadAll(b.path() + "/cohort/" + f)) << f;
   }
   // The streamed lines are exactly the file.
-  Cohort c = Generate(Shipped(), o);
+  Cohort c = Generate(CohortCatalogue(), o);
   EXPECT_EQ(c.jsonl, ReadAll(a.path() + "/cohort/transcripts.jsonl"));
   EXPECT_EQ(FormatLabels(c.labels), ReadAll(a.path() + "/cohort/labels.csv"));
   EXPECT_EQ(c.truth, ReadAll(a.path() + "/cohort/truth.json"));
@@ -254,9 +254,9 @@ TEST(SyntheticCohort, SameSeedGivesByteIdenticalFiles) {
 
 TEST(SyntheticCohort, DifferentSeedsDiffer) {
   SynthOptions o;
-  Cohort a = Generate(Shipped(), o);
+  Cohort a = Generate(CohortCatalogue(), o);
   o.seed += 1;
-  Cohort b = Generate(Shipped(), o);
+  Cohort b = Generate(CohortCatalogue(), o);
   EXPECT_NE(a.jsonl, b.jsonl);
   EXPECT_NE(a.labels, b.labels);  // MCI assigned to other shuffled indices
 }
@@ -272,11 +272,11 @@ TEST(SyntheticCohort, GoldenHashOfEmbeddedCatalogueCohort) {
 
 TEST(SyntheticCohort, GoldenHashOfShippedDefaultCohort) {
   ASSERT_EQ(kSyntheticCohortVersion, kGoldenVersion);
-  if (Shipped().content_hash() != kGoldenShippedCatalogue)
-    GTEST_SKIP() << "schema/questions.json changed (sha256 " << Shipped().content_hash()
+  if (CohortCatalogue().content_hash() != kGoldenShippedCatalogue)
+    GTEST_SKIP() << "schema/questions.json changed (sha256 " << CohortCatalogue().content_hash()
                  << "); record its hash and the default cohort's hash "
-                 << Sha256Hex(Generate(Shipped(), SynthOptions()).jsonl) << " in this test";
-  Cohort c = Generate(Shipped(), SynthOptions());
+                 << Sha256Hex(Generate(CohortCatalogue(), SynthOptions()).jsonl) << " in this test";
+  Cohort c = Generate(CohortCatalogue(), SynthOptions());
   EXPECT_EQ(Sha256Hex(c.jsonl), kGoldenShipped);
 }
 
@@ -284,7 +284,7 @@ TEST(SyntheticCohort, GoldenHashOfShippedDefaultCohort) {
 // Shape of the default cohort
 // ---------------------------------------------------------------------------
 TEST(SyntheticCohort, DefaultCountsMirrorTheTrial) {
-  Cohort c = Generate(Shipped(), SynthOptions());
+  Cohort c = Generate(CohortCatalogue(), SynthOptions());
   EXPECT_EQ(c.summary.participants, 41);
   EXPECT_EQ(c.summary.mci, 14);
   EXPECT_EQ(c.summary.nl, 27);
@@ -319,7 +319,7 @@ TEST(SyntheticCohort, TurnsPerConversationHaveTheTrialsShapeAndALongTail) {
   SynthOptions o;
   o.participants = 300;
   o.seed = 7;
-  Cohort c = Generate(Shipped(), o);
+  Cohort c = Generate(CohortCatalogue(), o);
   std::vector<double> turns;
   for (const auto& [id, lines] : ByConversation(c.lines)) {
     int q = 0;
@@ -341,7 +341,7 @@ TEST(SyntheticCohort, TurnsPerConversationHaveTheTrialsShapeAndALongTail) {
 TEST(SyntheticCohort, ConversationsAlternateAndRunFromGreetingToGoodbye) {
   SynthOptions o;
   o.with_question_ids = true;
-  const QuestionCatalogue& cat = Shipped();
+  const QuestionCatalogue& cat = CohortCatalogue();
   Cohort c = Generate(cat, o);
   std::int64_t questions = 0;
   for (const auto& [id, lines] : ByConversation(c.lines)) {
@@ -364,20 +364,20 @@ TEST(SyntheticCohort, ConversationsAlternateAndRunFromGreetingToGoodbye) {
 }
 
 TEST(SyntheticCohort, NoQuestionIdsUnlessRequested) {
-  Cohort plain = Generate(Shipped(), SynthOptions());
+  Cohort plain = Generate(CohortCatalogue(), SynthOptions());
   for (const auto& l : plain.lines) EXPECT_TRUE(l.question_id.empty()) << l.text;
   EXPECT_EQ(plain.jsonl.find("question_id"), std::string::npos);
 
   SynthOptions o;
   o.with_question_ids = true;
-  Cohort ids = Generate(Shipped(), o);
+  Cohort ids = Generate(CohortCatalogue(), o);
   std::set<std::string> used;
   for (const auto& l : ids.lines) {
     if (l.speaker == Speaker::kParticipant) {
       EXPECT_TRUE(l.question_id.empty());
       continue;
     }
-    EXPECT_TRUE(Shipped().IndexOf(l.question_id).has_value()) << l.question_id;
+    EXPECT_TRUE(CohortCatalogue().IndexOf(l.question_id).has_value()) << l.question_id;
     used.insert(l.question_id);
   }
   EXPECT_GT(used.size(), 60u);  // a natural flow covers most of the catalogue
@@ -390,7 +390,7 @@ TEST(SyntheticCohort, NoQuestionIdsUnlessRequested) {
 TEST(SyntheticCohort, InterviewerLinesAreSurfaceFormsWithSlotsFilled) {
   SynthOptions o;
   o.with_question_ids = true;
-  Cohort c = Generate(Shipped(), o);
+  Cohort c = Generate(CohortCatalogue(), o);
   std::set<std::string> texts;
   int canonical = 0, interviewer = 0;
   for (const auto& l : c.lines) {
@@ -398,7 +398,7 @@ TEST(SyntheticCohort, InterviewerLinesAreSurfaceFormsWithSlotsFilled) {
     ++interviewer;
     EXPECT_EQ(l.text.find('<'), std::string::npos) << l.text;
     EXPECT_EQ(l.text.find('>'), std::string::npos) << l.text;
-    const Question& q = Shipped().question(*Shipped().IndexOf(l.question_id));
+    const Question& q = CohortCatalogue().question(*CohortCatalogue().IndexOf(l.question_id));
     canonical += l.text == q.text;
     texts.insert(l.text);
   }
@@ -411,7 +411,7 @@ TEST(SyntheticCohort, InterviewerLinesAreSurfaceFormsWithSlotsFilled) {
 TEST(SyntheticCohort, AnswersAreLowerCaseSpeechOfPlausibleLength) {
   SynthOptions o;
   o.participants = 100;
-  Cohort c = Generate(Shipped(), o);
+  Cohort c = Generate(CohortCatalogue(), o);
   double words = 0;
   int answers = 0;
   for (const auto& l : c.lines) {
@@ -449,12 +449,12 @@ TEST(SyntheticCohort, TruthRecordsOptionsTraitsAndLabels) {
   o.seed = 99;
   o.participants = 12;
   o.mci_fraction = 0.5;
-  Cohort c = Generate(Shipped(), o);
+  Cohort c = Generate(CohortCatalogue(), o);
   const auto truth = nlohmann::json::parse(c.truth);
   EXPECT_EQ(truth["generator_version"], kSyntheticCohortVersion);
   EXPECT_EQ(truth["options"]["seed"], 99u);
   EXPECT_EQ(truth["options"]["participants"], 12);
-  EXPECT_EQ(truth["catalogue_sha256"], Shipped().content_hash());
+  EXPECT_EQ(truth["catalogue_sha256"], CohortCatalogue().content_hash());
   ASSERT_EQ(truth["participants"].size(), 12u);
   int mci = 0;
   for (const auto& p : truth["participants"]) {
@@ -481,7 +481,7 @@ TEST(SyntheticCohort, WritesParseableCorpusFiles) {
   SynthOptions o;
   o.participants = 5;
   const std::string out = dir.path() + "/a/b";  // created with parents
-  auto s = WriteSyntheticCohort(Shipped(), o, out);
+  auto s = WriteSyntheticCohort(CohortCatalogue(), o, out);
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   const std::string jsonl = ReadAll(out + "/transcripts.jsonl");
   std::size_t pos = 0, n = 0;
@@ -513,7 +513,7 @@ TEST(SyntheticCohortOptions, RejectsBadParticipantCounts) {
   for (int n : {0, -1, -1000}) {
     SynthOptions o;
     o.participants = n;
-    auto s = GenerateCohort(Shipped(), o, nullptr, nullptr, nullptr);
+    auto s = GenerateCohort(CohortCatalogue(), o, nullptr, nullptr, nullptr);
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
     EXPECT_THAT(s.status().message(), HasSubstr("participants must be >= 1"));
@@ -525,7 +525,7 @@ TEST(SyntheticCohortOptions, RejectsBadMciFractions) {
                    std::numeric_limits<double>::infinity()}) {
     SynthOptions o;
     o.mci_fraction = f;
-    auto s = GenerateCohort(Shipped(), o, nullptr, nullptr, nullptr);
+    auto s = GenerateCohort(CohortCatalogue(), o, nullptr, nullptr, nullptr);
     ASSERT_FALSE(s.ok()) << f;
     EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
     EXPECT_THAT(s.status().message(), HasSubstr("mci_fraction must be in [0, 1]"));
@@ -536,7 +536,7 @@ TEST(SyntheticCohortOptions, InvalidOptionsWriteNothing) {
   TempDir dir;
   SynthOptions o;
   o.participants = 0;
-  auto s = WriteSyntheticCohort(Shipped(), o, dir.path() + "/never");
+  auto s = WriteSyntheticCohort(CohortCatalogue(), o, dir.path() + "/never");
   EXPECT_FALSE(s.ok());
   EXPECT_FALSE(std::filesystem::exists(dir.path() + "/never"));
 }
@@ -545,15 +545,15 @@ TEST(SyntheticCohortOptions, ExtremeFractionsAndSingleParticipant) {
   SynthOptions o;
   o.participants = 10;
   o.mci_fraction = 0.0;
-  Cohort none = Generate(Shipped(), o);
+  Cohort none = Generate(CohortCatalogue(), o);
   EXPECT_EQ(none.summary.mci, 0);
   o.mci_fraction = 1.0;
-  Cohort all = Generate(Shipped(), o);
+  Cohort all = Generate(CohortCatalogue(), o);
   EXPECT_EQ(all.summary.mci, 10);
   for (const auto& [id, label] : all.labels) EXPECT_EQ(label, Label::kMCI);
   o.participants = 1;
   o.mci_fraction = 0.4;  // round(0.4) = 0
-  Cohort one = Generate(Shipped(), o);
+  Cohort one = Generate(CohortCatalogue(), o);
   EXPECT_EQ(one.summary.participants, 1);
   EXPECT_EQ(one.summary.mci, 0);
   EXPECT_EQ(one.labels.begin()->first, "S001");
@@ -561,7 +561,8 @@ TEST(SyntheticCohortOptions, ExtremeFractionsAndSingleParticipant) {
   o.mci_fraction = 0.5;
   std::string last;
   auto r = GenerateCohort(
-      Shipped(), o, [&](const TranscriptLine& l) { last = l.participant; }, nullptr, nullptr);
+      CohortCatalogue(), o, [&](const TranscriptLine& l) { last = l.participant; }, nullptr,
+      nullptr);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->mci, 500);
   EXPECT_EQ(last, "S1000");
@@ -585,7 +586,7 @@ class SyntheticCohortMarkers : public ::testing::Test {
     o.participants = 300;
     o.seed = 424242;
     o.with_question_ids = true;
-    cohort_ = new Cohort(Generate(Shipped(), o));
+    cohort_ = new Cohort(Generate(CohortCatalogue(), o));
     Compute();
   }
   static void TearDownTestSuite() {

@@ -15,7 +15,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const QuestionCatalogue& Shipped() {
+const QuestionCatalogue& PanelCatalogue() {
   static const QuestionCatalogue cat = [] {
     auto c = QuestionCatalogue::Load(testing::SourcePath("schema/questions.json"));
     EXPECT_TRUE(c.ok()) << c.status().ToString();
@@ -42,7 +42,7 @@ std::vector<std::string> Words(const std::string& text) {
 SyntheticPanel MustFresh(std::uint64_t seed, int count, double fraction = 14.0 / 41.0) {
   SynthOptions o;
   o.mci_fraction = fraction;
-  auto p = SyntheticPanel::Fresh(Shipped(), o, seed, count);
+  auto p = SyntheticPanel::Fresh(PanelCatalogue(), o, seed, count);
   EXPECT_TRUE(p.ok()) << p.status().ToString();
   return std::move(p).value();
 }
@@ -50,8 +50,8 @@ SyntheticPanel MustFresh(std::uint64_t seed, int count, double fraction = 14.0 /
 TEST(SyntheticPanel, CohortPanelHasTheCohortsIdsAndLabels) {
   SynthOptions o;
   std::map<std::string, Label> labels;
-  ASSERT_TRUE(GenerateCohort(Shipped(), o, {}, &labels, nullptr).ok());
-  auto panel = SyntheticPanel::FromCohort(Shipped(), o);
+  ASSERT_TRUE(GenerateCohort(PanelCatalogue(), o, {}, &labels, nullptr).ok());
+  auto panel = SyntheticPanel::FromCohort(PanelCatalogue(), o);
   ASSERT_TRUE(panel.ok()) << panel.status().ToString();
   ASSERT_EQ(panel->ids().size(), labels.size());
   for (const auto& id : panel->ids()) EXPECT_EQ(*panel->LabelOf(id), labels.at(id)) << id;
@@ -59,8 +59,8 @@ TEST(SyntheticPanel, CohortPanelHasTheCohortsIdsAndLabels) {
 
 TEST(SyntheticPanel, AnswersAreDeterministicPerParticipantQuestionAndTurn) {
   SynthOptions o;
-  auto a = SyntheticPanel::FromCohort(Shipped(), o);
-  auto b = SyntheticPanel::FromCohort(Shipped(), o);
+  auto a = SyntheticPanel::FromCohort(PanelCatalogue(), o);
+  auto b = SyntheticPanel::FromCohort(PanelCatalogue(), o);
   ASSERT_TRUE(a.ok() && b.ok());
   // Asking other questions first (another policy) does not change an answer.
   (void)b->Answer("S002", "pets.have_pets", 3);
@@ -86,7 +86,7 @@ TEST(SyntheticPanel, AnswersLookLikeTheCorpusAnswersToTheQuestion) {
   std::map<std::string, std::set<std::string>> vocab;  // question -> words of its corpus answers
   std::string asked;
   ASSERT_TRUE(GenerateCohort(
-                  Shipped(), o,
+                  PanelCatalogue(), o,
                   [&](const TranscriptLine& l) {
                     if (l.speaker == Speaker::kInterviewer) asked = l.question_id;
                     if (l.speaker == Speaker::kParticipant)
@@ -155,10 +155,11 @@ TEST(SyntheticPanel, BadRequestsFailClearly) {
   EXPECT_EQ(panel.Answer("F001", "pets.have_pets", -1).status().code(),
             StatusCode::kInvalidArgument);
   SynthOptions o;
-  EXPECT_EQ(SyntheticPanel::Fresh(Shipped(), o, 1, 0).status().code(),
+  EXPECT_EQ(SyntheticPanel::Fresh(PanelCatalogue(), o, 1, 0).status().code(),
             StatusCode::kInvalidArgument);
   o.mci_fraction = 2.0;
-  EXPECT_EQ(SyntheticPanel::FromCohort(Shipped(), o).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(SyntheticPanel::FromCohort(PanelCatalogue(), o).status().code(),
+            StatusCode::kInvalidArgument);
 }
 
 }  // namespace

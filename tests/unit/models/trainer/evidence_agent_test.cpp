@@ -20,7 +20,7 @@ AnswerModel::Parameters OneSignal(std::size_t n, std::size_t signal) {
   return testing::OneSignalParameters(n, signal, 1.5, 0.1);
 }
 
-EvidenceAgentOptions Small() {
+EvidenceAgentOptions SmallAgent() {
   EvidenceAgentOptions o = *EvidenceAgentProfile("quick");
   o.episodes = 60;
   o.demonstrations = 40;
@@ -40,23 +40,23 @@ class EvidenceAgentTest : public ::testing::Test {
 
 TEST_F(EvidenceAgentTest, SameSeedSameAgentAndItAsksTheInformativeQuestionFirst) {
   EvidenceAgentReport report;
-  auto a = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, Small(), 7, &report);
-  auto b = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, Small(), 7, nullptr);
+  auto a = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, SmallAgent(), 7, &report);
+  auto b = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, SmallAgent(), 7, nullptr);
   ASSERT_TRUE(a.ok() && b.ok()) << a.status().ToString();
   EXPECT_EQ(a->Serialize(), b->Serialize());
   EXPECT_EQ(report.episodes, 60);
   EXPECT_GT(report.updates, 300u);
-  auto state = EvidenceState::Create(cat_, &model_, Small().budget);
+  auto state = EvidenceState::Create(cat_, &model_, SmallAgent().budget);
   ASSERT_TRUE(state.ok());
   state->Record(greeting_, 0.0);
   EXPECT_EQ(a->Greedy(state->Features().data(), state->Mask().data()), signal_);
-  auto c = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, Small(), 8, nullptr);
+  auto c = TrainEvidenceAgent(model_, respondents_, cat_, greeting_, 0.5, SmallAgent(), 8, nullptr);
   ASSERT_TRUE(c.ok());
   EXPECT_NE(a->Serialize(), c->Serialize());
 }
 
 TEST_F(EvidenceAgentTest, RefusesMissingOrMismatchedRespondents) {
-  const EvidenceAgentOptions o = Small();
+  const EvidenceAgentOptions o = SmallAgent();
   EXPECT_EQ(TrainEvidenceAgent(model_, {}, cat_, greeting_, 0.5, o, 1, nullptr).status().code(),
             StatusCode::kInvalidArgument);
   const std::vector<AnswerModel::Parameters> other = {OneSignal(4, 1)};

@@ -33,7 +33,7 @@ struct KnownMapping {
   }
 };
 
-UserSimulatorOptions Small() {
+UserSimulatorOptions SmallSimulator() {
   UserSimulatorOptions o;
   o.hidden = 64;
   o.max_epochs = 400;
@@ -44,7 +44,7 @@ UserSimulatorOptions Small() {
 
 TEST(UserSimulator, LearnsAKnownMapping) {
   KnownMapping data(8, 0.1, 7);
-  auto sim = TrainUserSimulator(data.questions, data.targets, data.d, data.c, Small(), 1);
+  auto sim = TrainUserSimulator(data.questions, data.targets, data.d, data.c, SmallSimulator(), 1);
   ASSERT_TRUE(sim.ok()) << sim.status().ToString();
   // Prediction error against the true means, relative to their variance (1).
   double se = 0;
@@ -62,7 +62,7 @@ TEST(UserSimulator, LearnsAKnownMapping) {
 
 TEST(UserSimulator, SameSeedSameWeightsOtherSeedOther) {
   KnownMapping data(3, 0.3, 9);
-  UserSimulatorOptions o = Small();
+  UserSimulatorOptions o = SmallSimulator();
   o.max_epochs = 30;
   auto a = TrainUserSimulator(data.questions, data.targets, data.d, data.c, o, 5);
   auto b = TrainUserSimulator(data.questions, data.targets, data.d, data.c, o, 5);
@@ -75,7 +75,7 @@ TEST(UserSimulator, SameSeedSameWeightsOtherSeedOther) {
 
 TEST(UserSimulator, SerializeRoundTripsAndRejectsDamage) {
   KnownMapping data(2, 0.3, 11);
-  UserSimulatorOptions o = Small();
+  UserSimulatorOptions o = SmallSimulator();
   o.max_epochs = 5;
   auto sim = TrainUserSimulator(data.questions, data.targets, data.d, data.c, o, 3);
   ASSERT_TRUE(sim.ok());
@@ -95,7 +95,7 @@ TEST(UserSimulator, SerializeRoundTripsAndRejectsDamage) {
 }
 
 TEST(UserSimulator, BadInputIsRefusedWithAReason) {
-  UserSimulatorOptions o = Small();
+  UserSimulatorOptions o = SmallSimulator();
   EXPECT_THAT(TrainUserSimulator({}, {}, 5, 2, o, 1).status().message(), HasSubstr("no turns"));
   EXPECT_THAT(TrainUserSimulator({0, 1}, {1, 2, 3}, 5, 2, o, 1).status().message(),
               HasSubstr("3 target values for 2 turns"));

@@ -19,7 +19,7 @@ namespace {
 
 using screener::testing::TempDir;
 
-std::unique_ptr<Store> MustOpen(const std::string& path) {
+std::unique_ptr<Store> MustOpenForBackup(const std::string& path) {
   StoreOptions o;
   o.synchronous_full = false;
   Result<std::unique_ptr<Store>> r = Store::Open(path, o);
@@ -59,7 +59,7 @@ std::int64_t NewToken(Store& store) {
 TEST(BackupTest, BackupUnderWritesHoldsEveryTurnAcknowledgedBeforeIt) {
   TempDir dir;
   const std::string db = dir.File("live.db");
-  std::unique_ptr<Store> store = MustOpen(db);
+  std::unique_ptr<Store> store = MustOpenForBackup(db);
   ASSERT_NE(store, nullptr);
   ASSERT_TRUE(store->CreateSession(Session("s", NewToken(*store))).ok());
   std::atomic<int> acknowledged{0};
@@ -87,7 +87,7 @@ TEST(BackupTest, BackupUnderWritesHoldsEveryTurnAcknowledgedBeforeIt) {
   // One self-contained file: nothing of it waits in a -wal beside it.
   EXPECT_FALSE(std::filesystem::exists(dir.File("copy.db-wal")));
 
-  std::unique_ptr<Store> copy = MustOpen(dir.File("copy.db"));
+  std::unique_ptr<Store> copy = MustOpenForBackup(dir.File("copy.db"));
   ASSERT_NE(copy, nullptr);
   auto turns = copy->GetTurns("s");
   ASSERT_TRUE(turns.ok());
@@ -102,7 +102,7 @@ TEST(BackupTest, BackupUnderWritesHoldsEveryTurnAcknowledgedBeforeIt) {
 TEST(BackupTest, RefusesToReplaceAFileWithoutForceAndCopiesNothingAbsent) {
   TempDir dir;
   const std::string db = dir.File("live.db");
-  ASSERT_NE(MustOpen(db), nullptr);
+  ASSERT_NE(MustOpenForBackup(db), nullptr);
   { std::ofstream(dir.File("taken")) << "keep me"; }
   Result<BackupReport> r = BackupDatabase(db, dir.File("taken"), false);
   EXPECT_EQ(r.status().code(), StatusCode::kAlreadyExists);
@@ -124,7 +124,7 @@ TEST(BackupTest, RestoreReplacesTheStoreAndIsRefusedWhileServed) {
   const std::string db = dir.File("live.db");
   const std::string backup = dir.File("backup.db");
   {
-    std::unique_ptr<Store> store = MustOpen(db);
+    std::unique_ptr<Store> store = MustOpenForBackup(db);
     ASSERT_TRUE(store->CreateSession(Session("kept", NewToken(*store))).ok());
     ASSERT_TRUE(store->AppendTurn(Turn("kept", 1)).ok());
     ASSERT_TRUE(BackupDatabase(db, backup, false).ok());
@@ -140,7 +140,7 @@ TEST(BackupTest, RestoreReplacesTheStoreAndIsRefusedWhileServed) {
   EXPECT_EQ(RestoreDatabase(backup, db, false).status().code(), StatusCode::kAlreadyExists);
   Result<BackupReport> restored = RestoreDatabase(backup, db, true);
   ASSERT_TRUE(restored.ok()) << restored.status().ToString();
-  std::unique_ptr<Store> store = MustOpen(db);
+  std::unique_ptr<Store> store = MustOpenForBackup(db);
   ASSERT_NE(store, nullptr);
   EXPECT_TRUE(store->GetSession("kept")->has_value());
   EXPECT_EQ(store->GetTurns("kept")->size(), 1u);
@@ -152,14 +152,14 @@ TEST(BackupTest, RestoreRefusesADamagedBackupAndLeavesTheStoreAsItWas) {
   TempDir dir;
   const std::string db = dir.File("live.db");
   {
-    std::unique_ptr<Store> store = MustOpen(db);
+    std::unique_ptr<Store> store = MustOpenForBackup(db);
     ASSERT_TRUE(store->CreateSession(Session("s", NewToken(*store))).ok());
   }
   { std::ofstream(dir.File("junk.db")) << "this is not a database, it is long enough to read"; }
   Result<BackupReport> r = RestoreDatabase(dir.File("junk.db"), db, true);
   EXPECT_EQ(r.status().code(), StatusCode::kCorruption) << r.status().ToString();
   EXPECT_NE(r.status().message().find("junk.db"), std::string::npos);
-  std::unique_ptr<Store> store = MustOpen(db);
+  std::unique_ptr<Store> store = MustOpenForBackup(db);
   EXPECT_TRUE(store->GetSession("s")->has_value());
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
