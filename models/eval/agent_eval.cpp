@@ -53,7 +53,7 @@ struct RowKey {
   bool operator<(const RowKey& o) const { return std::tie(policy, k) < std::tie(o.policy, o.k); }
 };
 
-struct SplitOutput {
+struct AgentSplitOutput {
   std::map<RowKey, BinaryMetrics> metrics;
   std::vector<std::vector<std::size_t>> episodes;  // agent T=max, per test participant
   int goodbye_early = 0;
@@ -89,7 +89,7 @@ struct SplitContext {
   std::uint64_t seed;
   const MciScorer* scorer;
   std::vector<int> test_y;
-  SplitOutput* out;
+  AgentSplitOutput* out;
 
   void Record(const std::string& policy, int k, const std::vector<double>& p) const {
     out->metrics[{policy, k}] = ComputeMetrics(p, test_y);
@@ -208,7 +208,7 @@ void RunPiReal(const SplitContext& cx, DialogueEnvironment* env, const QPolicy& 
 
 // Keeps the T = max agent's test episodes for the policy summary.
 void RecordMaxEpisode(const SplitContext& cx, std::size_t p, int budget, EpisodeTrace* tr) {
-  SplitOutput& out = *cx.out;
+  AgentSplitOutput& out = *cx.out;
   if (tr->said_goodbye && static_cast<int>(tr->questions.size()) < budget) ++out.goodbye_early;
   for (std::size_t q : tr->questions) {
     ++out.asked;
@@ -311,8 +311,8 @@ void RunRankedOrder(const SplitContext& cx, DialogueEnvironment* env) {
   cx.RecordAtEveryK("ranked", hist);
 }
 
-Result<SplitOutput> RunSplit(const Shared& sh, const Split& split, std::size_t split_index) {
-  SplitOutput out;
+Result<AgentSplitOutput> RunSplit(const Shared& sh, const Split& split, std::size_t split_index) {
+  AgentSplitOutput out;
   const std::uint64_t split_seed = DeriveSeed(sh.options->splits.seed, split_index);
   SCREENER_ASSIGN_OR_RETURN(MciScorer scorer, FitSplitScorer(sh, split, split_seed));
   const SplitContext cx{
@@ -338,7 +338,7 @@ Status ValidateEvaluationOptions(const EvaluationOptions& options) {
   return RequireLinearClassifier(po.classifier);
 }
 
-using ProgressFn = std::function<void(const std::string&, int, int)>;
+using StageProgressFn = std::function<void(const std::string&, int, int)>;
 
 std::vector<int> AllLabels(const EncodedCorpus& corpus) {
   std::vector<std::size_t> all(corpus.participants.size());
@@ -450,7 +450,7 @@ SimulatorEvaluation SummariseSimulatorEvaluation(std::vector<SimulatorEvalPartic
 Result<SimulatorEvaluation> EvaluateSimulators(const EncodedCorpus& corpus,
                                                const QuestionCatalogue& catalogue,
                                                const AgentPipelineOptions& po,
-                                               const ProgressFn& progress) {
+                                               const StageProgressFn& progress) {
   auto all_but_last = [&](std::size_t p) {
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i + 1 < corpus.participants[p].conversations.size(); ++i)
@@ -516,16 +516,16 @@ std::vector<SimulatorFit> SimulatorFits(const EncodedCorpus& corpus,
 }
 
 // Stage 3: every split on options.pipeline.threads workers.
-Result<std::vector<SplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
-                                              const ProgressFn& progress) {
-  return RunSplitsInParallel<SplitOutput>(
+Result<std::vector<AgentSplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
+                                              const StageProgressFn& progress) {
+  return RunSplitsInParallel<AgentSplitOutput>(
       splits.size(), sh.options->pipeline.threads,
       [&](std::size_t s) { return RunSplit(sh, splits[s], s); },
       [&](int done, int total) { progress("splits", done, total); });
 }
 
 // Stage 4a: the rows, mean and sd over splits, in policy order.
-std::vector<EvaluationRow> AggregateRows(const std::vector<SplitOutput>& outputs) {
+std::vector<EvaluationRow> AggregateRows(const std::vector<AgentSplitOutput>& outputs) {
   std::map<RowKey, std::vector<BinaryMetrics>> by_row;
   for (const auto& o : outputs)
     for (const auto& [key, m] : o.metrics) by_row[key].push_back(m);
@@ -549,7 +549,7 @@ std::vector<EvaluationRow> AggregateRows(const std::vector<SplitOutput>& outputs
 
 // The `limit` questions asked most often at turns from..to of the T = max
 // agent's test episodes.
-std::vector<QuestionCount> TopQuestions(const std::vector<SplitOutput>& outputs,
+std::vector<QuestionCount> TopQuestions(const std::vector<AgentSplitOutput>& outputs,
                                         const QuestionCatalogue& catalogue, int from, int to,
                                         std::size_t limit) {
   std::map<std::size_t, int> counts;
@@ -568,7 +568,7 @@ std::vector<QuestionCount> TopQuestions(const std::vector<SplitOutput>& outputs,
 }
 
 // Stage 4b: policy insight over every split's test episodes of the T = max agent.
-PolicySummary SummarisePolicy(const std::vector<SplitOutput>& outputs,
+PolicySummary SummarisePolicy(const std::vector<AgentSplitOutput>& outputs,
                               const QuestionCatalogue& catalogue, int max_k) {
   PolicySummary pol;
   const std::vector<std::pair<int, int>> windows = {{1, 5}, {6, 10}, {11, 15}, {16, 20}};
@@ -595,7 +595,7 @@ PolicySummary SummarisePolicy(const std::vector<SplitOutput>& outputs,
 }
 
 // Stage 4c: split 0's ranked order (top 10) and every agent's training.
-void AddRankingAndTraining(const std::vector<SplitOutput>& outputs,
+void AddRankingAndTraining(const std::vector<AgentSplitOutput>& outputs,
                            const QuestionCatalogue& catalogue, EvaluationResult* r) {
   const auto& r0 = outputs.front().ranked;
   for (std::size_t i = 0; i < std::min<std::size_t>(10, r0.size()); ++i)
@@ -621,7 +621,7 @@ Result<EvaluationResult> RunEvaluation(const Corpus& corpus_in, const QuestionCa
   const auto start = std::chrono::steady_clock::now();
   const AgentPipelineOptions& po = options.pipeline;
   SCREENER_RETURN_IF_ERROR(ValidateEvaluationOptions(options));
-  const ProgressFn progress = [&](const std::string& stage, int d, int t) {
+  const StageProgressFn progress = [&](const std::string& stage, int d, int t) {
     if (options.progress) options.progress(stage, d, t);
   };
   SCREENER_ASSIGN_OR_RETURN(std::size_t greeting, GreetingIndex(catalogue, po));
@@ -638,7 +638,7 @@ Result<EvaluationResult> RunEvaluation(const Corpus& corpus_in, const QuestionCa
                             TrainSimulators(corpus, catalogue.size(), po, nullptr,
                                             [&](int d, int t) { progress("simulators", d, t); }));
   const Shared sh = MakeShared(corpus, catalogue, options, greeting, sims);
-  SCREENER_ASSIGN_OR_RETURN(std::vector<SplitOutput> outputs, RunAllSplits(sh, splits, progress));
+  SCREENER_ASSIGN_OR_RETURN(std::vector<AgentSplitOutput> outputs, RunAllSplits(sh, splits, progress));
 
   EvaluationResult r = Provenance(corpus_in, catalogue, corpus, options, splits.size());
   r.rl_budgets = sh.budgets;

@@ -9,7 +9,7 @@ using json_fields::FieldError;
 using json_fields::Json;
 using json_fields::JsonNode;
 
-constexpr const char* kFormat = "screener-baselines";
+constexpr const char* kBaselinesFormat = "screener-baselines";
 
 Json MetricsJson(const BaselineMetrics& m) {
   Json j;
@@ -90,8 +90,8 @@ void ReadCorpusAndSplits(const JsonNode& d, BaselinesResult* r) {
         {ReadStrings(indices.Index(i).At("train")), ReadStrings(indices.Index(i).At("test"))});
 }
 
-BaselinesResult Read(const JsonNode& d) {
-  if (!d.Has("format") || d.At("format").value() != kFormat)
+BaselinesResult ReadBaselines(const JsonNode& d) {
+  if (!d.Has("format") || d.At("format").value() != kBaselinesFormat)
     throw FieldError{"not a baselines result: \"format\" is not \"screener-baselines\""};
   BaselinesResult r;
   r.seed = d.At("seed").Unsigned();
@@ -108,7 +108,7 @@ BaselinesResult Read(const JsonNode& d) {
 
 std::string BaselinesResult::ToJson() const {
   Json doc;
-  doc["format"] = kFormat;
+  doc["format"] = kBaselinesFormat;
   doc["version"] = 1;
   doc["seed"] = seed;
   doc["corpus"] = {{"transcripts_sha256", transcripts_sha256},
@@ -126,7 +126,7 @@ std::string BaselinesResult::ToJson() const {
 }
 
 Result<BaselinesResult> BaselinesResult::FromJson(const std::string& text) {
-  return json_fields::ReadDocument<BaselinesResult>(text, "baselines result", Read);
+  return json_fields::ReadDocument<BaselinesResult>(text, "baselines result", ReadBaselines);
 }
 
 }  // namespace screener

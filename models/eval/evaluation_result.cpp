@@ -9,7 +9,7 @@ using json_fields::FieldError;
 using json_fields::Json;
 using json_fields::JsonNode;
 
-constexpr const char* kFormat = "screener.evaluation/1";
+constexpr const char* kEvaluationFormat = "screener.evaluation/1";
 
 // ------------------------------------------------------------ writing
 Json StatJson(const MeanSdStat& s) { return {{"mean", s.mean}, {"sd", s.sd}}; }
@@ -235,9 +235,9 @@ void ReadProvenance(const JsonNode& d, EvaluationResult* e) {
   e->unlabelled_skipped = ReadInt(d.At("unlabelled_skipped"));
 }
 
-EvaluationResult Read(const JsonNode& d) {
+EvaluationResult ReadEvaluation(const JsonNode& d) {
   const std::string format = d.At("format").String();
-  if (format != kFormat) throw FieldError{"not an evaluation document (format \"" + format + "\")"};
+  if (format != kEvaluationFormat) throw FieldError{"not an evaluation document (format \"" + format + "\")"};
   EvaluationResult e;
   ReadProvenance(d, &e);
   e.simulator_evaluation = ReadSimulatorEvaluation(d.At("simulator_evaluation"));
@@ -257,7 +257,7 @@ EvaluationResult Read(const JsonNode& d) {
 
 std::string EvaluationResult::ToJson() const {
   Json doc;
-  doc["format"] = kFormat;
+  doc["format"] = kEvaluationFormat;
   doc["versions"] = Json::parse(versions_json);
   doc["corpus_sha256"] = corpus_sha256;
   doc["catalogue_sha256"] = catalogue_sha256;
@@ -283,7 +283,7 @@ std::string EvaluationResult::ToJson() const {
 }
 
 Result<EvaluationResult> EvaluationResult::FromJson(const std::string& text) {
-  return json_fields::ReadDocument<EvaluationResult>(text, "evaluation results", Read);
+  return json_fields::ReadDocument<EvaluationResult>(text, "evaluation results", ReadEvaluation);
 }
 
 }  // namespace screener

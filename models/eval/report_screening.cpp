@@ -13,7 +13,7 @@ using report_internal::HtmlEscape;
 using report_internal::kPalette;
 
 std::string F3(double v) { return Fmt("%.3f", v); }
-std::string Pct(double v) { return Fmt("%.0f%%", 100 * v); }
+std::string WholePct(double v) { return Fmt("%.0f%%", 100 * v); }
 
 const ScreeningRow* FindRow(const ScreeningEvaluation& e, const std::string& policy, int k) {
   for (const ScreeningRow& r : e.rows)
@@ -69,7 +69,7 @@ std::string SkillCell(const ScreeningRow& r) {
 }
 std::string EceCell(const ScreeningRow& r) { return F3(r.ece); }
 std::string OutlookCell(const ScreeningRow& r) {
-  return r.outlook_coverage < 0 ? "" : Pct(r.outlook_coverage);
+  return r.outlook_coverage < 0 ? "" : WholePct(r.outlook_coverage);
 }
 
 std::string PairedTable(const ScreeningEvaluation& e) {
@@ -85,7 +85,7 @@ std::string PairedTable(const ScreeningEvaluation& e) {
 std::string StopTable(const ScreeningEvaluation& e) {
   std::vector<std::vector<std::string>> rows;
   for (const StopOutcome& s : e.stops)
-    rows.push_back({s.policy, Pct(s.advised_share), Pct(s.advised_5_early_share),
+    rows.push_back({s.policy, WholePct(s.advised_share), WholePct(s.advised_5_early_share),
                     Fmt("%.1f", s.mean_questions), Fmt("%.1f", s.questions_saved),
                     F3(s.advised_accuracy_at_stop) + " / " + F3(s.advised_accuracy_at_budget),
                     F3(s.accuracy_with_stops) + " / " + F3(s.accuracy_at_budget),

@@ -35,7 +35,7 @@ std::optional<EvalProtocol> ParseProtocol(std::string_view name) {
 
 namespace {
 
-using ProgressFn = std::function<void(const std::string&, int, int)>;
+using StageProgressFn = std::function<void(const std::string&, int, int)>;
 
 // What every split reads.
 struct Shared {
@@ -170,7 +170,7 @@ Result<std::vector<SplitOutput>> RunSplit(const Shared& sh, const Split& split, 
 // Returns the outputs per protocol, each in split order.
 Result<std::vector<std::vector<SplitOutput>>> RunAllSplits(const Shared& sh,
                                                            const std::vector<Split>& splits,
-                                                           const ProgressFn& progress) {
+                                                           const StageProgressFn& progress) {
   SCREENER_ASSIGN_OR_RETURN(auto per_split,
                             RunSplitsInParallel<std::vector<SplitOutput>>(
                                 splits.size(), sh.options->pipeline.threads,
@@ -206,7 +206,7 @@ Status Validate(const ScreeningEvalOptions& o) {
 }
 
 // Simulators on every conversation, when the paper protocol needs them.
-Status AddSimulators(const ProgressFn& progress, Shared* sh) {
+Status AddSimulators(const StageProgressFn& progress, Shared* sh) {
   const ScreeningEvalOptions& o = *sh->options;
   const bool paper =
       std::find(o.protocols.begin(), o.protocols.end(), EvalProtocol::kPaper) != o.protocols.end();
@@ -244,7 +244,7 @@ Result<std::vector<ScreeningEvaluation>> RunScreeningEvaluation(
     return Status::InvalidArgument("evaluate: oracle weights for " +
                                    std::to_string(options.oracle_weights.size()) +
                                    " questions, catalogue has " + std::to_string(catalogue.size()));
-  const ProgressFn progress = [&](const std::string& stage, int d, int t) {
+  const StageProgressFn progress = [&](const std::string& stage, int d, int t) {
     if (options.progress) options.progress(stage, d, t);
   };
   Shared sh;
