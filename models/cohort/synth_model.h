@@ -67,8 +67,9 @@ struct NamedQuestions {
               what_mean = kNone, pet_name = kNone, how_long_pet = kNone, how_many_fit = kNone;
 };
 
-// NOLINTNEXTLINE(bugprone-reserved-identifier): clang's implicit copy of the
-// array members below names its loop variable __i0, not this code.
+// (clang's implicit copy of the array members below names its loop variable
+// __i0, which bugprone-reserved-identifier reports; not this code's name.)
+// NOLINTNEXTLINE(bugprone-reserved-identifier)
 struct Model {
   const QuestionCatalogue* cat = nullptr;
   const Lexicon* lex = nullptr;

@@ -516,8 +516,9 @@ std::vector<SimulatorFit> SimulatorFits(const EncodedCorpus& corpus,
 }
 
 // Stage 3: every split on options.pipeline.threads workers.
-Result<std::vector<AgentSplitOutput>> RunAllSplits(const Shared& sh, const std::vector<Split>& splits,
-                                              const StageProgressFn& progress) {
+Result<std::vector<AgentSplitOutput>> RunAllSplits(const Shared& sh,
+                                                   const std::vector<Split>& splits,
+                                                   const StageProgressFn& progress) {
   return RunSplitsInParallel<AgentSplitOutput>(
       splits.size(), sh.options->pipeline.threads,
       [&](std::size_t s) { return RunSplit(sh, splits[s], s); },
@@ -638,7 +639,8 @@ Result<EvaluationResult> RunEvaluation(const Corpus& corpus_in, const QuestionCa
                             TrainSimulators(corpus, catalogue.size(), po, nullptr,
                                             [&](int d, int t) { progress("simulators", d, t); }));
   const Shared sh = MakeShared(corpus, catalogue, options, greeting, sims);
-  SCREENER_ASSIGN_OR_RETURN(std::vector<AgentSplitOutput> outputs, RunAllSplits(sh, splits, progress));
+  SCREENER_ASSIGN_OR_RETURN(std::vector<AgentSplitOutput> outputs,
+                            RunAllSplits(sh, splits, progress));
 
   EvaluationResult r = Provenance(corpus_in, catalogue, corpus, options, splits.size());
   r.rl_budgets = sh.budgets;

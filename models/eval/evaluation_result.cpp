@@ -237,7 +237,8 @@ void ReadProvenance(const JsonNode& d, EvaluationResult* e) {
 
 EvaluationResult ReadEvaluation(const JsonNode& d) {
   const std::string format = d.At("format").String();
-  if (format != kEvaluationFormat) throw FieldError{"not an evaluation document (format \"" + format + "\")"};
+  if (format != kEvaluationFormat)
+    throw FieldError{"not an evaluation document (format \"" + format + "\")"};
   EvaluationResult e;
   ReadProvenance(d, &e);
   e.simulator_evaluation = ReadSimulatorEvaluation(d.At("simulator_evaluation"));
