@@ -112,7 +112,7 @@ TEST(ResponseStatusTest, MapsStatusesAndCarriesTheDetail) {
 
 // ---------------------------------------------------------------- transport
 
-std::unique_ptr<HttpClient> MakeClient(const std::string& url, HttpClientOptions o = {}) {
+std::unique_ptr<HttpClient> MakeClient(const std::string& url, const HttpClientOptions& o = {}) {
   auto u = ParseServerUrl(url);
   EXPECT_TRUE(u.ok());
   auto c = HttpClient::Create(*u, o);

@@ -120,6 +120,7 @@ Split StratifiedSplit(const std::vector<int>& y, double test_fraction, std::uint
 
 std::vector<int> Labels(const std::vector<int>& y, const std::vector<std::size_t>& idx) {
   std::vector<int> out;
+  out.reserve(idx.size());
   for (std::size_t i : idx) out.push_back(y[i]);
   return out;
 }

@@ -52,7 +52,8 @@ TEST(PlattTest, SymmetricInputGivesNegativeSlopeAndZeroOffset) {
   EXPECT_LT(s->a, 0.0);
   EXPECT_NEAR(s->b, 0.0, 1e-6);
   double previous = -1.0;
-  for (double v = -5.0; v <= 5.0; v += 0.25) {
+  for (int i = 0; i <= 40; ++i) {  // v from -5 to 5 in steps of 0.25
+    const double v = -5.0 + 0.25 * i;
     const double p = s->Probability(v);
     EXPECT_GT(p, previous) << "at " << v;
     previous = p;
