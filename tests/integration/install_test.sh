@@ -39,6 +39,27 @@ check "cpack builds the .deb" cpack --config "$BIN/../CPackConfig.cmake" -B "$TM
 deb=$(ls "$TMP"/pkg/screener_*.deb)
 check "the .deb depends on the libraries the binaries link" \
   sh -c "dpkg-deb -f '$deb' Depends | grep -q libsqlite3"
+# The container's runtime stage (docker/Dockerfile) installs its libraries by
+# name: each package the binaries need (the .deb's Depends, from
+# dpkg-shlibdeps) must be one of them, provided by one, or a metapackage that
+# one of them satisfies; the C and C++ runtimes come with the base image.
+runtime=$(sed -n '/AS runtime/,/useradd/p' "$SRC/docker/Dockerfile" | grep -o 'lib[a-z0-9.+-]*' | sort -u)
+covered() {  # covered PKG: PKG is a runtime package or satisfied by one
+  local r
+  for r in $runtime; do
+    [ "$r" = "$1" ] && return 0
+    dpkg-query -W -f='${Provides}' "$r" 2>/dev/null | tr ',' '\n' | grep -qw "$1" && return 0
+    dpkg-query -W -f='${Depends}' "$1" 2>/dev/null | tr ',|' '\n\n' | grep -qw "$r" && return 0
+  done
+  return 1
+}
+missing=""
+for d in $(dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed 's/(.*//; s/ //g'); do
+  case "$d" in libc6 | libgcc-s1 | libstdc++6) continue ;; esac
+  covered "$d" || missing="$missing $d"
+done
+check "the container's runtime packages cover the binaries' libraries (missing:${missing:- none})" \
+  test -z "$missing"
 dpkg-deb -c "$deb" >"$TMP/contents"
 check "the .deb installs under /usr" grep -q './usr/bin/screener-server$' "$TMP/contents"
 dpkg-deb -x "$deb" "$TMP/debroot"
