@@ -215,7 +215,7 @@ TEST(CountsEncoderEncode, BadInput) {
 
   // 100 KB response: finite, a sub-distribution.
   std::string big;
-  while (big.size() < 100 * 1024) big += "the cat sat on the mat near a dog ";
+  while (big.size() < std::size_t{100} * 1024) big += "the cat sat on the mat near a dog ";
   auto vb = EncodeOrDie(*enc, big);
   float sum = 0;
   for (float x : vb) {

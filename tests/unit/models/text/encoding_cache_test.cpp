@@ -322,6 +322,7 @@ TEST(EncodingCacheTest, ProgressCountsUpToTotal) {
   FakeEncoder enc("fake/v1/a", 2, 0.0f);
   auto cache = OpenOrDie(dir.path(), enc);
   std::vector<std::string> texts;
+  texts.reserve(600);
   for (int i = 0; i < 600; ++i) texts.push_back("text " + std::to_string(i % 550));
   std::vector<std::pair<std::size_t, std::size_t>> calls;
   std::vector<float> out;

@@ -290,12 +290,12 @@ TEST(LexicalEncoderEdges, EmptyTextIsAllZeros) {
 
 TEST(LexicalEncoderEdges, LargeInputsStayFinite) {
   std::string varied;
-  for (int i = 0; varied.size() < 100 * 1024; ++i)
+  for (int i = 0; varied.size() < std::size_t{100} * 1024; ++i)
     varied += "well i think um the thing " + std::to_string(i) + " was remembered, uh, there ";
   ExpectAllFinite(Encode(Shipped(), varied));
-  ExpectAllFinite(Encode(Shipped(), std::string(100 * 1024, 'a')));  // one huge token
+  ExpectAllFinite(Encode(Shipped(), std::string(std::size_t{100} * 1024, 'a')));  // one huge token
   std::string same;
-  while (same.size() < 100 * 1024) same += "the ";
+  while (same.size() < std::size_t{100} * 1024) same += "the ";
   const auto v = Encode(Shipped(), same);
   ExpectAllFinite(v);
   EXPECT_NEAR(v[*Shipped().DimensionIndex("article")], 1.0, kTol);
@@ -334,12 +334,13 @@ TEST(LexicalEncoderEdges, BatchMatchesSingleAndThreadsAgree) {
   }
   std::vector<std::vector<float>> results(4);
   std::vector<std::thread> threads;
-  for (std::size_t k = 0; k < results.size(); ++k)
-    threads.emplace_back([&, k] {
+  threads.reserve(results.size());
+  for (std::vector<float>& result : results)
+    threads.emplace_back([&] {
       std::vector<float> v(enc.dim());
       for (int rep = 0; rep < 200; ++rep)
         if (!enc.Encode(texts[rep % texts.size()], v.data()).ok()) return;
-      results[k] = v;  // last text: rep 199 -> texts[3]
+      result = v;  // last text: rep 199 -> texts[3]
     });
   for (auto& th : threads) th.join();
   const auto expected = Encode(enc, texts[3]);
@@ -361,7 +362,7 @@ class LexicalEncoderFile : public ::testing::Test {
     std::filesystem::remove_all(dir_, ec);
   }
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = dir_ + "/" + name;
+    std::string path = dir_ + "/" + name;
     std::ofstream(path, std::ios::binary) << text;
     return path;
   }

@@ -285,7 +285,7 @@ class WordpieceVocabFileTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::string Write(const std::string& contents) {
-    const std::string path = (dir_ / "vocab.txt").string();
+    std::string path = (dir_ / "vocab.txt").string();
     std::ofstream(path, std::ios::binary) << contents;
     return path;
   }

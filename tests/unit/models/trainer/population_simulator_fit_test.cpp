@@ -110,7 +110,8 @@ TEST(PopulationSimulatorFitTest, AQuestionAPersonNeverAnsweredGetsTheirClassAndO
   sim->Predict(3, 1, out.data());
   const auto& p = sim->parameters();
   for (std::size_t j = 0; j < 3; ++j)
-    EXPECT_FLOAT_EQ(out[j], p.class_mean[p.label[3]][1 * 3 + j] + p.offsets[3 * 3 + j]);
+    EXPECT_FLOAT_EQ(
+        out[j], p.class_mean[p.label[3]][3 + j] + p.offsets[9 + j]);  // question 1, participant 3
   EXPECT_EQ(sim->answers(3), 9);
 }
 
