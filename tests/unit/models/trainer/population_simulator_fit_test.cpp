@@ -33,10 +33,7 @@ Cohort MakeCohort(int people, std::size_t questions, std::size_t signal, int rep
   EncodedCorpus& c = out.corpus;
   c.dim = 3;
   Rng rng(seed);
-  auto normal = [&] {
-    const double u1 = rng.Uniform(1e-12, 1.0), u2 = rng.Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  };
+  auto normal = [&] { return rng.Normal(); };
   for (int i = 0; i < people; ++i) {
     EncodedParticipant p;
     p.id = "P" + std::to_string(i);
