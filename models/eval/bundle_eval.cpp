@@ -97,7 +97,6 @@ Result<ScreeningEvaluation> RunBundleEvaluation(const Bundle& bundle, const Corp
                             &models,    bundle.greeting,      r.budget};
   SplitOutput out;
   out.base_rate = models.base_rate;
-  out.rule = models.stop;
   out.labels = corpus.Labels(everyone);
   for (std::size_t p = 0; p < r.policies.size(); ++p) {
     if (r.policies[p] == "served") continue;
@@ -105,6 +104,9 @@ Result<ScreeningEvaluation> RunBundleEvaluation(const Bundle& bundle, const Corp
                               RunPolicyInterviews(cx, r.policies[p], DeriveSeed(options.seed, p)));
   }
   out.interviews["served"] = out.interviews.at(bundle.served_policy);
+  // The bundle holds one rule (chosen on the served policy's held-out
+  // paths): every policy stops by it here.
+  for (const auto& run : out.interviews) out.rules[run.first] = models.stop;
   ScreeningEvalOptions so;
   so.ece_bins = options.ece_bins;
   SummariseScreening({out}, catalogue, so, &r);

@@ -1,6 +1,7 @@
 #include "models/eval/policy_selection.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "common/random.h"
 #include "common/stats.h"
@@ -46,6 +47,8 @@ Status Validate(const EncodedCorpus& corpus, const std::vector<std::size_t>& peo
   }
   if (o.folds < 2 || o.k < 1)
     return Status::InvalidArgument("policy selection: needs at least 2 folds and k >= 1");
+  if (o.path_budget < 0 || o.path_draws < 1)
+    return Status::InvalidArgument("policy selection: path_budget must be >= 0, path_draws >= 1");
   int per_label[2] = {0, 0};
   for (std::size_t p : people) ++per_label[corpus.participants[p].label];
   if (std::min(per_label[0], per_label[1]) < o.folds)
@@ -64,12 +67,21 @@ struct Pooled {
   std::vector<int> y;
 };
 
-// One fold: models fitted on the other folds, every candidate's
-// interviews of the held-out people, P(MCI) after k pooled per candidate.
-Status RunFold(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
-               const std::vector<std::size_t>& test, const QuestionCatalogue& catalogue,
-               const Encoder& encoder, std::size_t greeting, const PolicySelectionOptions& o,
-               std::uint64_t seed, std::vector<Pooled>* pooled) {
+// Interview `iv` as a held-out path: P(MCI) after 0 (the prior), 1 (the
+// opening), ... answers, up to its last question asked.
+HeldOutPath PathOf(const Interview& iv, const AnswerModel& model, std::size_t person, int label) {
+  HeldOutPath path{person, label, {model.ProbabilityMci(AnswerModel::Evidence{})}};
+  const std::size_t n = std::min(iv.p_mci.size(), iv.questions.size() + 1);
+  path.p_mci.insert(path.p_mci.end(), iv.p_mci.begin(),
+                    iv.p_mci.begin() + static_cast<std::ptrdiff_t>(n));
+  return path;
+}
+
+// The fold's models: the answer model (and, for dqn, the agent) on `train`.
+Result<SplitModels> FitFoldModels(const EncodedCorpus& corpus,
+                                  const std::vector<std::size_t>& train,
+                                  const QuestionCatalogue& catalogue, std::size_t greeting,
+                                  const PolicySelectionOptions& o, std::uint64_t seed) {
   const std::vector<int> y = corpus.Labels(train);
   // The fold's answer model calibrates on at most as many folds as the
   // fold's smaller class has people (small corpora).
@@ -80,7 +92,7 @@ Status RunFold(const EncodedCorpus& corpus, const std::vector<std::size_t>& trai
   SCREENER_ASSIGN_OR_RETURN(AnswerModel model, FitAnswerModel(corpus, train, catalogue.size(), ao,
                                                               DeriveSeed(seed, 1), nullptr));
   SplitModels m{std::move(model), StopRuleFit{}, std::nullopt,
-                static_cast<double>(std::count(y.begin(), y.end(), 1)) / y.size(), o.agent.budget};
+                static_cast<double>(mci) / static_cast<double>(y.size()), o.agent.budget};
   if (Wants(o, "dqn")) {
     SCREENER_ASSIGN_OR_RETURN(
         auto respondents,
@@ -89,14 +101,42 @@ Status RunFold(const EncodedCorpus& corpus, const std::vector<std::size_t>& trai
         m.agent, TrainEvidenceAgent(m.model, respondents, catalogue, greeting, m.base_rate, o.agent,
                                     DeriveSeed(seed, 3), nullptr));
   }
-  const CorpusRespondent respondent(&corpus, test, catalogue.size());
-  const InterviewContext cx{&catalogue, &encoder, &corpus.scaler, &respondent, &m, greeting, o.k};
-  for (std::size_t c = 0; c < o.candidates.size(); ++c) {
-    SCREENER_ASSIGN_OR_RETURN(std::vector<Interview> ivs,
-                              RunPolicyInterviews(cx, o.candidates[c], DeriveSeed(seed, 10 + c)));
-    for (std::size_t i = 0; i < ivs.size(); ++i) {
-      (*pooled)[c].p.push_back(ivs[i].p_mci[static_cast<std::size_t>(o.k)]);
-      (*pooled)[c].y.push_back(respondent.label(i));
+  return m;
+}
+
+// One fold: models fitted on the other folds, every candidate's
+// interviews of the held-out people; P(MCI) after k of the first draw
+// pooled per candidate, every draw's path kept when paths are wanted.
+Status RunFold(const EncodedCorpus& corpus, const std::vector<std::size_t>& train,
+               const std::vector<std::size_t>& test, const QuestionCatalogue& catalogue,
+               const Encoder& encoder, std::size_t greeting, const PolicySelectionOptions& o,
+               std::uint64_t seed, std::vector<Pooled>* pooled, PolicyPaths* paths) {
+  SCREENER_ASSIGN_OR_RETURN(const SplitModels m,
+                            FitFoldModels(corpus, train, catalogue, greeting, o, seed));
+  const int draws = o.path_budget > 0 ? o.path_draws : 1;
+  for (int d = 0; d < draws; ++d) {
+    const CorpusRespondent respondent(
+        &corpus, test, catalogue.size(),
+        d == 0 ? std::nullopt : std::optional<std::uint64_t>(DeriveSeed(seed, 20 + d)));
+    const InterviewContext cx{&catalogue,
+                              &encoder,
+                              &corpus.scaler,
+                              &respondent,
+                              &m,
+                              greeting,
+                              std::max(o.k, o.path_budget)};
+    for (std::size_t c = 0; c < o.candidates.size(); ++c) {
+      SCREENER_ASSIGN_OR_RETURN(std::vector<Interview> ivs,
+                                RunPolicyInterviews(cx, o.candidates[c], DeriveSeed(seed, 10 + c)));
+      for (std::size_t i = 0; i < ivs.size(); ++i) {
+        if (d == 0) {
+          (*pooled)[c].p.push_back(ivs[i].p_mci[static_cast<std::size_t>(o.k)]);
+          (*pooled)[c].y.push_back(respondent.label(i));
+        }
+        if (o.path_budget > 0)
+          (*paths)[o.candidates[c]].push_back(
+              PathOf(ivs[i], m.model, test[i], respondent.label(i)));
+      }
     }
   }
   return Status::Ok();
@@ -124,8 +164,9 @@ Result<PolicySelection> SelectPolicy(const EncodedCorpus& corpus,
                                      const std::vector<std::size_t>& people,
                                      const QuestionCatalogue& catalogue, const Encoder& encoder,
                                      std::size_t greeting, const PolicySelectionOptions& options,
-                                     std::uint64_t seed) {
+                                     std::uint64_t seed, PolicyPaths* paths) {
   SCREENER_RETURN_IF_ERROR(Validate(corpus, people, options));
+  PolicyPaths kept;
   const auto folds = Folds(corpus, people, options.folds, DeriveSeed(seed, 0));
   std::vector<Pooled> pooled(options.candidates.size());
   for (std::size_t f = 0; f < folds.size(); ++f) {
@@ -133,8 +174,9 @@ Result<PolicySelection> SelectPolicy(const EncodedCorpus& corpus,
     for (std::size_t g = 0; g < folds.size(); ++g)
       if (g != f) train.insert(train.end(), folds[g].begin(), folds[g].end());
     SCREENER_RETURN_IF_ERROR(RunFold(corpus, train, folds[f], catalogue, encoder, greeting, options,
-                                     DeriveSeed(seed, 100 + f), &pooled));
+                                     DeriveSeed(seed, 100 + f), &pooled, &kept));
   }
+  if (paths != nullptr) *paths = std::move(kept);
   PolicySelection out;
   out.k = options.k;
   out.folds = options.folds;

@@ -13,6 +13,16 @@
 // questions pooled over the folds; the best wins, ties going to the simpler
 // policy (ranked, then greedy, then dqn). Nothing here reads a generator.
 //
+// The same held-out interviews, run on to `path_budget` questions, are each
+// candidate's held-out paths (P(MCI) after each answer, in the order the
+// policy asked): the stop rule of the policy is chosen on them
+// (stop_rule_fit.h), since a policy that asks its most telling questions
+// first reaches a confidence sooner than random orders do, and its
+// probabilities are not the ones random orders calibrate. `path_draws`
+// interviews per held-out person: the first with their answers in
+// interview order (the one scored), the others with each question's
+// answers in a shuffled order (CorpusRespondent's answer_order_seed).
+//
 // Thread-safety: a pure function of its arguments.
 #pragma once
 
@@ -28,6 +38,7 @@
 #include "models/text/encoder.h"
 #include "models/trainer/answer_model_fit.h"
 #include "models/trainer/evidence_agent.h"
+#include "models/trainer/stop_rule_fit.h"
 
 namespace screener {
 
@@ -38,6 +49,8 @@ struct PolicySelectionOptions {
   AnswerModelOptions answer_model;
   EvidenceAgentOptions agent;  // budget: the served agent's T
   int agent_respondents = 16;
+  int path_budget = 0;  // questions per held-out path; 0 = k (no paths beyond the score)
+  int path_draws = 4;   // interviews per held-out person when paths are wanted
 };
 
 // PolicyScore, PolicySelection and IsServablePolicy:
@@ -45,11 +58,13 @@ struct PolicySelectionOptions {
 
 // Errors (kInvalidArgument): an unknown or repeated candidate, no
 // candidate, fewer than 2 folds, k < 1, fewer people of a label than folds;
-// whatever fitting or training reports.
+// path_budget < 0 or path_draws < 1; whatever fitting or training reports.
+// `paths`, when given, receives each candidate's held-out paths (empty
+// when path_budget is 0).
 Result<PolicySelection> SelectPolicy(const EncodedCorpus& corpus,
                                      const std::vector<std::size_t>& people,
                                      const QuestionCatalogue& catalogue, const Encoder& encoder,
                                      std::size_t greeting, const PolicySelectionOptions& options,
-                                     std::uint64_t seed);
+                                     std::uint64_t seed, PolicyPaths* paths = nullptr);
 
 }  // namespace screener

@@ -91,13 +91,19 @@ std::string StopTable(const ScreeningEvaluation& e) {
                     F3(s.accuracy_with_stops) + " / " + F3(s.accuracy_at_budget),
                     F3(s.auc_with_stops), F3(s.ranked_auc_at_mean_questions)});
   std::string rules;
-  for (const SplitStopRule& r : e.stop_rules)
-    rules += (rules.empty() ? "" : ", ") +
-             (r.min_answers > 0 ? Fmt("%.2f", r.confidence) + "@" + std::to_string(r.min_answers)
-                                : std::string("never"));
-  return "## Early stops (rule fitted per split on the training side)\n\nRules per split "
-         "(confidence@min answers): " +
-         rules + ".\n\n" +
+  for (const std::string& policy : e.policies) {
+    std::string line;
+    for (const SplitStopRule& r : e.stop_rules)
+      if (r.policy == policy)
+        line += (line.empty() ? "" : ", ") +
+                (r.min_answers > 0 ? Fmt("%.2f", r.confidence) + "@" + std::to_string(r.min_answers)
+                                   : std::string("never"));
+    rules += "- " + policy + ": " + line + "\n";
+  }
+  return "## Early stops (rule fitted per split and policy on the training side)\n\nRules per "
+         "split (confidence@min answers; a selection candidate's on its own held-out paths, "
+         "others' on random orders):\n\n" +
+         rules + "\n" +
          Table(
              {"policy", "advised", "≥5 early", "questions", "saved", "advised: acc at stop / at T",
               "all: acc with stops / at T", "AUC with stops", "ranked AUC at as many questions"},

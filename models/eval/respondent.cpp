@@ -2,19 +2,26 @@
 
 #include <utility>
 
+#include "common/random.h"
+
 namespace screener {
 
 std::vector<std::size_t> Respondent::CorpusOrder(std::size_t) const { return {}; }
 
 // ------------------------------------------------------------ corpus
 CorpusRespondent::CorpusRespondent(const EncodedCorpus* corpus, std::vector<std::size_t> people,
-                                   std::size_t num_questions)
+                                   std::size_t num_questions,
+                                   std::optional<std::uint64_t> answer_order_seed)
     : corpus_(corpus), people_(std::move(people)) {
-  for (std::size_t p : people_) {
+  for (std::size_t i = 0; i < people_.size(); ++i) {
     std::vector<std::vector<std::size_t>> rows(num_questions);
-    for (const EncodedConversation& c : corpus_->participants[p].conversations)
+    for (const EncodedConversation& c : corpus_->participants[people_[i]].conversations)
       for (const EncodedTurn& t : c.turns)
         if (t.answered && t.question < num_questions) rows[t.question].push_back(t.row);
+    if (answer_order_seed) {
+      Rng rng(DeriveSeed(*answer_order_seed, people_[i]));
+      for (std::vector<std::size_t>& r : rows) rng.Shuffle(&r);
+    }
     rows_.push_back(std::move(rows));
   }
 }

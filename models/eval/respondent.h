@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -66,11 +67,17 @@ class Respondent {
 using RespondentFactory = std::function<Result<std::unique_ptr<Respondent>>(
     std::size_t split_index, const std::vector<std::string>& test_ids)>;
 
-// The real answers of `people` (indices into `corpus`).
+// The real answers of `people` (indices into `corpus`). With
+// `answer_order_seed`, each person's answers to each question are taken in an
+// order shuffled by that seed instead of the interview's order: another draw
+// of the same person's answers, for training-side paths
+// (policy_selection.h); a person's answers to one question are
+// exchangeable there.
 class CorpusRespondent : public Respondent {
  public:
   CorpusRespondent(const EncodedCorpus* corpus, std::vector<std::size_t> people,
-                   std::size_t num_questions);
+                   std::size_t num_questions,
+                   std::optional<std::uint64_t> answer_order_seed = std::nullopt);
   std::size_t size() const override { return people_.size(); }
   const std::string& id(std::size_t i) const override;
   int label(std::size_t i) const override;

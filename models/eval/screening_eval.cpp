@@ -84,7 +84,18 @@ PolicySelectionOptions SelectionOptions(const Shared& sh) {
   so.agent = o.agent;
   so.agent.budget = sh.budget;
   so.agent_respondents = o.agent_respondents;
+  so.path_budget = sh.budget;
   return so;
+}
+
+// Each selected candidate's stop rule, chosen on its held-out paths.
+Result<std::map<std::string, StopRuleFit>> PolicyStopRules(const PolicyPaths& paths,
+                                                           StopRuleFitOptions options) {
+  std::map<std::string, StopRuleFit> out;
+  for (const auto& [policy, policy_paths] : paths) {
+    SCREENER_ASSIGN_OR_RETURN(out[policy], FitStopRule(policy_paths, options));
+  }
+  return out;
 }
 
 Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::uint64_t seed) {
@@ -104,9 +115,11 @@ Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::ui
     m.agent = std::move(agent);
   }
   if (o.select) {
+    PolicyPaths paths;
     SCREENER_ASSIGN_OR_RETURN(
         m.selection, SelectPolicy(*sh.corpus, split.train, *sh.catalogue, *sh.encoder, sh.greeting,
-                                  SelectionOptions(sh), DeriveSeed(seed, 700)));
+                                  SelectionOptions(sh), DeriveSeed(seed, 700), &paths));
+    SCREENER_ASSIGN_OR_RETURN(m.policy_stops, PolicyStopRules(paths, so));
   }
   return m;
 }
@@ -141,7 +154,6 @@ Result<SplitOutput> RunProtocol(const Shared& sh, const Split& split, std::size_
   SplitOutput out;
   out.split = index;
   out.base_rate = models.base_rate;
-  out.rule = models.stop;
   out.selection = models.selection;
   for (std::size_t i = 0; i < respondent->size(); ++i) out.labels.push_back(respondent->label(i));
   const std::vector<std::string> policies = Policies(*sh.options, protocol);
@@ -151,6 +163,7 @@ Result<SplitOutput> RunProtocol(const Shared& sh, const Split& split, std::size_
                               RunPolicyInterviews(cx, policies[p], DeriveSeed(seed, 400 + p)));
   }
   if (models.selection) out.interviews["served"] = out.interviews.at(models.selection->policy);
+  for (const auto& run : out.interviews) out.rules[run.first] = StopRuleFor(models, run.first);
   return out;
 }
 

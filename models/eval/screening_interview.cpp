@@ -184,6 +184,13 @@ Result<RankedPolicy> OraclePolicy(const std::vector<double>& weights) {
 
 }  // namespace
 
+const StopRuleFit& StopRuleFor(const SplitModels& models, const std::string& policy) {
+  const std::string& own =
+      policy == "served" && models.selection ? models.selection->policy : policy;
+  const auto it = models.policy_stops.find(own);
+  return it == models.policy_stops.end() ? models.stop : it->second;
+}
+
 Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
                                                    const std::string& policy, std::uint64_t seed) {
   GreedyPolicy greedy(&cx.models->model);

@@ -31,13 +31,16 @@ namespace screener {
 // Fitted on one split's training people.
 struct SplitModels {
   AnswerModel model;
-  StopRuleFit stop;
+  StopRuleFit stop;  // chosen on random orders of held-out answers: any policy's default
   std::optional<QPolicy> agent;  // dqn, on the serving-time state (evidence_state.h)
   double base_rate = 0;          // MCI share of the training people
   int horizon = 35;              // the agent's training budget (its state's scale)
   // The served policy chosen on this split's training people
   // (policy_selection.h); unset when the evaluation does not select.
   std::optional<PolicySelection> selection;
+  // A policy's own rule, chosen on its held-out paths (policy_selection.h);
+  // a policy without one stops by `stop`.
+  std::map<std::string, StopRuleFit> policy_stops;
 };
 
 // One interview: after k = 0..budget questions (k = 0: the opening alone),
@@ -75,11 +78,15 @@ Result<Interview> RunInterview(const InterviewContext& cx, const std::string& po
 Result<std::vector<Interview>> RunPolicyInterviews(const InterviewContext& cx,
                                                    const std::string& policy, std::uint64_t seed);
 
+// The rule `policy` stops by: its own, else the default; "served" stops by
+// the selected policy's.
+const StopRuleFit& StopRuleFor(const SplitModels& models, const std::string& policy);
+
 // One split's interviews, per policy in test-person order.
 struct SplitOutput {
   std::size_t split = 0;
   double base_rate = 0;
-  StopRuleFit rule;
+  std::map<std::string, StopRuleFit> rules;  // per policy run ("served" included)
   std::optional<PolicySelection> selection;
   std::vector<int> labels;
   std::map<std::string, std::vector<Interview>> interviews;

@@ -65,6 +65,7 @@ Json StopJson(const StopOutcome& s) {
 
 Json RuleJson(const SplitStopRule& r) {
   return Json{{"split", r.split},
+              {"policy", r.policy},
               {"min_answers", r.min_answers},
               {"confidence", r.confidence},
               {"training_paths", r.paths},

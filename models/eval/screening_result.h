@@ -77,6 +77,7 @@ struct StopOutcome {
 // One split's stop rule and its training-side figures.
 struct SplitStopRule {
   std::size_t split = 0;
+  std::string policy;  // the rule this policy's interviews stopped by
   int min_answers = 0;
   double confidence = 1;
   int paths = 0, stopped = 0;

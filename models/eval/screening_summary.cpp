@@ -149,7 +149,7 @@ StopOutcome Stops(const std::vector<SplitOutput>& outputs, const std::string& po
       const Interview& iv = ivs[i];
       const int y = o.labels[i];
       const int asked = std::min<int>(budget, static_cast<int>(iv.questions.size()));
-      const int stop = std::min(StopAt(iv, o.rule.rule, budget), asked);
+      const int stop = std::min(StopAt(iv, o.rules.at(policy).rule, budget), asked);
       const double p_stop = iv.p_mci[static_cast<std::size_t>(stop)];
       const double p_end = iv.p_mci[static_cast<std::size_t>(budget)];
       ++s.sessions;
@@ -217,10 +217,11 @@ QuestionUse Use(const std::vector<SplitOutput>& outputs, const std::string& poli
   return u;
 }
 
-SplitStopRule RuleOf(const SplitOutput& o) {
-  const StopRuleFit& f = o.rule;
-  return {o.split,   f.rule.min_answers, f.rule.confidence,    f.paths,
-          f.stopped, f.accuracy_at_stop, f.accuracy_at_budget, f.answers_saved};
+SplitStopRule RuleOf(const SplitOutput& o, const std::string& policy) {
+  const StopRuleFit& f = o.rules.at(policy);
+  return {o.split,        policy,    f.rule.min_answers, f.rule.confidence,
+          f.paths,        f.stopped, f.accuracy_at_stop, f.accuracy_at_budget,
+          f.answers_saved};
 }
 
 }  // namespace
@@ -289,7 +290,7 @@ void SummariseScreening(const std::vector<SplitOutput>& outputs, const QuestionC
   std::size_t people = 0;
   for (const SplitOutput& o : outputs) {
     if (o.selection) r->selections.push_back({o.split, *o.selection});
-    r->stop_rules.push_back(RuleOf(o));
+    for (const std::string& policy : r->policies) r->stop_rules.push_back(RuleOf(o, policy));
     people += o.labels.size();
   }
   r->test_people_per_split = outputs.empty() ? 0 : people / outputs.size();

@@ -35,7 +35,8 @@ Json StopRuleJson(const BundleStopRule& s) {
           {"stopped", s.stopped},
           {"accuracy_at_stop", s.accuracy_at_stop},
           {"accuracy_at_budget", s.accuracy_at_budget},
-          {"answers_saved", s.answers_saved}};
+          {"answers_saved", s.answers_saved},
+          {"path_order", s.path_order}};
 }
 
 Json PolicyJson(const PolicySelection& p, int horizon) {
@@ -101,6 +102,7 @@ BundleStopRule ReadStopRule(const JsonNode& r) {
   s.accuracy_at_stop = r.At("accuracy_at_stop").Number();
   s.accuracy_at_budget = r.At("accuracy_at_budget").Number();
   s.answers_saved = r.At("answers_saved").Number();
+  if (r.Has("path_order")) s.path_order = r.At("path_order").String();
   return s;
 }
 

@@ -45,6 +45,10 @@ struct BundleStopRule {
   double accuracy_at_stop = 0.0;    // of the stopped paths, at the stop
   double accuracy_at_budget = 0.0;  // of the same paths, at the budget
   double answers_saved = 0.0;       // mean over all paths
+  // Whose held-out paths: "random" (random orders of held-out answers) or
+  // the served policy's name (its own held-out interviews; absent in
+  // manifests written before: "random").
+  std::string path_order = "random";
 };
 
 // One candidate policy's training-side figures (models/eval/policy_selection.h).

@@ -29,21 +29,22 @@ BundleTrainOptions::PolicyChooser Chooser(const TrainArgs& a, const BundleTrainO
   so.agent = o.agent;
   so.agent.budget = o.pipeline.environment.max_turns;
   so.agent_respondents = o.agent_respondents;
+  so.path_budget = o.pipeline.environment.max_turns;
   const std::string forced = a.policy;
   const std::uint64_t seed = DeriveSeed(o.pipeline.seed, 700);
-  return
-      [so, forced, seed](const EncodedCorpus& corpus, const QuestionCatalogue& catalogue,
-                         const Encoder& encoder, std::size_t greeting) -> Result<PolicySelection> {
-        std::vector<std::size_t> all(corpus.participants.size());
-        for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-        SCREENER_ASSIGN_OR_RETURN(
-            PolicySelection s, SelectPolicy(corpus, all, catalogue, encoder, greeting, so, seed));
-        if (!forced.empty()) {
-          s.policy = forced;
-          s.chosen_by = "forced";
-        }
-        return s;
-      };
+  return [so, forced, seed](const EncodedCorpus& corpus, const QuestionCatalogue& catalogue,
+                            const Encoder& encoder, std::size_t greeting,
+                            PolicyPaths* paths) -> Result<PolicySelection> {
+    std::vector<std::size_t> all(corpus.participants.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    SCREENER_ASSIGN_OR_RETURN(PolicySelection s, SelectPolicy(corpus, all, catalogue, encoder,
+                                                              greeting, so, seed, paths));
+    if (!forced.empty()) {
+      s.policy = forced;
+      s.chosen_by = "forced";
+    }
+    return s;
+  };
 }
 
 int RunTrainCommand(const TrainArgs& a, const std::string& catalogue) {

@@ -70,6 +70,7 @@ struct TrainedModels {
   std::optional<AnswerModel> answer_model;
   AnswerModelOptions answer_options;  // as fitted
   StopRuleFit stop_rule;
+  std::string stop_rule_paths = "random";  // whose held-out paths chose it
   std::optional<QPolicy> policy;
   EvidenceAgentReport report;
   PolicySelection served;
@@ -154,8 +155,16 @@ Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOpt
                                          base_rate, ao, DeriveSeed(po.seed, 300), &t->report));
   t->policy = std::move(policy);
   if (options.select_policy) {
-    SCREENER_ASSIGN_OR_RETURN(t->served,
-                              options.select_policy(t->corpus, catalogue, *t->encoder, greeting));
+    PolicyPaths paths;
+    SCREENER_ASSIGN_OR_RETURN(
+        t->served, options.select_policy(t->corpus, catalogue, *t->encoder, greeting, &paths));
+    const auto own = paths.find(t->served.policy);
+    if (own != paths.end() && !own->second.empty()) {
+      StopRuleFitOptions so;
+      so.budget = po.environment.max_turns + 1;
+      SCREENER_ASSIGN_OR_RETURN(t->stop_rule, FitStopRule(own->second, so));
+      t->stop_rule_paths = t->served.policy;
+    }
   } else {
     t->served.policy = "dqn";
     t->served.chosen_by = "forced";
@@ -207,8 +216,9 @@ BundleTrainingSummary TrainingSummary(const TrainedModels& t) {
   return s;
 }
 
-BundleStopRule StopRuleSummary(const StopRuleFit& f) {
-  return {f.rule, f.paths, f.stopped, f.accuracy_at_stop, f.accuracy_at_budget, f.answers_saved};
+BundleStopRule StopRuleSummary(const StopRuleFit& f, const std::string& paths) {
+  return {f.rule,          f.paths, f.stopped, f.accuracy_at_stop, f.accuracy_at_budget,
+          f.answers_saved, paths};
 }
 
 // Stage 5: the manifest's remaining fields.
@@ -242,7 +252,7 @@ void DescribeBundle(const Corpus& corpus_in, const QuestionCatalogue& catalogue,
   m->summary_column = po.summary == SummaryColumn::kFirst ? "first" : "greeting";
   m->training = TrainingSummary(t);
   m->answer_model_json = AnswerModelOptionsJson(t.answer_options);
-  m->stop_rule = StopRuleSummary(t.stop_rule);
+  m->stop_rule = StopRuleSummary(t.stop_rule, t.stop_rule_paths);
   m->policy = t.served;
   m->agent_horizon = po.environment.max_turns;
   m->versions_json = VersionsJson().dump();

@@ -24,6 +24,7 @@
 #include "models/trainer/answer_model_fit.h"
 #include "models/trainer/dqn.h"
 #include "models/trainer/evidence_agent.h"
+#include "models/trainer/stop_rule_fit.h"
 
 namespace screener {
 
@@ -42,8 +43,12 @@ struct BundleTrainOptions {
   // Chooses the served policy once the corpus is encoded (screener-lab
   // train passes models/eval's SelectPolicy; the writer cannot depend on
   // evaluation code). Unset: the agent is served, recorded as "forced".
-  using PolicyChooser = std::function<Result<PolicySelection>(
-      const EncodedCorpus&, const QuestionCatalogue&, const Encoder&, std::size_t greeting)>;
+  // It may fill the PolicyPaths with the candidates' held-out paths; the
+  // bundle's stop rule is then chosen on the served policy's (else on
+  // random orders of held-out answers).
+  using PolicyChooser =
+      std::function<Result<PolicySelection>(const EncodedCorpus&, const QuestionCatalogue&,
+                                            const Encoder&, std::size_t greeting, PolicyPaths*)>;
   PolicyChooser select_policy;
   bool overwrite = false;  // replace an existing bundle directory
   std::function<void(const std::string&, int, int)> progress;

@@ -19,6 +19,8 @@
 // Thread-safety: a pure function.
 #pragma once
 
+#include <map>
+#include <string>
 #include <vector>
 
 #include "common/status.h"
@@ -26,6 +28,11 @@
 #include "models/trainer/answer_model_fit.h"
 
 namespace screener {
+
+// Per question policy, its held-out paths in the order the policy asked
+// (models/eval/policy_selection.h); HeldOutPath::p_mci[n] is P(MCI) after n
+// answers, the opening included, [0] the prior.
+using PolicyPaths = std::map<std::string, std::vector<HeldOutPath>>;
 
 struct StopRuleFitOptions {
   int budget = 36;  // answers a full session holds (the greeting plus T questions)

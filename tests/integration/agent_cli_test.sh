@@ -94,12 +94,19 @@ assert [s['policy'] for s in p['scores']] == ['dqn', 'greedy', 'ranked'], p
 best = max(s['auc'] for s in p['scores'])
 assert [s['auc'] for s in p['scores'] if s['policy'] == p['served']] == [best], p
 " "$TMP/bundle/manifest.json"
+check "the stop rule was chosen on the served policy's held-out interviews" /usr/bin/python3 -c "
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m['stop_rule']['path_order'] == m['policy']['served'], m['stop_rule']
+assert m['stop_rule']['paths'] == 4 * m['corpus']['participants'], m['stop_rule']
+" "$TMP/bundle/manifest.json"
 run 0 "train --policy ranked" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-r" --profile quick --quiet --episodes 2 \
   --policy ranked
 check "a forced policy is served and says so" /usr/bin/python3 -c "
 import json, sys
 p = json.load(open(sys.argv[1]))['policy']
 assert p['served'] == 'ranked' and p['chosen_by'] == 'forced', p
+assert json.load(open(sys.argv[1]))['stop_rule']['path_order'] == 'ranked'
 " "$TMP/bundle-r/manifest.json"
 run 2 "train --policy random" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-x" --profile quick --quiet --policy random
 check "unservable policy named" err_has "random"

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <utility>
 
+#include "models/eval/policy_selection.h"
 #include "models/eval/screening_summary.h"
+#include "models/trainer/agent_pipeline.h"
 #include "tests/unit/tiny_bundle.h"
 
 namespace screener {
@@ -50,6 +54,27 @@ TEST(CorpusRespondentTest, OnlyRealAnswersAreAskableAndRepeatsTakeTheNextOne) {
   EXPECT_EQ(second->vector, (std::vector<float>{3, 30}));
   EXPECT_EQ(r.Answer(0, 6, 1, 0).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(r.CorpusOrder(0), (std::vector<std::size_t>{0, 3, 5}));
+}
+
+// Another draw of a person's answers: each question's answers in a seeded
+// order, the same answers and the same askable questions.
+TEST(CorpusRespondentTest, AnAnswerOrderSeedShufflesEachQuestionsAnswersOnly) {
+  const EncodedCorpus c = HandMadeCorpus();
+  const CorpusRespondent real(&c, {0, 1}, 8);
+  std::set<std::vector<float>> firsts;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    const CorpusRespondent r(&c, {0, 1}, 8, seed);
+    for (std::size_t q = 0; q < 8; ++q)
+      for (int n = 0; n < 3; ++n) EXPECT_EQ(r.Askable(0, q, n), real.Askable(0, q, n));
+    auto a = r.Answer(0, 3, 1, 0), b = r.Answer(0, 3, 2, 1), only = r.Answer(0, 5, 3, 0);
+    ASSERT_TRUE(a.ok() && b.ok() && only.ok());
+    EXPECT_EQ(std::set<std::vector<float>>({a->vector, b->vector}),
+              std::set<std::vector<float>>({{1, 10}, {3, 30}}));
+    EXPECT_EQ(only->vector, (std::vector<float>{2, 20}));
+    EXPECT_EQ(CorpusRespondent(&c, {0, 1}, 8, seed).Answer(0, 3, 1, 0)->vector, a->vector);
+    firsts.insert(a->vector);
+  }
+  EXPECT_EQ(firsts.size(), 2u);  // both orders occur over 16 seeds
 }
 
 TEST(CalibrationTest, ExpectedCalibrationErrorWeighsBinsByCount) {
@@ -130,7 +155,23 @@ TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
   EXPECT_EQ(policies,
             (std::set<std::string>{"dqn", "greedy", "ranked", "random", "corpus", "served"}));
   EXPECT_EQ(e->stops.size(), 6u);
-  EXPECT_EQ(e->stop_rules.size(), 2u);
+  // A rule per split and policy: the candidates' chosen on their own
+  // held-out paths, served's its policy's, random's and corpus's the default
+  // (random orders).
+  ASSERT_EQ(e->stop_rules.size(), 12u);
+  std::map<std::pair<std::size_t, std::string>, const SplitStopRule*> rule;
+  for (const SplitStopRule& r : e->stop_rules) rule[{r.split, r.policy}] = &r;
+  for (const SplitSelection& s : e->selections) {
+    const SplitStopRule* served = rule.at({s.split, "served"});
+    const SplitStopRule* own = rule.at({s.split, s.selection.policy});
+    EXPECT_EQ(served->min_answers, own->min_answers);
+    EXPECT_EQ(served->confidence, own->confidence);
+    EXPECT_EQ(served->answers_saved, own->answers_saved);
+    const SplitStopRule* random = rule.at({s.split, "random"});
+    const SplitStopRule* corpus = rule.at({s.split, "corpus"});
+    EXPECT_EQ(random->answers_saved, corpus->answers_saved);
+    EXPECT_EQ(random->paths, corpus->paths);
+  }
   // The served policy of each split was chosen on its training side, and its
   // rows are that policy's interviews.
   ASSERT_EQ(e->selections.size(), 2u);
@@ -152,6 +193,50 @@ TEST_F(ScreeningEvalTest, RestrictedRunsEveryPolicyIncludingTheCorpusOrder) {
   EXPECT_EQ(e->budget, 6);
 }
 
+// Policy selection's held-out paths: per candidate, path_draws paths per
+// person, each the prior then P(MCI) after every answer; the first draw's
+// P after k are the scored ones, and asking for paths does not change the
+// choice.
+TEST_F(ScreeningEvalTest, SelectionKeepsEachCandidatesHeldOutPaths) {
+  auto cat_encoder = MakePipelineEncoder(*PipelineProfile("quick"));
+  ASSERT_TRUE(cat_encoder.ok());
+  auto encoded = EncodeCorpus(*corpus_, **cat_encoder);
+  ASSERT_TRUE(encoded.ok());
+  std::vector<std::size_t> people(encoded->participants.size());
+  for (std::size_t i = 0; i < people.size(); ++i) people[i] = i;
+  const std::size_t greeting = *catalogue_->IndexOf("greetings.how_are_you");
+  PolicySelectionOptions o;
+  o.candidates = {"greedy", "ranked"};
+  o.folds = 2;
+  o.k = 3;
+  o.answer_model.calibration_folds = 3;
+  auto plain = SelectPolicy(*encoded, people, *catalogue_, **cat_encoder, greeting, o, 5);
+  o.path_budget = 8;
+  o.path_draws = 3;
+  PolicyPaths paths;
+  auto with = SelectPolicy(*encoded, people, *catalogue_, **cat_encoder, greeting, o, 5, &paths);
+  ASSERT_TRUE(plain.ok() && with.ok()) << with.status().ToString();
+  EXPECT_EQ(plain->policy, with->policy);
+  for (std::size_t c = 0; c < 2; ++c) EXPECT_EQ(plain->scores[c].auc, with->scores[c].auc);
+  ASSERT_EQ(paths.size(), 2u);
+  for (const auto& [policy, ps] : paths) {
+    ASSERT_EQ(ps.size(), 3 * people.size()) << policy;
+    bool differ = false;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      EXPECT_GE(ps[i].p_mci.size(), 2u);
+      EXPECT_LE(ps[i].p_mci.size(), 10u);  // the prior, the opening, 8 questions
+      EXPECT_EQ(ps[i].label, encoded->participants[ps[i].participant].label);
+      for (double p : ps[i].p_mci) EXPECT_TRUE(p > 0 && p < 1);
+      if (i >= people.size()) differ |= ps[i].p_mci != ps[i - people.size()].p_mci;
+    }
+    EXPECT_TRUE(differ) << policy << ": the shuffled draws repeat the first";
+  }
+  o.path_budget = -1;
+  EXPECT_EQ(
+      SelectPolicy(*encoded, people, *catalogue_, **cat_encoder, greeting, o, 5).status().code(),
+      StatusCode::kInvalidArgument);
+}
+
 TEST_F(ScreeningEvalTest, SameSeedSameDocumentAcrossThreadCounts) {
   ScreeningEvalOptions one = Options(EvalProtocol::kPaper, 1);
   one.protocols = {EvalProtocol::kPaper, EvalProtocol::kRestricted};
@@ -165,8 +250,13 @@ TEST_F(ScreeningEvalTest, SameSeedSameDocumentAcrossThreadCounts) {
   EXPECT_EQ(Stable((*a)[1]).dump(), Stable((*b)[1]).dump());
   EXPECT_EQ((*a)[0].protocol, "paper");
   EXPECT_EQ((*a)[1].protocol, "restricted");
-  // The same models serve both protocols: the same stop rules.
-  EXPECT_EQ(Stable((*a)[0])["stop_rules"], Stable((*a)[1])["stop_rules"]);
+  // The same models serve both protocols: the same stop rules (restricted
+  // also runs the corpus order, which paper cannot).
+  const json restricted = Stable((*a)[1]);
+  json restricted_rules = json::array();
+  for (const json& r : restricted["stop_rules"])
+    if (r["policy"] != "corpus") restricted_rules.push_back(r);
+  EXPECT_EQ(Stable((*a)[0])["stop_rules"], restricted_rules);
   one.protocols = {EvalProtocol::kPaper, EvalProtocol::kPaper};
   EXPECT_EQ(RunScreeningEvaluation(*corpus_, *catalogue_, one).status().code(),
             StatusCode::kInvalidArgument);
