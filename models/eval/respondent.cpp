@@ -13,13 +13,13 @@ CorpusRespondent::CorpusRespondent(const EncodedCorpus* corpus, std::vector<std:
                                    std::size_t num_questions,
                                    std::optional<std::uint64_t> answer_order_seed)
     : corpus_(corpus), people_(std::move(people)) {
-  for (std::size_t i = 0; i < people_.size(); ++i) {
+  for (const std::size_t person : people_) {
     std::vector<std::vector<std::size_t>> rows(num_questions);
-    for (const EncodedConversation& c : corpus_->participants[people_[i]].conversations)
+    for (const EncodedConversation& c : corpus_->participants[person].conversations)
       for (const EncodedTurn& t : c.turns)
         if (t.answered && t.question < num_questions) rows[t.question].push_back(t.row);
     if (answer_order_seed) {
-      Rng rng(DeriveSeed(*answer_order_seed, people_[i]));
+      Rng rng(DeriveSeed(*answer_order_seed, person));
       for (std::vector<std::size_t>& r : rows) rng.Shuffle(&r);
     }
     rows_.push_back(std::move(rows));

@@ -90,7 +90,7 @@ PolicySelectionOptions SelectionOptions(const Shared& sh) {
 
 // Each selected candidate's stop rule, chosen on its held-out paths.
 Result<std::map<std::string, StopRuleFit>> PolicyStopRules(const PolicyPaths& paths,
-                                                           StopRuleFitOptions options) {
+                                                           const StopRuleFitOptions& options) {
   std::map<std::string, StopRuleFit> out;
   for (const auto& [policy, policy_paths] : paths) {
     SCREENER_ASSIGN_OR_RETURN(out[policy], FitStopRule(policy_paths, options));
