@@ -7,11 +7,12 @@ add_subdirectory(service)
 if(SCREENER_FUZZ)
   # The fuzz build: the edge without the command line (server_cli.cpp links
   # the TorchScript encoder, hence libtorch).
-  add_library(screener_server STATIC api.cpp http_server.cpp metrics.cpp web_root.cpp)
+  add_library(screener_server STATIC api.cpp http_server.cpp metrics.cpp process_metrics.cpp
+                                     web_root.cpp)
   target_include_directories(screener_server PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(screener_server
     PUBLIC screener_service screener_api screener_store screener_runtime screener_common
-    PRIVATE Boost::system OpenSSL::SSL OpenSSL::Crypto spdlog::spdlog
+    PRIVATE screener_build_info Boost::system OpenSSL::SSL OpenSSL::Crypto spdlog::spdlog
             nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_definitions(screener_server PRIVATE SCREENER_VERSION="${PROJECT_VERSION}")
   return()
