@@ -1,5 +1,6 @@
 #include "models/agent/answer_model.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -147,6 +148,33 @@ double AnswerModel::ProbabilityMci(const Evidence& evidence) const {
   return Calibrated(LogOdds(evidence));
 }
 
+// The Gauss-Hermite sum of one class: the log-odds after an answer s at
+// each node are a quadratic in s (LogOdds of Add, in closed form), and the
+// binary entropy of the calibrated P = logistic(z) is
+// log(1 + exp(-|z|)) + |z| exp(-|z|) / (1 + exp(-|z|)): two transcendental
+// functions per node instead of three, over the ten nodes at once (Eigen's
+// packet exp and log).
+double AnswerModel::NodeEntropySum(const Evidence& e, std::size_t question, double center,
+                                   double spread) const {
+  using Nodes = Eigen::Array<double, std::size(kHermiteNodes), 1>;
+  const Nodes nodes = Eigen::Map<const Nodes>(kHermiteNodes);
+  const Nodes weights = Eigen::Map<const Nodes>(kHermiteWeights);
+  const double w = 1.0 / p_.noise_var[question];
+  const double shrink = p_.person_var / (1.0 + p_.person_var * (e.precision + w));
+  const Nodes s = center + spread * nodes;
+  Nodes loglik[2];
+  for (int c = 0; c < 2; ++c) {
+    const Nodes r = s - p_.class_mean[c][question];
+    const Nodes sum = e.weighted_sum[c] + w * r;
+    loglik[c] = -0.5 * (e.weighted_square[c] + w * r.square() - shrink * sum.square());
+  }
+  const Nodes log_odds = p_.prior_log_odds + loglik[1] - loglik[0];
+  const Nodes z = (p_.calibration_a * log_odds + p_.calibration_b).abs();
+  const Nodes t = (-z).exp();
+  const Nodes entropy = (1.0 + t).log() + z * t / (1.0 + t);
+  return (weights * entropy).sum();
+}
+
 double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question) const {
   const double p = ProbabilityMci(e);
   const double denom = 1.0 + p_.person_var * e.precision;
@@ -157,12 +185,7 @@ double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question)
     const double weight = c == 1 ? p : 1.0 - p;
     if (weight <= 0.0) continue;
     const double center = p_.class_mean[c][question] + p_.person_var * e.weighted_sum[c] / denom;
-    double h = 0.0;
-    for (std::size_t k = 0; k < std::size(kHermiteNodes); ++k) {
-      const double s = center + spread * kHermiteNodes[k];
-      h += kHermiteWeights[k] * Entropy(ProbabilityMci(Add(e, question, s)));
-    }
-    expected += weight * h / std::sqrt(std::numbers::pi);
+    expected += weight * NodeEntropySum(e, question, center, spread) / std::sqrt(std::numbers::pi);
   }
   return Entropy(p) - expected;
 }

@@ -111,6 +111,9 @@ class AnswerModel {
  private:
   explicit AnswerModel(Parameters p) : p_(std::move(p)) {}
   double Calibrated(double log_odds) const;
+  // ExpectedInformation's quadrature of one class (answer_model.cpp).
+  double NodeEntropySum(const Evidence& e, std::size_t question, double center,
+                        double spread) const;
   Parameters p_;
 };
 

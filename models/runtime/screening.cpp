@@ -49,8 +49,18 @@ NextQuestion ScreeningSession::Choose() const {
   n.turn = answered_ + 1;
   n.policy = bundle_->served_policy;
   n.value_kind = n.policy == "dqn" ? "q_value" : "expected_information";
-  for (const PolicyCandidate& c : Ranked(*state_, state_->Mask(), 3))
-    n.top.emplace_back(c.question, c.value);
+  const std::vector<unsigned char> mask = state_->Mask();
+  const auto allowed = static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1));
+  // The outlook's ranking of this state is the policy's order truncated, so
+  // its first three are the top three whenever it holds three or all.
+  const bool cached = ranked_cache_.size() >= std::min<std::size_t>(3, allowed);
+  const std::vector<PolicyCandidate> top =
+      cached ? std::vector<PolicyCandidate>(
+                   ranked_cache_.begin(),
+                   ranked_cache_.begin() +
+                       static_cast<std::ptrdiff_t>(std::min<std::size_t>(3, ranked_cache_.size())))
+             : Ranked(*state_, mask, 3);
+  for (const PolicyCandidate& c : top) n.top.emplace_back(c.question, c.value);
   n.question = n.top.front().first;
   n.masked_categories = state_->MaskedCategories();
   return n;
@@ -148,7 +158,7 @@ Result<TurnPreview> ScreeningSession::Preview(std::size_t question,
   const bool confident = std::max(pm, 1.0 - pm) >= bundle_->stop_rule.confidence;
   p.streak_ = confident ? streak_ + 1 : 0;
   p.tau_ = tau_ + (confident && answered_ > 0 ? 1 : 0);
-  p.prediction_ = PredictionOf(*p.state_, p.streak_, p.tau_);
+  p.prediction_ = PredictionOf(*p.state_, p.streak_, p.tau_, &p.ranked_);
   p.vector_ = std::move(vector);
   p.base_ = static_cast<std::uint64_t>(answered_);
   return p;
@@ -163,6 +173,7 @@ Status ScreeningSession::Commit(TurnPreview preview) {
   asked_.push_back(preview.question_);
   ++answered_;
   next_cache_.reset();
+  ranked_cache_ = std::move(preview.ranked_);
   return Status::Ok();
 }
 
@@ -175,8 +186,8 @@ ScreeningPrediction ScreeningSession::prediction() const {
   return PredictionOf(*state_, streak_, tau_);
 }
 
-ScreeningPrediction ScreeningSession::PredictionOf(const EvidenceState& state, int streak,
-                                                   int tau) const {
+ScreeningPrediction ScreeningSession::PredictionOf(const EvidenceState& state, int streak, int tau,
+                                                   std::vector<PolicyCandidate>* ranked) const {
   const AnswerModel::Evidence& evidence = state.evidence();
   ScreeningPrediction p;
   p.turns = evidence.answers;  // every answered turn is one answer
@@ -188,17 +199,20 @@ ScreeningPrediction ScreeningSession::PredictionOf(const EvidenceState& state, i
   p.tau = tau;
   p.confident_streak = streak;
   p.early_stop = bundle_->stop_rule.ShouldStop(p.p_mci, p.answers);
-  SetOutlook(state, &p);
+  SetOutlook(state, &p, ranked);
   return p;
 }
 
-void ScreeningSession::SetOutlook(const EvidenceState& state, ScreeningPrediction* p) const {
+void ScreeningSession::SetOutlook(const EvidenceState& state, ScreeningPrediction* p,
+                                  std::vector<PolicyCandidate>* ranked) const {
   const std::vector<unsigned char> mask = state.Mask();
   const int allowed = static_cast<int>(std::count(mask.begin(), mask.end(), 1));
   p->outlook_answers = std::min(std::max(0, options_.max_turns + 1 - p->answers), allowed);
+  std::vector<PolicyCandidate> order =
+      Ranked(state, mask, static_cast<std::size_t>(p->outlook_answers));
   std::vector<std::size_t> questions;
-  for (const PolicyCandidate& c : Ranked(state, mask, p->outlook_answers))
-    questions.push_back(c.question);
+  for (const PolicyCandidate& c : order) questions.push_back(c.question);
+  if (ranked != nullptr) *ranked = std::move(order);
   const AnswerModel::Range r = bundle_->answer_model->Outlook(
       state.evidence(), questions, p->outlook_answers, AnswerModel::kOutlookCoverage);
   p->p_mci_low = r.low;

@@ -114,6 +114,10 @@ class TurnPreview {
   std::optional<EvidenceState> state_;
   int streak_ = 0, tau_ = 0;
   std::uint64_t base_ = 0;  // the session's turn count it was made from
+  // The served policy's ranking of the new state that the outlook used (its
+  // first prediction_.outlook_answers allowed questions): the next
+  // question's choice reuses it.
+  std::vector<PolicyCandidate> ranked_;
 };
 
 class ScreeningSession {
@@ -164,8 +168,12 @@ class ScreeningSession {
   const Bundle* bundle_ = nullptr;
   const QuestionCatalogue* catalogue_ = nullptr;
   ScreeningOptions options_;
-  ScreeningPrediction PredictionOf(const EvidenceState& state, int streak, int tau) const;
-  void SetOutlook(const EvidenceState& state, ScreeningPrediction* prediction) const;
+  // `ranked`, when given, receives the served policy's ranking the outlook
+  // used (empty when there is no answer yet).
+  ScreeningPrediction PredictionOf(const EvidenceState& state, int streak, int tau,
+                                   std::vector<PolicyCandidate>* ranked = nullptr) const;
+  void SetOutlook(const EvidenceState& state, ScreeningPrediction* prediction,
+                  std::vector<PolicyCandidate>* ranked) const;
   // The served policy's `top` best allowed questions in `state`.
   std::vector<PolicyCandidate> Ranked(const EvidenceState& state,
                                       const std::vector<unsigned char>& mask,
@@ -178,6 +186,9 @@ class ScreeningSession {
   int streak_ = 0, tau_ = 0;
   // Next() of the current state (the Q-network forward runs once per turn).
   mutable std::optional<NextQuestion> next_cache_;
+  // The committed preview's ranking of the current state (TurnPreview::ranked_):
+  // the policy's stable-sorted order, so its first three are Choose()'s.
+  std::vector<PolicyCandidate> ranked_cache_;
 };
 
 }  // namespace screener

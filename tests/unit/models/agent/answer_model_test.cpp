@@ -64,6 +64,39 @@ TEST(AnswerModelTest, TheSeparatingQuestionCarriesTheInformation) {
   EXPECT_LT(informative, -p * std::log(p) - (1 - p) * std::log(1 - p));
 }
 
+// The expected information against its definition integrated on a fine
+// grid: H(P) - sum_c P(c) E[H(P after an answer s)], s ~ N(the class's
+// predictive mean, noise + the person effect's posterior variance), with
+// the entropy of ProbabilityMci(Add(...)) computed the plain way. The
+// 10-node Gauss-Hermite rule is not exact, hence the tolerance.
+TEST(AnswerModelTest, ExpectedInformationMatchesItsDefinition) {
+  AnswerModel::Parameters params = TwoQuestions();
+  params.calibration_a = 0.8;
+  params.calibration_b = -0.3;
+  auto m = AnswerModel::Create(params);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  auto entropy = [](double p) { return -p * std::log(p) - (1 - p) * std::log(1 - p); };
+  const float a = 0.4f;
+  const AnswerModel::Evidence start = m->Add({}, 1, m->Score(1, &a));
+  for (const AnswerModel::Evidence& e : {AnswerModel::Evidence{}, start}) {
+    const double p = m->ProbabilityMci(e), tau2 = params.person_var;
+    const double denom = 1 + tau2 * e.precision, var = params.noise_var[0] + tau2 / denom;
+    double expected = 0;
+    for (int c = 0; c < 2; ++c) {
+      const double centre = params.class_mean[c][0] + tau2 * e.weighted_sum[c] / denom;
+      double integral = 0;
+      const double step = 1e-3;
+      for (double x = -10; x <= 10; x += step) {
+        const double density = std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI);
+        integral +=
+            step * density * entropy(m->ProbabilityMci(m->Add(e, 0, centre + std::sqrt(var) * x)));
+      }
+      expected += (c == 1 ? p : 1 - p) * integral;
+    }
+    EXPECT_NEAR(m->ExpectedInformation(e, 0), entropy(p) - expected, 2e-4);
+  }
+}
+
 TEST(AnswerModelTest, CorrelatedAnswersCountLessThanIndependentOnes) {
   AnswerModel::Parameters correlated = TwoQuestions(), independent = TwoQuestions();
   independent.person_var = 0.0;
