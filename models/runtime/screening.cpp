@@ -211,6 +211,7 @@ void ScreeningSession::SetOutlook(const EvidenceState& state, ScreeningPredictio
   std::vector<PolicyCandidate> order =
       Ranked(state, mask, static_cast<std::size_t>(p->outlook_answers));
   std::vector<std::size_t> questions;
+  questions.reserve(order.size());
   for (const PolicyCandidate& c : order) questions.push_back(c.question);
   if (ranked != nullptr) *ranked = std::move(order);
   const AnswerModel::Range r = bundle_->answer_model->Outlook(

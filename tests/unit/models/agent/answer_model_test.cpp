@@ -86,7 +86,8 @@ TEST(AnswerModelTest, ExpectedInformationMatchesItsDefinition) {
       const double centre = params.class_mean[c][0] + tau2 * e.weighted_sum[c] / denom;
       double integral = 0;
       const double step = 1e-3;
-      for (double x = -10; x <= 10; x += step) {
+      for (int i = -10000; i <= 10000; ++i) {
+        const double x = i * step;
         const double density = std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI);
         integral +=
             step * density * entropy(m->ProbabilityMci(m->Add(e, 0, centre + std::sqrt(var) * x)));
