@@ -76,7 +76,10 @@ Status ParseCatalogueDocument(std::string_view json_text, const std::string& src
     return CatalogueError(src, std::string("not valid JSON: ") + e.what());
   }
   if (!doc->is_object()) return CatalogueError(src, "top level must be an object");
-  if (doc->value("format", "") != "screener-questions")
+  // Not value("format", ""): it throws when the field is there but not a
+  // string (found by tests/fuzz/catalogue_fuzzer.cpp).
+  const auto format = doc->find("format");
+  if (format == doc->end() || !format->is_string() || *format != "screener-questions")
     return CatalogueError(src, "\"format\" must be \"screener-questions\"");
   if (!doc->contains("version") || !(*doc)["version"].is_number_integer())
     return CatalogueError(src, "\"version\" must be an integer");
@@ -94,6 +97,8 @@ Status ParseSlotType(const nlohmann::json& s, const std::string& where, const st
     return CatalogueError(src, where + " (" + st->name + "): name must match [a-z_]+");
   if (slot_index.count(st->name))
     return CatalogueError(src, where + ": duplicate slot name '" + st->name + "'");
+  if (s.contains("description") && !s["description"].is_string())
+    return CatalogueError(src, where + " (" + st->name + "): \"description\" must be a string");
   st->description = s.value("description", "");
   if (!s.contains("values") || !s["values"].is_array() || s["values"].empty())
     return CatalogueError(src, where + " (" + st->name + "): needs a non-empty \"values\" array");

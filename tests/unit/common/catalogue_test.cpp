@@ -141,6 +141,19 @@ TEST(CatalogueValidation, AcceptsTheMinimalCatalogue) {
   EXPECT_EQ(cat->question(0).slots, std::vector<std::string>{"hobby"});
 }
 
+// A field of the wrong type is an error naming it, not an exception
+// (tests/fuzz/catalogue_fuzzer.cpp found "format": 1 aborting the loader).
+TEST(CatalogueValidation, RejectsFieldsOfTheWrongType) {
+  auto format = QuestionCatalogue::FromJson(R"({"format": 1, "version": 1})", "f.json");
+  EXPECT_EQ(format.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(format.status().message().find("\"format\""), std::string::npos);
+  std::string doc = Catalogue(kHobby + "," + kGoodbye);
+  doc.replace(doc.find(R"("description":"")"), 16, R"("description":3)");
+  auto slot = QuestionCatalogue::FromJson(doc, "s.json");
+  EXPECT_EQ(slot.status().code(), StatusCode::kInvalidArgument) << doc;
+  EXPECT_NE(slot.status().message().find("description"), std::string::npos);
+}
+
 TEST(CatalogueValidation, RejectsMalformedJson) {
   auto cat = QuestionCatalogue::FromJson("{\"format\": ", "broken.json");
   ASSERT_FALSE(cat.ok());
