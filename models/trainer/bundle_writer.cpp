@@ -116,8 +116,10 @@ Status TrainSimulatorAndScorer(const Corpus& corpus_in, const QuestionCatalogue&
 }
 
 // Stage 2: the answer model on every participant (in the scaler's space) and
-// the stop rule chosen on its held-out paths, for sessions of the bundle's
-// budget: the greeting plus max_turns questions.
+// the stop rule chosen on its held-out paths (random orders), for sessions of
+// the bundle's budget: the greeting plus max_turns questions. Stage 3 replaces
+// the rule with one chosen on the served policy's held-out interviews when the
+// policy chooser gives them.
 Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
                            TrainedModels* t) {
   const AgentPipelineOptions& po = options.pipeline;
@@ -136,8 +138,8 @@ Status FitPredictionModels(const QuestionCatalogue& catalogue, const BundleTrain
   return Status::Ok();
 }
 
-// Stage 3: the agent on every participant, on the serving-time state, and
-// the served policy.
+// Stage 3: the agent on every participant, on the serving-time state, the
+// served policy, and the stop rule on that policy's held-out interviews.
 Status TrainBundleAgent(const QuestionCatalogue& catalogue, const BundleTrainOptions& options,
                         std::size_t greeting, TrainedModels* t) {
   const AgentPipelineOptions& po = options.pipeline;
