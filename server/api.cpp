@@ -1,7 +1,12 @@
 #include "server/api.h"
 
+#include <atomic>
 #include <chrono>
+#include <functional>
+#include <future>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -150,11 +155,15 @@ struct Api::Impl {
   const WebRoot* web = nullptr;  // the clinician's page; nullptr: not served
   RequestMetrics metrics;
 
+  using Respond = std::function<void(HttpResponse)>;
   using Handler = HttpResponse (Impl::*)(const RouteRequest&);
+  // A route that may answer later, from another thread (see HandleAsync).
+  using AsyncHandler = void (Impl::*)(const RouteRequest&, Respond);
   struct Route {
     std::string_view method;
     std::string_view pattern;  // also the metrics label, after the method
-    Handler handler;
+    Handler handler;           // null when `async` answers
+    AsyncHandler async = nullptr;
   };
   static const Route kRoutes[];  // defined below the handlers
   // The route of `method` on `t`'s path (nullptr when none), the pattern the
@@ -167,7 +176,9 @@ struct Api::Impl {
   };
   static Match Find(const std::string& method, const Target& t);
 
-  HttpResponse Dispatch(const HttpRequest& req, const Target& t, const Match& m);
+  void Dispatch(const HttpRequest& req, const Target& t, const Match& m, const Respond& reply);
+  std::optional<HttpResponse> Gate(const HttpRequest& req, const Target& t, const Match& m,
+                                   RouteRequest* rr);
 
   HttpResponse Health(const RouteRequest&) {
     return JsonResponse(200, api::ToJson(api::HealthBody{}));
@@ -198,7 +209,7 @@ struct Api::Impl {
   HttpResponse NextQuestion(const RouteRequest& r) {
     return Reply(service->NextQuestion(r.caller, r.id));
   }
-  HttpResponse PostTurn(const RouteRequest& r);
+  void PostTurn(const RouteRequest& r, Respond reply);
   HttpResponse Prediction(const RouteRequest& r) {
     return Reply(service->Prediction(r.caller, r.id));
   }
@@ -229,7 +240,7 @@ const Api::Impl::Route Api::Impl::kRoutes[] = {
     {"POST", "/v1/sessions", &Api::Impl::CreateSession},
     {"GET", "/v1/sessions/{id}", &Api::Impl::GetSession},
     {"GET", "/v1/sessions/{id}/next-question", &Api::Impl::NextQuestion},
-    {"POST", "/v1/sessions/{id}/turns", &Api::Impl::PostTurn},
+    {"POST", "/v1/sessions/{id}/turns", nullptr, &Api::Impl::PostTurn},
     {"GET", "/v1/sessions/{id}/prediction", &Api::Impl::Prediction},
     {"POST", "/v1/sessions/{id}/end", &Api::Impl::EndSession},
     {"POST", "/v1/participant-deletions", &Api::Impl::DeleteParticipant},
@@ -250,28 +261,36 @@ Api::Impl::Match Api::Impl::Find(const std::string& method, const Target& t) {
 }
 
 // Authentication and the rate limit (for /v1 paths, before routing), then
-// 404 / 405 from the table, then the route's handler.
-HttpResponse Api::Impl::Dispatch(const HttpRequest& req, const Target& t, const Match& m) {
-  RouteRequest rr{req, t, m.id, {}};
+// 404 / 405 from the table: the response when the request goes no further,
+// else nullopt with `rr` holding the caller.
+std::optional<HttpResponse> Api::Impl::Gate(const HttpRequest& req, const Target& t, const Match& m,
+                                            RouteRequest* rr) {
   if (IsV1(t)) {
     if (const service::Admission a = service->AdmitAuthentication(req.remote); !a.admitted)
       return TooManyRequests("too many failed authentications from this address", a);
     auto caller = service->Authenticate(req.Header("authorization"), req.remote);
     if (!caller.ok()) return ProblemOf(caller.status());
-    rr.caller = *caller;
-    const service::Admission a = service->Admit(rr.caller);
+    rr->caller = *caller;
+    const service::Admission a = service->Admit(rr->caller);
     if (!a.admitted) return TooManyRequests("rate limit of this token exceeded", a);
   }
+  if (m.route != nullptr) return std::nullopt;
   const std::string target = PrintableExcerpt(req.target, kMaxQuotedBytes);
   if (m.pattern.empty()) return Problem(404, "Not Found", "no route for " + target);
-  if (m.route == nullptr) {
-    HttpResponse r =
-        Problem(405, "Method Not Allowed",
-                PrintableExcerpt(req.method, kMaxQuotedBytes) + " is not allowed on " + target);
-    r.headers.emplace_back("Allow", m.allow);
-    return r;
-  }
-  return (this->*(m.route->handler))(rr);
+  HttpResponse r =
+      Problem(405, "Method Not Allowed",
+              PrintableExcerpt(req.method, kMaxQuotedBytes) + " is not allowed on " + target);
+  r.headers.emplace_back("Allow", m.allow);
+  return r;
+}
+
+// The gate, then the route's handler.
+void Api::Impl::Dispatch(const HttpRequest& req, const Target& t, const Match& m,
+                         const Respond& reply) {
+  RouteRequest rr{req, t, m.id, {}};
+  if (std::optional<HttpResponse> refused = Gate(req, t, m, &rr)) return reply(std::move(*refused));
+  if (m.route->async != nullptr) return (this->*(m.route->async))(rr, reply);
+  reply((this->*(m.route->handler))(rr));
 }
 
 // The page's files, with their caching and security headers.
@@ -316,14 +335,17 @@ HttpResponse Api::Impl::CreateSession(const RouteRequest& r) {
   return resp;
 }
 
-HttpResponse Api::Impl::PostTurn(const RouteRequest& r) {
+void Api::Impl::PostTurn(const RouteRequest& r, Respond reply) {
   auto body = api::ParseTurnRequest(r.http.body, r.http.Header("content-type"));
-  if (!body.ok()) return ProblemOf(body.status());
-  auto result = service->PostTurn(r.caller, r.id, *body);
-  if (!result.ok()) return ProblemOf(result.status());
-  HttpResponse resp = JsonResponse(200, api::ToJson(result->body));
-  if (result->replay) resp.headers.emplace_back("Idempotent-Replay", "true");
-  return resp;
+  if (!body.ok()) return reply(ProblemOf(body.status()));
+  service->PostTurnAsync(r.caller, r.id, *body,
+                         [reply = std::move(reply)](Result<service::TurnResult> result) {
+                           if (!result.ok()) return reply(ProblemOf(result.status()));
+                           HttpResponse resp = JsonResponse(200, api::ToJson(result->body));
+                           if (result->replay)
+                             resp.headers.emplace_back("Idempotent-Replay", "true");
+                           reply(std::move(resp));
+                         });
 }
 
 Api::Api(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -340,23 +362,36 @@ Result<std::unique_ptr<Api>> Api::Create(const Bundle* bundle, const QuestionCat
 }
 
 HttpResponse Api::Handle(const HttpRequest& req, RequestInfo* info) {
+  std::promise<HttpResponse> answered;
+  HandleAsync(req, [&answered, info](HttpResponse r, const RequestInfo& what) {
+    if (info != nullptr) *info = what;
+    answered.set_value(std::move(r));
+  });
+  return answered.get_future().get();
+}
+
+void Api::HandleAsync(const HttpRequest& req, HandleDone done) {
   const auto t0 = std::chrono::steady_clock::now();
   const Target t = ParseTarget(req.target);
   const Impl::Match m = Impl::Find(req.method, t);
-  HttpResponse r;
-  try {
-    r = impl_->Dispatch(req, t, m);
-  } catch (const std::exception&) {
-    r = Problem(500, "Internal Server Error", "the request could not be handled");
-  }
   const std::string pattern = m.pattern.empty() ? "other" : std::string(m.pattern);
-  Observe(req.method, pattern, r.status,
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const bool session_route = m.pattern.find("{id}") != std::string_view::npos;
-  const std::string route = m.pattern.empty() ? "other" : req.method + " " + pattern;
-  if (info != nullptr)
-    *info = {route, session_route ? PrintableExcerpt(m.id, kMaxLoggedIdBytes) : ""};
-  return r;
+  RequestInfo info{m.pattern.empty() ? "other" : req.method + " " + pattern,
+                   session_route ? PrintableExcerpt(m.id, kMaxLoggedIdBytes) : ""};
+  // Answered once: an exception after the handler replied is not answered again.
+  auto replied = std::make_shared<std::atomic<bool>>(false);
+  auto finish = [this, t0, replied, method = req.method, pattern, info = std::move(info),
+                 done = std::move(done)](HttpResponse r) {
+    if (replied->exchange(true)) return;
+    Observe(method, pattern, r.status,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    done(std::move(r), info);
+  };
+  try {
+    impl_->Dispatch(req, t, m, finish);
+  } catch (const std::exception&) {
+    finish(Problem(500, "Internal Server Error", "the request could not be handled"));
+  }
 }
 
 std::string Api::RouteOf(const std::string& method, const std::string& target) {

@@ -19,6 +19,7 @@
 // Thread-safety: Handle() and Observe() are safe to call concurrently.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -67,6 +68,13 @@ class Api {
   // Answers one request (never throws: an unexpected exception is a 500),
   // counts it in the metrics, and describes it in `info` when non-null.
   HttpResponse Handle(const HttpRequest& request, RequestInfo* info = nullptr);
+  // Handle without waiting for a turn's commit: `done` gets the response and
+  // the RequestInfo exactly once; before HandleAsync returns for every route
+  // but POST /v1/sessions/{id}/turns, whose answer may come from the store's
+  // commit thread (ScreeningService::PostTurnAsync), so `done` should be
+  // short. Handle() is HandleAsync and a wait. Never throws.
+  using HandleDone = std::function<void(HttpResponse, const RequestInfo&)>;
+  void HandleAsync(const HttpRequest& request, HandleDone done);
   // The route of a request as RequestInfo::route names it.
   static std::string RouteOf(const std::string& method, const std::string& target);
   // Counts a request in the metrics under the labels method and route (a

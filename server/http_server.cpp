@@ -197,13 +197,19 @@ class Connection final : public ConnectionBase {
     auto ep = beast::get_lowest_layer(stream_).socket().remote_endpoint(pe);
     if (!pe) r.remote = ep.address().to_string();
     const bool keep = req.keep_alive() && admit_ == Admit::kFull;
-    HttpResponse out;
+    const bool head = req.method() == http::verb::head;
+    // The answer comes back to this connection's strand (at once when the
+    // handler answers on this thread).
+    HttpReply reply = [self = Self(), keep, head](HttpResponse out) {
+      net::dispatch(self->stream_.get_executor(), [self, out = std::move(out), keep, head] {
+        self->Send(out, keep && !self->srv_->stopping, head);
+      });
+    };
     try {
-      out = srv_->handler(r);
+      srv_->handler(std::move(r), reply);
     } catch (const std::exception& e) {
-      out = Problem(500, "Internal Server Error", "the request could not be handled");
+      reply(Problem(500, "Internal Server Error", "the request could not be handled"));
     }
-    Send(out, keep && !srv_->stopping, req.method() == http::verb::head);
   }
 
   // `head`: the answer to a HEAD request: the headers, Content-Length the

@@ -1,8 +1,10 @@
 // The HTTP/1.1 transport of screener-server (Boost.Beast over Asio): an
 // acceptor and one connection object per client, each on its own strand,
 // driven by a thread pool over one io_context. Requests are handed to a
-// Handler as plain values; the handler runs on a pool thread and may block
-// briefly (the store's fsync).
+// Handler as plain values; the handler runs on a pool thread and answers
+// through its reply at once or later, from any thread (a turn answers from
+// the store's commit thread once its write is durable), so no pool thread
+// waits on the disk. The reply is carried back to the connection's strand.
 //
 // Limits: request headers (header_limit, 431 when exceeded), body
 // (body_limit, 413), a read timeout per request (the connection is closed
@@ -57,7 +59,11 @@ struct HttpResponse {
   std::vector<std::pair<std::string, std::string>> headers;  // extra headers
 };
 
-using HttpHandler = std::function<HttpResponse(const HttpRequest&)>;
+// Sends the answer to one request: call it exactly once, from any thread.
+using HttpReply = std::function<void(HttpResponse)>;
+// Answers a request through `reply`, before returning or later. It runs on a
+// pool thread and should not block there for long.
+using HttpHandler = std::function<void(HttpRequest, HttpReply)>;
 // Called for requests the transport answers itself (413, 431, 400, 503),
 // for logs and metrics: (status, reason).
 using TransportEvent = std::function<void(int, const std::string&)>;

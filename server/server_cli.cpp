@@ -165,16 +165,17 @@ Status InstallSignalHandlers() {
 // transport event.
 Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho, Api* api_ptr,
                                                      const std::shared_ptr<spdlog::logger>& log) {
-  auto handler = [api_ptr, log](const HttpRequest& req) {
+  auto handler = [api_ptr, log](HttpRequest req, HttpReply reply) {
     const auto t0 = std::chrono::steady_clock::now();
-    RequestInfo info;
-    HttpResponse r = api_ptr->Handle(req, &info);
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // One line per request; never the response text or participant reference.
-    log->info("request route=\"{}\" status={} latency_ms={:.3f} session={}", info.route, r.status,
-              secs * 1000, info.session_id);
-    return r;
+    api_ptr->HandleAsync(
+        req, [t0, log, reply = std::move(reply)](HttpResponse r, const RequestInfo& info) {
+          const double secs =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          // One line per request; never the response text or participant reference.
+          log->info("request route=\"{}\" status={} latency_ms={:.3f} session={}", info.route,
+                    r.status, secs * 1000, info.session_id);
+          reply(std::move(r));
+        });
   };
   auto transport = [api_ptr, log](int status, const std::string& why) {
     api_ptr->Observe("", "transport", status, 0.0);

@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <iterator>
+#include <memory>
+#include <optional>
 #include <random>
 #include <unordered_map>
 #include <utility>
@@ -110,6 +113,30 @@ struct LiveSession {
   std::optional<api::PredictionBody> final_prediction GUARDED_BY(mu);
   std::vector<TurnRecord> turns GUARDED_BY(mu);
   std::string stale GUARDED_BY(mu);  // why new turns are refused, "" when fine
+  // A turn of this session is being written (PostTurnAsync); whatever would
+  // change the session waits on `written` until it is not (AwaitWrite).
+  bool writing GUARDED_BY(mu) = false;
+  CondVar written;
+};
+
+// Waits, with s.mu held (released while waiting), until no turn of `s` is
+// being written.
+void AwaitWrite(LiveSession& s) REQUIRES(s.mu) {
+  while (s.writing) s.written.Wait(&s.mu);
+}
+
+// A turn ready to be written: its record (scores included) and the state
+// the session takes once the write is durable.
+struct PreparedTurn {
+  TurnRecord turn;
+  TurnPreview preview;
+};
+
+// What a turn request comes to before any write: an answer now (a replay of
+// a stored turn) or a turn to write.
+struct TurnDecision {
+  std::optional<TurnResult> replay;
+  std::optional<PreparedTurn> write;
 };
 
 struct Bucket {
@@ -160,6 +187,11 @@ struct ScreeningService::Impl {
   // Valid tokens by the SHA-256 of their value.
   Mutex token_mu;
   std::unordered_map<std::string, CachedToken> token_cache GUARDED_BY(token_mu);
+  // Turns whose write is queued in the store (PostTurnAsync); the
+  // destructor waits for them.
+  Mutex async_mu;
+  int async_turns GUARDED_BY(async_mu) = 0;
+  CondVar async_idle;
 
   // --- Rate limits and readiness ---------------------------------------------
 
@@ -372,8 +404,13 @@ struct ScreeningService::Impl {
     return Status::Ok();
   }
 
-  Result<TurnResult> PostTurnLocked(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
-  Result<TurnResult> ScoreAndStore(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
+  Result<TurnDecision> PostTurnLocked(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
+  Result<PreparedTurn> PrepareTurn(LiveSession& s, TurnRecord turn) REQUIRES(s.mu);
+  Result<TurnResult> FinishTurn(LiveSession& s, PreparedTurn prepared,
+                                const Result<AppendOutcome>& appended) REQUIRES(s.mu);
+  Result<TurnDecision> StartTurn(const Caller& caller, std::string_view session_id,
+                                 const api::TurnRequest& request,
+                                 std::shared_ptr<LiveSession>* session);
   Result<std::size_t> QuestionOf(const LiveSession& s, const TurnRecord& turn) const REQUIRES(s.mu);
   Result<SessionRecord> NewRecord(const Caller& caller, const api::CreateSessionRequest& in) const;
   api::EpisodeBody EpisodeOf(const LiveSession& s, const std::string& why) const REQUIRES(s.mu);
@@ -383,16 +420,20 @@ struct ScreeningService::Impl {
 
 // The numbering decision first (ClassifyAppend on the in-memory turns, the
 // rule the store applies too), then whether the session takes turns at all.
-Result<TurnResult> ScreeningService::Impl::PostTurnLocked(LiveSession& s, TurnRecord turn) {
+Result<TurnDecision> ScreeningService::Impl::PostTurnLocked(LiveSession& s, TurnRecord turn) {
   if (turn.turn < 1) return Status::InvalidArgument("field 'turn' must be >= 1");
   const int stored = static_cast<int>(s.turns.size());
   const TurnRecord* at = turn.turn <= stored ? &s.turns[turn.turn - 1] : nullptr;
   const AppendOutcome::Kind kind = ClassifyAppend(stored, at, turn);
   if (kind == AppendOutcome::kDuplicate) {
-    if (!s.engine && s.final_prediction)  // ended: answered with what it said last
-      return TurnResult{{turn.turn, *s.final_prediction, DoneBody()}, /*replay=*/true};
+    TurnDecision replay;
+    if (!s.engine && s.final_prediction) {  // ended: answered with what it said last
+      replay.replay = TurnResult{{turn.turn, *s.final_prediction, DoneBody()}, /*replay=*/true};
+      return replay;
+    }
     if (!s.engine) return Conflict(s.stale, reason::kSessionStale);
-    return TurnResult{CurrentOf(s, turn.turn), /*replay=*/true};
+    replay.replay = TurnResult{CurrentOf(s, turn.turn), /*replay=*/true};
+    return replay;
   }
   if (kind == AppendOutcome::kConflict)
     return Conflict(
@@ -403,7 +444,9 @@ Result<TurnResult> ScreeningService::Impl::PostTurnLocked(LiveSession& s, TurnRe
     return Conflict("turn " + std::to_string(turn.turn) + " is out of order; the next is " +
                         std::to_string(stored + 1),
                     reason::kTurnOutOfOrder);
-  return ScoreAndStore(s, std::move(turn));
+  TurnDecision write;
+  SCREENER_ASSIGN_OR_RETURN(write.write, PrepareTurn(s, std::move(turn)));
+  return write;
 }
 
 // The catalogue index of the turn's question: the pending one when the agent
@@ -425,9 +468,8 @@ Result<std::size_t> ScreeningService::Impl::QuestionOf(const LiveSession& s,
   return *q;
 }
 
-// Previews the state after the answer, writes the turn, and commits the
-// preview only once the write is durable: a failed write changes nothing.
-Result<TurnResult> ScreeningService::Impl::ScoreAndStore(LiveSession& s, TurnRecord turn) {
+// Scores the answer and previews the state after it; nothing is written.
+Result<PreparedTurn> ScreeningService::Impl::PrepareTurn(LiveSession& s, TurnRecord turn) {
   SCREENER_ASSIGN_OR_RETURN(const std::size_t question, QuestionOf(s, turn));
   if (!s.engine->simulated() && turn.response_text.empty())
     return Status::InvalidArgument("a live turn needs a non-empty 'response_text'");
@@ -439,10 +481,16 @@ Result<TurnResult> ScreeningService::Impl::ScoreAndStore(LiveSession& s, TurnRec
   turn.tau = preview.prediction().tau;
   turn.bundle_id = bundle->bundle_id;
   turn.created_ms = NowMs();
-  Result<AppendOutcome> appended = store->AppendTurn(turn);
+  return PreparedTurn{std::move(turn), std::move(preview)};
+}
+
+// Commits the preview once the write is durable: a failed write, or one the
+// store refused, changes nothing.
+Result<TurnResult> ScreeningService::Impl::FinishTurn(LiveSession& s, PreparedTurn prepared,
+                                                      const Result<AppendOutcome>& appended) {
   SCREENER_RETURN_IF_ERROR(NoteWrite(appended.status()));
   const AppendOutcome outcome = *appended;
-  const std::string n = std::to_string(turn.turn);
+  const std::string n = std::to_string(prepared.turn.turn);
   switch (outcome.kind) {
     case AppendOutcome::kInserted:
       break;
@@ -455,10 +503,40 @@ Result<TurnResult> ScreeningService::Impl::ScoreAndStore(LiveSession& s, TurnRec
                           std::to_string(outcome.next_turn),
                       reason::kTurnOutOfOrder);
   }
-  // Cannot fail: the session's mutex has been held since the preview.
-  SCREENER_RETURN_IF_ERROR(s.engine->Commit(std::move(preview)));
-  s.turns.push_back(std::move(turn));
+  // The session was deleted while the turn was written (DeleteParticipant
+  // waits for the write, so this is only a guard).
+  if (!s.engine) return Conflict(s.stale, reason::kSessionStale);
+  // Cannot fail: nothing changed the session since the preview (s.writing).
+  SCREENER_RETURN_IF_ERROR(s.engine->Commit(std::move(prepared.preview)));
+  s.turns.push_back(std::move(prepared.turn));
   return TurnResult{CurrentOf(s, s.turns.back().turn), /*replay=*/false};
+}
+
+// The request's checks and the turn's decision, under the session's mutex
+// once no other turn of it is being written; a turn to write marks the
+// session as writing.
+Result<TurnDecision> ScreeningService::Impl::StartTurn(const Caller& caller,
+                                                       std::string_view session_id,
+                                                       const api::TurnRequest& request,
+                                                       std::shared_ptr<LiveSession>* session) {
+  SCREENER_ASSIGN_OR_RETURN(*session, Find(session_id, caller));
+  SCREENER_RETURN_IF_ERROR(CheckTurnRequest(request));
+  SCREENER_RETURN_IF_ERROR(CheckChoice(request));
+  TurnRecord turn;
+  turn.session_id = std::string(session_id);
+  // Out of int's range is out of order (or < 1) either way.
+  turn.turn = static_cast<int>(std::clamp<std::int64_t>(request.turn, -1, 1 << 30));
+  turn.question_id = request.question_id;
+  turn.response_text = request.response_text;
+  turn.chosen_by = request.chosen_by.empty() ? "agent" : request.chosen_by;
+  turn.question_text = request.question_text;
+  LiveSession& s = **session;
+  MutexLock lock(&s.mu);
+  AwaitWrite(s);
+  SCREENER_ASSIGN_OR_RETURN(TurnDecision decision, PostTurnLocked(s, std::move(turn)));
+  if (decision.replay) decision.replay->body.turn = request.turn;
+  if (decision.write) s.writing = true;
+  return decision;
 }
 
 // --- Session creation and end --------------------------------------------------
@@ -506,7 +584,10 @@ api::EpisodeBody ScreeningService::Impl::EpisodeOf(const LiveSession& s,
 // --- The service ---------------------------------------------------------------
 
 ScreeningService::ScreeningService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-ScreeningService::~ScreeningService() = default;
+ScreeningService::~ScreeningService() {
+  MutexLock lock(&impl_->async_mu);
+  while (impl_->async_turns > 0) impl_->async_idle.Wait(&impl_->async_mu);
+}
 
 Result<std::unique_ptr<ScreeningService>> ScreeningService::Create(
     const Bundle* bundle, const QuestionCatalogue* catalogue, Store* store,
@@ -602,21 +683,39 @@ Result<api::SessionCreatedBody> ScreeningService::CreateSession(
 
 Result<TurnResult> ScreeningService::PostTurn(const Caller& caller, std::string_view session_id,
                                               const api::TurnRequest& request) {
-  SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
-  SCREENER_RETURN_IF_ERROR(Impl::CheckTurnRequest(request));
-  SCREENER_RETURN_IF_ERROR(Impl::CheckChoice(request));
-  TurnRecord turn;
-  turn.session_id = std::string(session_id);
-  // Out of int's range is out of order (or < 1) either way.
-  turn.turn = static_cast<int>(std::clamp<std::int64_t>(request.turn, -1, 1 << 30));
-  turn.question_id = request.question_id;
-  turn.response_text = request.response_text;
-  turn.chosen_by = request.chosen_by.empty() ? "agent" : request.chosen_by;
-  turn.question_text = request.question_text;
-  MutexLock lock(&s->mu);
-  SCREENER_ASSIGN_OR_RETURN(TurnResult out, impl_->PostTurnLocked(*s, std::move(turn)));
-  out.body.turn = request.turn;
-  return out;
+  std::promise<Result<TurnResult>> answered;
+  PostTurnAsync(caller, session_id, request,
+                [&answered](Result<TurnResult> r) { answered.set_value(std::move(r)); });
+  return answered.get_future().get();
+}
+
+void ScreeningService::PostTurnAsync(const Caller& caller, std::string_view session_id,
+                                     const api::TurnRequest& request, TurnDone done) {
+  std::shared_ptr<LiveSession> s;
+  Result<TurnDecision> decision = impl_->StartTurn(caller, session_id, request, &s);
+  if (!decision.ok()) return done(decision.status());
+  if (decision->replay) return done(std::move(*decision->replay));
+  {
+    MutexLock lock(&impl_->async_mu);
+    ++impl_->async_turns;
+  }
+  TurnRecord record = decision->write->turn;
+  auto prepared = std::make_shared<PreparedTurn>(std::move(*decision->write));
+  impl_->store->AppendTurnAsync(
+      std::move(record), [impl = impl_.get(), s, prepared, wire_turn = request.turn,
+                          done = std::move(done)](Result<AppendOutcome> appended) {
+        Result<TurnResult> out = Status::Internal("PostTurn: not finished");
+        {
+          MutexLock lock(&s->mu);
+          out = impl->FinishTurn(*s, std::move(*prepared), appended);
+          s->writing = false;
+          s->written.SignalAll();
+        }
+        if (out.ok()) out->body.turn = wire_turn;
+        done(std::move(out));
+        MutexLock lock(&impl->async_mu);
+        if (--impl->async_turns == 0) impl->async_idle.SignalAll();
+      });
 }
 
 Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
@@ -628,6 +727,7 @@ Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
   api::SessionEndedBody out;
   {
     MutexLock lock(&s->mu);
+    AwaitWrite(*s);
     if (s->record.status != "open")
       return Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded);
     SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(impl_->store->EndSession(
@@ -724,6 +824,7 @@ Result<api::ParticipantDeletedBody> ScreeningService::DeleteParticipant(
     auto it = impl_->sessions.find(id);
     if (it == impl_->sessions.end()) continue;
     MutexLock lock(&it->second->mu);
+    AwaitWrite(*it->second);
     it->second->engine.reset();
     it->second->turns.clear();
     it->second->stale = "session " + id + " was deleted";

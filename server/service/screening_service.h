@@ -23,6 +23,8 @@
 // previews the state after the answer; the turn is written to the store; only
 // once that write is durable does the in-memory session commit the preview.
 // A failed write leaves the session exactly as it was, so a retry can succeed.
+// PostTurnAsync does the same without waiting for the write: the HTTP edge
+// uses it so that no request thread sleeps on an fsync.
 //
 // Ownership: the bundle, catalogue and store are borrowed and must outlive
 // the service.
@@ -31,6 +33,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -157,6 +160,18 @@ class ScreeningService {
   // the store's (kUnavailable: nothing changed, retry).
   Result<TurnResult> PostTurn(const Caller& caller, std::string_view session_id,
                               const api::TurnRequest& request);
+  // PostTurn without holding the calling thread while the turn's commit
+  // waits on the disk: `done` is called exactly once with what PostTurn
+  // would return, before this returns when no write is needed (a replay, a
+  // refusal, the store's synchronous default), otherwise on the store's
+  // commit thread once the write is durable or has failed
+  // (Store::AppendTurnAsync), so `done` should be short. The turns and the
+  // end of one session still happen one at a time: a call on a session whose
+  // previous turn is being written waits for that write first. The service
+  // must outlive the calls in flight (its destructor waits for them).
+  using TurnDone = std::function<void(Result<TurnResult>)>;
+  void PostTurnAsync(const Caller& caller, std::string_view session_id,
+                     const api::TurnRequest& request, TurnDone done);
   // Ends the session and stores its episode. kNotFound; kInvalidArgument:
   // reason empty, over 200 characters or not UTF-8; kFailedPrecondition (kSessionEnded);
   // the store's.

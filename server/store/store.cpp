@@ -16,7 +16,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <type_traits>
 #include <unordered_map>
 #include <utility>
@@ -554,6 +557,14 @@ class SqliteStore final : public Store {
   SqliteStore(std::string path, StoreOptions options, sqlite3* db)
       : path_(std::move(path)), options_(std::move(options)), db_(db) {}
   ~SqliteStore() override {
+    std::thread committer;
+    {
+      MutexLock q(&queue_mu_);
+      closing_ = true;
+      queue_cv_.Signal();
+      committer.swap(committer_);
+    }
+    if (committer.joinable()) committer.join();  // after writing what is queued
     MutexLock lock(&mu_);
     CloseLocked();
   }
@@ -830,25 +841,52 @@ class SqliteStore final : public Store {
   // --- Turns ----------------------------------------------------------------
 
   Result<AppendOutcome> AppendTurn(const TurnRecord& turn) override {
-    constexpr std::string_view kWhat = "AppendTurn";
-    if (turn.turn < 1) {
-      return Status::InvalidArgument("AppendTurn: turn must be >= 1, got " +
-                                     std::to_string(turn.turn));
-    }
-    // NaN would be stored as NULL and reported as a NOT NULL violation.
-    if (std::isnan(turn.p_mci) || std::isnan(turn.p_nl)) {
-      return Status::InvalidArgument("AppendTurn: p_mci and p_nl must be numbers, got NaN");
-    }
+    SCREENER_RETURN_IF_ERROR(CheckTurn(turn));
     // Group commit: concurrent appends (and audit entries) queue up; whoever
     // holds the lock next writes every queued write in one transaction (a
     // savepoint each, so one refusal does not undo the others) and one fsync,
     // then hands each caller its own outcome. A write is acknowledged only
     // after that commit.
     return InGroupCommit<Result<AppendOutcome>>(
-        kWhat, [&]() REQUIRES(mu_) { return AppendOneLocked(turn, kWhat); },
-        [](const Result<AppendOutcome>& r) {
-          return r.ok() && r->kind == AppendOutcome::kInserted;
-        });
+        "AppendTurn", [&]() REQUIRES(mu_) { return AppendOneLocked(turn, "AppendTurn"); },
+        Inserted);
+  }
+
+  // The same group commit, written by the commit thread: the caller only
+  // queues the turn (see Store::AppendTurnAsync).
+  void AppendTurnAsync(TurnRecord turn, AppendDone done) override {
+    if (Status bad = CheckTurn(turn); !bad.ok()) return done(bad);
+    auto* p = new PendingWrite;
+    auto out = std::make_shared<Result<AppendOutcome>>(Status::Internal("AppendTurn: not written"));
+    p->write = [this, out, turn = std::move(turn)]() NO_THREAD_SAFETY_ANALYSIS {
+      // Runs inside WriteQueuedLocked, which holds mu_ (the analysis cannot
+      // follow the call through std::function).
+      *out = AppendOneLocked(turn, "AppendTurn");
+      return Inserted(*out);
+    };
+    p->on_done = [out, done = std::move(done)](const Status& batch) {
+      done(batch.ok() ? std::move(*out) : Result<AppendOutcome>(batch));
+    };
+    MutexLock q(&queue_mu_);
+    queue_.push_back(p);
+    if (!committer_.joinable()) committer_ = std::thread([this] { CommitLoop(); });
+    queue_cv_.Signal();
+  }
+
+  // Whether an append's outcome changed the database (its savepoint stays).
+  static bool Inserted(const Result<AppendOutcome>& r) {
+    return r.ok() && r->kind == AppendOutcome::kInserted;
+  }
+
+  // AppendTurn's checks before any I/O.
+  static Status CheckTurn(const TurnRecord& turn) {
+    if (turn.turn < 1)
+      return Status::InvalidArgument("AppendTurn: turn must be >= 1, got " +
+                                     std::to_string(turn.turn));
+    // NaN would be stored as NULL and reported as a NOT NULL violation.
+    if (std::isnan(turn.p_mci) || std::isnan(turn.p_nl))
+      return Status::InvalidArgument("AppendTurn: p_mci and p_nl must be numbers, got NaN");
+    return Status::Ok();
   }
 
   // Runs `write` inside the next group commit (see AppendTurn) and returns its
@@ -873,43 +911,90 @@ class SqliteStore final : public Store {
   // writes the whole queue (see AppendTurn). Returns the batch's status: OK
   // when its transaction committed (or had nothing to commit); then each
   // write's own outcome is what its `write` recorded.
-  Status RunGroupCommit(PendingWrite* me, std::string_view kWhat) {
+  Status RunGroupCommit(PendingWrite* me, std::string_view what) {
     {
       MutexLock q(&queue_mu_);
       queue_.push_back(me);
     }
-    MutexLock lock(&mu_);
+    std::vector<PendingWrite*> finished;
+    Status status = Status::Ok();
+    {
+      MutexLock lock(&mu_);
+      {
+        MutexLock q(&queue_mu_);
+        if (me->done) return me->batch_status;
+      }
+      status = WriteQueuedLocked(what, &finished);
+    }
+    Complete(finished);
+    return status;
+  }
+
+  // The commit thread (started by the first AppendTurnAsync): writes what is
+  // queued, one batch at a time, until the store closes with the queue empty.
+  void CommitLoop() {
+    for (;;) {
+      {
+        MutexLock q(&queue_mu_);
+        while (queue_.empty() && !closing_) queue_cv_.Wait(&queue_mu_);
+        if (queue_.empty()) return;  // closing, nothing left
+      }
+      std::vector<PendingWrite*> finished;
+      {
+        MutexLock lock(&mu_);
+        // Each write's outcome (the batch's failure included) goes to its
+        // own caller through Complete.
+        const Status batch = WriteQueuedLocked("AppendTurn", &finished);
+        static_cast<void>(batch);
+      }
+      Complete(finished);
+    }
+  }
+
+  // Writes every queued write in one transaction and one fsync, and marks
+  // each done with the batch's status; the asynchronous ones of the batch
+  // are added to `finished` for Complete (called without the locks).
+  Status WriteQueuedLocked(std::string_view what, std::vector<PendingWrite*>* finished)
+      REQUIRES(mu_) {
     std::vector<PendingWrite*> batch;
     {
       MutexLock q(&queue_mu_);
-      if (me->done) return me->batch_status;
       batch.swap(queue_);
     }
-    Status batch_status = WriteLocked(kWhat, [&]() REQUIRES(mu_) -> Status {
-      Transaction tx(db_, kWhat);
+    if (batch.empty()) return Status::Ok();
+    Status batch_status = WriteLocked(what, [&]() REQUIRES(mu_) -> Status {
+      Transaction tx(db_, what);
       SCREENER_RETURN_IF_ERROR(tx.Begin());
       bool any_written = false;
       for (PendingWrite* p : batch) {
-        SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT write_one", kWhat));
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "SAVEPOINT write_one", what));
         const bool written = p->write();
-        if (!written) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO write_one", kWhat));
-        SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE write_one", kWhat));
+        if (!written) SCREENER_RETURN_IF_ERROR(Exec(db_, "ROLLBACK TO write_one", what));
+        SCREENER_RETURN_IF_ERROR(Exec(db_, "RELEASE write_one", what));
         any_written = any_written || written;
       }
       if (!any_written) return Status::Ok();  // nothing to make durable; rolls back
       return tx.Commit();
     });
-    {
-      MutexLock q(&queue_mu_);
-      for (PendingWrite* p : batch) {
-        // A failed transaction undoes the whole batch, and outcomes read
-        // inside it (a duplicate of a turn inserted earlier in the batch) are
-        // void too: every caller gets the failure and may retry.
-        p->batch_status = batch_status;
-        p->done = true;
-      }
+    for (PendingWrite* p : batch)
+      if (p->on_done) finished->push_back(p);
+    MutexLock q(&queue_mu_);
+    for (PendingWrite* p : batch) {
+      // A failed transaction undoes the whole batch, and outcomes read
+      // inside it (a duplicate of a turn inserted earlier in the batch) are
+      // void too: every caller gets the failure and may retry.
+      p->batch_status = batch_status;
+      p->done = true;
     }
     return batch_status;
+  }
+
+  // Hands each asynchronous write its outcome, and frees it.
+  static void Complete(const std::vector<PendingWrite*>& finished) {
+    for (PendingWrite* p : finished) {
+      p->on_done(p->batch_status);
+      delete p;
+    }
   }
 
   // One append inside the caller's transaction (see AppendTurn).
@@ -1236,8 +1321,12 @@ class SqliteStore final : public Store {
   // transaction, under its own savepoint, on whichever thread commits the
   // batch; it records its outcome in its caller's variables and returns
   // whether it changed anything (false: its savepoint is rolled back).
+  // An asynchronous write (AppendTurnAsync) is owned by the queue and
+  // has `on_done`, called with the batch's status once the batch is
+  // written; a synchronous one lives on its caller's stack.
   struct PendingWrite {
     std::function<bool()> write;
+    std::function<void(const Status&)> on_done;
     // Written under the queue's mutex; read by their owner after `done`.
     // (Not GUARDED_BY: the analysis cannot name another object's mutex.)
     Status batch_status = Status::Ok();
@@ -1245,7 +1334,10 @@ class SqliteStore final : public Store {
   };
   Mutex queue_mu_;
   std::vector<PendingWrite*> queue_ GUARDED_BY(queue_mu_);
-  sqlite3* db_ GUARDED_BY(mu_);  // null after a failed reopen (see ConnectLocked)
+  CondVar queue_cv_;  // signalled when a write is queued or at close
+  bool closing_ GUARDED_BY(queue_mu_) = false;
+  std::thread committer_ GUARDED_BY(queue_mu_);  // see CommitLoop
+  sqlite3* db_ GUARDED_BY(mu_);                  // null after a failed reopen (see ConnectLocked)
   bool reopen_before_write_ GUARDED_BY(mu_) = false;  // see WriteLocked
   // Keyed by SQL address.
   std::unordered_map<const char*, sqlite3_stmt*> cache_ GUARDED_BY(mu_);

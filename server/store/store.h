@@ -300,6 +300,16 @@ class Store {
   // session has ended, or turn.turn > its max_turns + 1 (the greeting is turn 1); kInvalidArgument:
   // turn < 1, p_mci/p_nl not in [0, 1] (NaN included), empty question or bundle id.
   virtual Result<AppendOutcome> AppendTurn(const TurnRecord& turn) = 0;
+  // AppendTurn without waiting for the commit: `done` is called exactly once
+  // with what AppendTurn would have returned, after the group commit holding
+  // the turn is durable (or has failed). The SQLite store queues the turn
+  // and returns at once; its commit thread (started by the first call, joined
+  // when the store is destroyed, after writing what is queued) writes the
+  // batches and calls `done` there, so `done` should be short (it delays the
+  // next batch) and may call the store. This default, for test doubles,
+  // calls AppendTurn and then `done` on the caller's thread.
+  using AppendDone = std::function<void(Result<AppendOutcome>)>;
+  virtual void AppendTurnAsync(TurnRecord turn, AppendDone done) { done(AppendTurn(turn)); }
   // The turns of `session_id` in turn order (empty for an unknown session).
   virtual Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) = 0;
 

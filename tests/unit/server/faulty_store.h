@@ -1,6 +1,8 @@
 // A test double for the server's tests: the real store, with writes that
-// fail on command (as a full disk would) or appends that report a chosen
-// outcome without writing (as when another writer got there first).
+// fail on command (as a full disk would), appends that report a chosen
+// outcome without writing (as when another writer got there first), and
+// asynchronous appends held back until the test releases them (as a slow
+// fsync would hold them).
 //
 // Thread-safety: as the wrapped store; the flags are atomics or set before
 // use.
@@ -8,7 +10,10 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "server/store/store.h"
 
@@ -20,6 +25,33 @@ class FaultyStore final : public Store {
   std::atomic<bool> fail_writes{false};             // every write and ProbeWritable: kUnavailable
   std::atomic<bool> fail_appends{false};            // AppendTurn only: kUnavailable
   std::optional<AppendOutcome::Kind> fake_outcome;  // AppendTurn answers this, writes nothing
+  // While true, AppendTurnAsync keeps each turn (nothing written, `done` not
+  // called) until ReleaseHeldAppends().
+  std::atomic<bool> hold_appends{false};
+
+  void AppendTurnAsync(TurnRecord t, AppendDone done) override {
+    if (hold_appends) {
+      std::lock_guard<std::mutex> lock(held_mu_);
+      held_.emplace_back(std::move(t), std::move(done));
+      return;
+    }
+    done(AppendTurn(t));
+  }
+  // Writes the held turns (through AppendTurn, with its faults) and calls
+  // their `done` on this thread, in the order they came; returns how many.
+  int ReleaseHeldAppends() {
+    std::vector<std::pair<TurnRecord, AppendDone>> held;
+    {
+      std::lock_guard<std::mutex> lock(held_mu_);
+      held.swap(held_);
+    }
+    for (auto& [turn, done] : held) done(AppendTurn(turn));
+    return static_cast<int>(held.size());
+  }
+  int held_appends() {
+    std::lock_guard<std::mutex> lock(held_mu_);
+    return static_cast<int>(held_.size());
+  }
 
   Result<int> SchemaVersion() override { return inner_->SchemaVersion(); }
   using Store::CreateToken;
@@ -84,6 +116,8 @@ class FaultyStore final : public Store {
  private:
   static Status Full() { return Status::Unavailable("disk full (test)"); }
   std::unique_ptr<Store> inner_;
+  std::mutex held_mu_;
+  std::vector<std::pair<TurnRecord, AppendDone>> held_;
 };
 
 }  // namespace screener::testing

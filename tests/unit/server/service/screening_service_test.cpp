@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "models/trainer/bundle_writer.h"
@@ -294,6 +295,99 @@ TEST_F(ScreeningServiceTest, AFailedWriteLeavesTheSessionAsItWas) {
   auto retried = service_->PostTurn(caller_, id, Answer(1, s.next_question));
   ASSERT_TRUE(retried.ok()) << retried.status().ToString();
   EXPECT_EQ(retried->body.prediction.turns, 1);
+}
+
+// PostTurnAsync's answer, once it comes.
+struct AsyncAnswer {
+  std::atomic<bool> arrived{false};
+  std::optional<Result<TurnResult>> result;
+  ScreeningService::TurnDone Done() {
+    return [this](Result<TurnResult> r) {
+      result.emplace(std::move(r));
+      arrived = true;
+    };
+  }
+};
+
+TEST_F(ScreeningServiceTest, AnAsyncTurnIsAnsweredOnlyOnceItsWriteIsDone) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->hold_appends = true;
+  AsyncAnswer answer;
+  service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), answer.Done());
+  // Queued, not written: no answer yet, and the session is as it was.
+  EXPECT_FALSE(answer.arrived);
+  EXPECT_EQ(store_->held_appends(), 1);
+  EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
+  EXPECT_TRUE(service_->GetSession(caller_, id)->transcript.empty());
+  EXPECT_TRUE(store_->GetTurns(id)->empty());
+  EXPECT_EQ(store_->ReleaseHeldAppends(), 1);
+  ASSERT_TRUE(answer.arrived);
+  ASSERT_TRUE(answer.result->ok()) << answer.result->status().ToString();
+  EXPECT_FALSE((*answer.result)->replay);
+  EXPECT_EQ((*answer.result)->body.turn, 1);
+  EXPECT_EQ(service_->Prediction(caller_, id)->turns, 1);
+  EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
+}
+
+TEST_F(ScreeningServiceTest, AFailedAsyncWriteLeavesTheSessionAsItWas) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->hold_appends = true;
+  store_->fail_appends = true;
+  AsyncAnswer answer;
+  service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), answer.Done());
+  store_->ReleaseHeldAppends();
+  ASSERT_TRUE(answer.arrived);
+  EXPECT_EQ(answer.result->status().code(), StatusCode::kUnavailable);
+  EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
+  store_->fail_appends = false;
+  store_->hold_appends = false;
+  auto retried = service_->PostTurn(caller_, id, Answer(1, s.next_question));
+  ASSERT_TRUE(retried.ok()) << retried.status().ToString();
+  EXPECT_FALSE(retried->replay);
+}
+
+TEST_F(ScreeningServiceTest, ARetryWaitsForTheWriteInFlightAndIsThenAReplay) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->hold_appends = true;
+  AsyncAnswer first;
+  service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), first.Done());
+  // The client retries before the answer came: the retry must not be
+  // judged against the session as it was before the write.
+  std::atomic<bool> retried{false};
+  std::optional<Result<TurnResult>> retry;
+  std::thread client([&] {
+    retry.emplace(service_->PostTurn(caller_, id, Answer(1, s.next_question)));
+    retried = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(retried);
+  EXPECT_EQ(store_->held_appends(), 1);  // the retry wrote nothing
+  store_->hold_appends = false;
+  EXPECT_EQ(store_->ReleaseHeldAppends(), 1);
+  client.join();
+  ASSERT_TRUE(first.result->ok()) << first.result->status().ToString();
+  ASSERT_TRUE(retry->ok()) << retry->status().ToString();
+  EXPECT_TRUE((*retry)->replay);
+  EXPECT_EQ((*retry)->body.prediction.p_mci, (*first.result)->body.prediction.p_mci);
+  EXPECT_EQ(store_->GetTurns(id)->size(), 1u);
+}
+
+TEST_F(ScreeningServiceTest, TheServiceWaitsForAsyncTurnsInFlightWhenDestroyed) {
+  const api::SessionCreatedBody s = NewSession();
+  store_->hold_appends = true;
+  AsyncAnswer answer;
+  service_->PostTurnAsync(caller_, s.summary.session_id, Answer(1, s.next_question), answer.Done());
+  std::thread disk([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    store_->ReleaseHeldAppends();
+  });
+  service_.reset();
+  EXPECT_TRUE(answer.arrived);  // answered before the service went away
+  disk.join();
+  ASSERT_TRUE(answer.result->ok()) << answer.result->status().ToString();
 }
 
 TEST_F(ScreeningServiceTest, EachStoreRefusalHasItsOwnReasonAndChangesNothing) {

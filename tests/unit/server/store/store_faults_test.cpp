@@ -7,13 +7,16 @@
 // failure: the call reports kUnavailable or kIOError (the server's 503);
 // when the fault goes away the same call succeeds (or finds its write
 // already durable: a duplicate); and reopening the file finds every
-// acknowledged write, no partial one, and PRAGMA integrity_check ok.
+// acknowledged write, no partial one, and PRAGMA integrity_check ok. The
+// sweep runs twice: with AppendTurn, and with AppendTurnAsync (the turns
+// written by the store's commit thread, as the server writes them).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <atomic>
 #include <cstdio>
 #include <cstring>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -184,7 +187,15 @@ bool Step(Acknowledged* ack, Op op) {
   return st.ok();
 }
 
-Acknowledged RunWorkload(Store& store) {
+// One append, through AppendTurnAsync when `async` (waiting for its `done`).
+Result<AppendOutcome> Append(Store& store, const TurnRecord& turn, bool async) {
+  if (!async) return store.AppendTurn(turn);
+  std::promise<Result<AppendOutcome>> done;
+  store.AppendTurnAsync(turn, [&done](Result<AppendOutcome> r) { done.set_value(std::move(r)); });
+  return done.get_future().get();
+}
+
+Acknowledged RunWorkload(Store& store, bool async) {
   Acknowledged ack;
   std::int64_t token_id = 0;
   ack.token = Step(&ack, [&]() -> Status {
@@ -210,7 +221,7 @@ Acknowledged RunWorkload(Store& store) {
   if (!ack.session) return ack;
   for (int n = 1; n <= kTurns; ++n) {
     const bool ok = Step(&ack, [&]() -> Status {
-      auto r = store.AppendTurn(Turn(n));
+      auto r = Append(store, Turn(n), async);
       return r.ok() ? Status::Ok() : r.status();
     });
     if (!ok) return ack;
@@ -251,9 +262,16 @@ class StoreFaultTest : public ::testing::TestWithParam<Fault> {
  protected:
   void SetUp() override { InstallShim(); }
   void TearDown() override { g_faults.fail_from = 0; }
+  void Sweep(bool async);
 };
 
-TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecovers) {
+TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecovers) { Sweep(/*async=*/false); }
+
+TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecoversWithAsyncAppends) {
+  Sweep(/*async=*/true);
+}
+
+void StoreFaultTest::Sweep(bool async) {
   g_faults.fault = GetParam();
   long total = 0;
   {
@@ -261,7 +279,7 @@ TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecovers) {
     auto store = Store::Open(dir.File("db"));
     ASSERT_TRUE(store.ok());
     const long before = g_faults.points;
-    const Acknowledged clean = RunWorkload(**store);
+    const Acknowledged clean = RunWorkload(**store, async);
     total = g_faults.points - before;
     ASSERT_TRUE(clean.ended && clean.failures == 0) << clean.first_error;
   }
@@ -276,7 +294,7 @@ TEST_P(StoreFaultTest, EveryIoPointFailsCleanlyAndRecovers) {
       auto store = Store::Open(path);
       ASSERT_TRUE(store.ok()) << where << store.status().ToString();
       g_faults.fail_from = g_faults.points + k;
-      ack = RunWorkload(**store);
+      ack = RunWorkload(**store, async);
       g_faults.fail_from = 0;
     }
     failed_points += ack.failures > 0 ? 1 : 0;

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -720,6 +721,77 @@ TEST_F(StoreTest, AppendTurnToEndedSessionIsFailedPreconditionButRetryIsDuplicat
   Result<AppendOutcome> retry = store_->AppendTurn(MakeTurn("s", 2));
   ASSERT_TRUE(retry.ok());
   EXPECT_EQ(retry->kind, AppendOutcome::kDuplicate);
+}
+
+// AppendTurnAsync, waiting for its `done`; `thread` (when non-null) gets
+// the thread that called it.
+Result<AppendOutcome> AppendAsync(Store& store, TurnRecord turn,
+                                  std::thread::id* thread = nullptr) {
+  std::promise<Result<AppendOutcome>> done;
+  store.AppendTurnAsync(std::move(turn), [&](Result<AppendOutcome> r) {
+    if (thread != nullptr) *thread = std::this_thread::get_id();
+    done.set_value(std::move(r));
+  });
+  return done.get_future().get();
+}
+
+TEST_F(StoreTest, AsyncAppendsDecideAsAppendTurnDoesOnTheCommitThread) {
+  const std::int64_t token = NewToken();
+  ASSERT_TRUE(store_->CreateSession(MakeSession("s", token, /*max_turns=*/2)).ok());
+  std::thread::id committer;
+  Result<AppendOutcome> r = AppendAsync(*store_, MakeTurn("s", 1), &committer);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->kind, AppendOutcome::kInserted);
+  EXPECT_NE(committer, std::this_thread::get_id());
+  EXPECT_EQ(AppendAsync(*store_, MakeTurn("s", 1))->kind, AppendOutcome::kDuplicate);
+  TurnRecord other = MakeTurn("s", 1);
+  other.response_text = "something else";
+  EXPECT_EQ(AppendAsync(*store_, other)->kind, AppendOutcome::kConflict);
+  EXPECT_EQ(AppendAsync(*store_, MakeTurn("s", 3))->kind, AppendOutcome::kOutOfOrder);
+  EXPECT_EQ(AppendAsync(*store_, MakeTurn("nope", 1)).status().code(), StatusCode::kNotFound);
+  // Refused before any I/O: `done` runs on the caller's thread.
+  std::thread::id caller;
+  EXPECT_EQ(AppendAsync(*store_, MakeTurn("s", 0), &caller).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(caller, std::this_thread::get_id());
+  ASSERT_TRUE(AppendAsync(*store_, MakeTurn("s", 2)).ok());
+  ASSERT_TRUE(AppendAsync(*store_, MakeTurn("s", 3)).ok());
+  EXPECT_EQ(AppendAsync(*store_, MakeTurn("s", 4)).status().code(),
+            StatusCode::kFailedPrecondition);  // past max_turns
+  ASSERT_EQ(store_->GetTurns("s")->size(), 3u);
+  EXPECT_EQ((*store_->GetTurns("s"))[1].response_text, MakeTurn("s", 2).response_text);
+}
+
+TEST(StoreAsyncTest, DestroyingTheStoreWritesWhatIsQueuedFirst) {
+  TempDir dir;
+  const std::string path = dir.File("screener.db");
+  constexpr int kSessions = 8, kTurns = 10;
+  std::atomic<int> inserted{0}, answered{0};
+  {
+    std::unique_ptr<Store> store = MustOpen(path, {});
+    ASSERT_NE(store, nullptr);
+    Result<std::string> token = store->CreateToken("clinician", "t");
+    ASSERT_TRUE(token.ok());
+    const std::int64_t id = (*store->FindToken(*token))->id;
+    for (int s = 0; s < kSessions; ++s)
+      ASSERT_TRUE(store->CreateSession(MakeSession("s" + std::to_string(s), id, kTurns)).ok());
+    // Queued without waiting: each session's turns in order, the sessions
+    // interleaved, so batches mix sessions.
+    for (int n = 1; n <= kTurns; ++n)
+      for (int s = 0; s < kSessions; ++s)
+        store->AppendTurnAsync(MakeTurn("s" + std::to_string(s), n), [&](Result<AppendOutcome> r) {
+          ++answered;
+          if (r.ok() && r->kind == AppendOutcome::kInserted) ++inserted;
+        });
+  }  // the destructor writes the queue before it closes
+  EXPECT_EQ(answered.load(), kSessions * kTurns);
+  EXPECT_EQ(inserted.load(), kSessions * kTurns);
+  std::unique_ptr<Store> reopened = MustOpen(path, {});
+  ASSERT_NE(reopened, nullptr);
+  for (int s = 0; s < kSessions; ++s)
+    EXPECT_EQ(reopened->GetTurns("s" + std::to_string(s))->size(),
+              static_cast<std::size_t>(kTurns));
+  EXPECT_TRUE(reopened->IntegrityCheck().ok());
 }
 
 TEST_F(StoreTest, ResponseVectorRoundTripsBitExact) {
