@@ -202,7 +202,7 @@ struct Api::Impl {
   }
   HttpResponse Page(const RouteRequest& r);
   HttpResponse ListSessions(const RouteRequest& r);
-  HttpResponse CreateSession(const RouteRequest& r);
+  void CreateSession(const RouteRequest& r, Respond reply);
   HttpResponse GetSession(const RouteRequest& r) {
     return Reply(service->GetSession(r.caller, r.id));
   }
@@ -213,10 +213,12 @@ struct Api::Impl {
   HttpResponse Prediction(const RouteRequest& r) {
     return Reply(service->Prediction(r.caller, r.id));
   }
-  HttpResponse EndSession(const RouteRequest& r) {
+  void EndSession(const RouteRequest& r, Respond reply) {
     auto body = api::ParseEndSessionRequest(r.http.body, r.http.Header("content-type"));
-    if (!body.ok()) return ProblemOf(body.status());
-    return Reply(service->EndSession(r.caller, r.id, *body));
+    if (!body.ok()) return reply(ProblemOf(body.status()));
+    service->EndSessionAsync(
+        r.caller, r.id, *body,
+        [reply = std::move(reply)](Result<api::SessionEndedBody> ended) { reply(Reply(ended)); });
   }
   HttpResponse DeleteParticipant(const RouteRequest& r) {
     auto body = api::ParseParticipantDeletionRequest(r.http.body, r.http.Header("content-type"));
@@ -237,12 +239,12 @@ const Api::Impl::Route Api::Impl::kRoutes[] = {
     {"GET", "/v1/questions", &Api::Impl::Questions},
     {"GET", "/v1/model", &Api::Impl::Model},
     {"GET", "/v1/sessions", &Api::Impl::ListSessions},
-    {"POST", "/v1/sessions", &Api::Impl::CreateSession},
+    {"POST", "/v1/sessions", nullptr, &Api::Impl::CreateSession},
     {"GET", "/v1/sessions/{id}", &Api::Impl::GetSession},
     {"GET", "/v1/sessions/{id}/next-question", &Api::Impl::NextQuestion},
     {"POST", "/v1/sessions/{id}/turns", nullptr, &Api::Impl::PostTurn},
     {"GET", "/v1/sessions/{id}/prediction", &Api::Impl::Prediction},
-    {"POST", "/v1/sessions/{id}/end", &Api::Impl::EndSession},
+    {"POST", "/v1/sessions/{id}/end", nullptr, &Api::Impl::EndSession},
     {"POST", "/v1/participant-deletions", &Api::Impl::DeleteParticipant},
 };
 
@@ -325,14 +327,16 @@ HttpResponse Api::Impl::ListSessions(const RouteRequest& r) {
       service->ListSessions(r.caller, limit, after == r.target.query.end() ? "" : after->second));
 }
 
-HttpResponse Api::Impl::CreateSession(const RouteRequest& r) {
+void Api::Impl::CreateSession(const RouteRequest& r, Respond reply) {
   auto body = api::ParseCreateSessionRequest(r.http.body, r.http.Header("content-type"));
-  if (!body.ok()) return ProblemOf(body.status());
-  auto created = service->CreateSession(r.caller, *body);
-  HttpResponse resp = Reply(created, 201);
-  if (created.ok())
-    resp.headers.emplace_back("Location", "/v1/sessions/" + created->summary.session_id);
-  return resp;
+  if (!body.ok()) return reply(ProblemOf(body.status()));
+  service->CreateSessionAsync(
+      r.caller, *body, [reply = std::move(reply)](Result<api::SessionCreatedBody> created) {
+        HttpResponse resp = Reply(created, 201);
+        if (created.ok())
+          resp.headers.emplace_back("Location", "/v1/sessions/" + created->summary.session_id);
+        reply(std::move(resp));
+      });
 }
 
 void Api::Impl::PostTurn(const RouteRequest& r, Respond reply) {

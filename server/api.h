@@ -68,11 +68,12 @@ class Api {
   // Answers one request (never throws: an unexpected exception is a 500),
   // counts it in the metrics, and describes it in `info` when non-null.
   HttpResponse Handle(const HttpRequest& request, RequestInfo* info = nullptr);
-  // Handle without waiting for a turn's commit: `done` gets the response and
-  // the RequestInfo exactly once; before HandleAsync returns for every route
-  // but POST /v1/sessions/{id}/turns, whose answer may come from the store's
-  // commit thread (ScreeningService::PostTurnAsync), so `done` should be
-  // short. Handle() is HandleAsync and a wait. Never throws.
+  // Handle without waiting for a commit: `done` gets the response and the
+  // RequestInfo exactly once; before HandleAsync returns for every route but
+  // the three that write (POST /v1/sessions, .../turns and .../end), whose
+  // answer may come from the store's commit thread
+  // (ScreeningService::PostTurnAsync), so `done` should be short. Handle()
+  // is HandleAsync and a wait. Never throws.
   using HandleDone = std::function<void(HttpResponse, const RequestInfo&)>;
   void HandleAsync(const HttpRequest& request, HandleDone done);
   // The route of a request as RequestInfo::route names it.

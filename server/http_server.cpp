@@ -135,6 +135,16 @@ class Connection final : public ConnectionBase {
     Read();
   }
 
+  // The peer's address, asked of the socket once per connection.
+  const std::string& Remote() {
+    if (!remote_) {
+      beast::error_code ec;
+      const auto ep = beast::get_lowest_layer(stream_).socket().remote_endpoint(ec);
+      remote_ = ec ? std::string() : ep.address().to_string();
+    }
+    return *remote_;
+  }
+
   void RefuseAtCap() {
     srv_->Transport(503, "connection cap reached");
     Send(Problem(503, "Service Unavailable", "too many open connections"), false);
@@ -193,9 +203,7 @@ class Connection final : public ConnectionBase {
       r.headers[name] = std::string(f.value());
     }
     r.body = req.body();
-    beast::error_code pe;
-    auto ep = beast::get_lowest_layer(stream_).socket().remote_endpoint(pe);
-    if (!pe) r.remote = ep.address().to_string();
+    r.remote = Remote();
     const bool keep = req.keep_alive() && admit_ == Admit::kFull;
     const bool head = req.method() == http::verb::head;
     // The answer comes back to this connection's strand (at once when the
@@ -259,6 +267,7 @@ class Connection final : public ConnectionBase {
   http::response<http::string_body> res_;
   Admit admit_ = Admit::kFull;
   bool busy_ = false;
+  std::optional<std::string> remote_;  // see Remote()
 };
 
 }  // namespace

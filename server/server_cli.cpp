@@ -43,9 +43,10 @@ struct ServeArgs {
   // The clinician's page: "" = the build's (build/web) when it is there;
   // "none" = no page.
   std::string web_root;
-  // Handlers block on the store's fsync; 4 threads keep 2 cores busy
-  // (docs/benchmarks.md: 2 threads gave 1,276 turns/s, 4 and 8 about 1,530;
-  // 32 no better than 4 in paced runs).
+  // Writes no longer hold a thread while they wait on the disk (the store's
+  // commit thread answers them), but reads still wait for the store's
+  // connection while a commit holds it: 4 threads on 2 cores
+  // (docs/benchmarks.md: 2 and 4 within the run-to-run spread).
   int threads = 4;
   std::size_t body_limit = std::size_t{64} * 1024;
   int max_connections = 512, read_timeout_ms = 10000;

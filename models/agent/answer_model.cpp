@@ -85,20 +85,41 @@ double NormalCdf(double x, double mean, double var) {
   return 0.5 * std::erfc(-(x - mean) / std::sqrt(2.0 * var));
 }
 
-// The `q` quantile of the two-class mixture, by bisection on its CDF.
+double NormalPdf(double x, double mean, double var) {
+  if (var <= 0.0) return 0.0;
+  const double z = x - mean;
+  return std::exp(-z * z / (2.0 * var)) / std::sqrt(2.0 * std::numbers::pi * var);
+}
+
+// The `q` quantile of the two-class mixture: Newton's method on its CDF,
+// kept inside a bracket that each step narrows, with a bisection step
+// whenever Newton's would leave it (or the density vanishes); stops when a
+// step moves less than 1e-12 (in log-odds) or the bracket is that narrow.
 double MixtureQuantile(const ClassMoments (&m)[2], double weight_mci, double q) {
   const auto cdf = [&](double x) {
     return (1.0 - weight_mci) * NormalCdf(x, m[0].mean, m[0].var) +
            weight_mci * NormalCdf(x, m[1].mean, m[1].var);
   };
+  const auto pdf = [&](double x) {
+    return (1.0 - weight_mci) * NormalPdf(x, m[0].mean, m[0].var) +
+           weight_mci * NormalPdf(x, m[1].mean, m[1].var);
+  };
   const double reach = 9.0 * std::sqrt(std::max(m[0].var, m[1].var)) + 1e-9;
   double lo = std::min(m[0].mean, m[1].mean) - reach;
   double hi = std::max(m[0].mean, m[1].mean) + reach;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (cdf(mid) < q ? lo : hi) = mid;
+  double x = (1.0 - weight_mci) * m[0].mean + weight_mci * m[1].mean;
+  constexpr double kTolerance = 1e-12;
+  for (int i = 0; i < 100 && hi - lo > kTolerance; ++i) {
+    const double f = cdf(x) - q;
+    (f < 0 ? lo : hi) = x;
+    const double density = pdf(x);
+    double next = density > 0 ? x - f / density : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool converged = std::abs(next - x) < kTolerance;
+    x = next;
+    if (converged) break;
   }
-  return 0.5 * (lo + hi);
+  return x;
 }
 
 }  // namespace

@@ -187,11 +187,20 @@ struct ScreeningService::Impl {
   // Valid tokens by the SHA-256 of their value.
   Mutex token_mu;
   std::unordered_map<std::string, CachedToken> token_cache GUARDED_BY(token_mu);
-  // Turns whose write is queued in the store (PostTurnAsync); the
-  // destructor waits for them.
+  // Writes queued in the store by the asynchronous calls (turns, session
+  // creations and ends); the destructor waits for their answers.
   Mutex async_mu;
-  int async_turns GUARDED_BY(async_mu) = 0;
+  int async_writes GUARDED_BY(async_mu) = 0;
   CondVar async_idle;
+
+  void BeginAsyncWrite() {
+    MutexLock lock(&async_mu);
+    ++async_writes;
+  }
+  void EndAsyncWrite() {
+    MutexLock lock(&async_mu);
+    if (--async_writes == 0) async_idle.SignalAll();
+  }
 
   // --- Rate limits and readiness ---------------------------------------------
 
@@ -413,6 +422,10 @@ struct ScreeningService::Impl {
                                  std::shared_ptr<LiveSession>* session);
   Result<std::size_t> QuestionOf(const LiveSession& s, const TurnRecord& turn) const REQUIRES(s.mu);
   Result<SessionRecord> NewRecord(const Caller& caller, const api::CreateSessionRequest& in) const;
+  Result<api::SessionCreatedBody> FinishCreate(const std::shared_ptr<LiveSession>& s,
+                                               const Status& written);
+  Result<api::SessionEndedBody> FinishEnd(const std::shared_ptr<LiveSession>& s,
+                                          const std::string& why, const Status& written);
   api::EpisodeBody EpisodeOf(const LiveSession& s, const std::string& why) const REQUIRES(s.mu);
 };
 
@@ -586,7 +599,7 @@ api::EpisodeBody ScreeningService::Impl::EpisodeOf(const LiveSession& s,
 ScreeningService::ScreeningService(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ScreeningService::~ScreeningService() {
   MutexLock lock(&impl_->async_mu);
-  while (impl_->async_turns > 0) impl_->async_idle.Wait(&impl_->async_mu);
+  while (impl_->async_writes > 0) impl_->async_idle.Wait(&impl_->async_mu);
 }
 
 Result<std::unique_ptr<ScreeningService>> ScreeningService::Create(
@@ -668,16 +681,48 @@ api::QuestionListBody ScreeningService::Questions() const {
 
 Result<api::SessionCreatedBody> ScreeningService::CreateSession(
     const Caller& caller, const api::CreateSessionRequest& request) {
-  SCREENER_ASSIGN_OR_RETURN(SessionRecord r, impl_->NewRecord(caller, request));
-  SCREENER_ASSIGN_OR_RETURN(ScreeningSession engine, impl_->StartEngine(r));
-  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(
-      impl_->store->CreateSession(r, SessionAudit{caller.token_id, "session.create", r.mode})));
-  auto s = std::make_shared<LiveSession>(r);
-  MutexLock lock(&s->mu);
-  s->engine.emplace(std::move(engine));
-  api::SessionCreatedBody out{Impl::SummaryOf(*s), impl_->NextBodyOf(*s->engine)};
-  WriterMutexLock sessions_lock(&impl_->sessions_mu);
-  impl_->sessions[r.id] = s;
+  std::promise<Result<api::SessionCreatedBody>> answered;
+  CreateSessionAsync(caller, request, [&answered](Result<api::SessionCreatedBody> r) {
+    answered.set_value(std::move(r));
+  });
+  return answered.get_future().get();
+}
+
+void ScreeningService::CreateSessionAsync(const Caller& caller,
+                                          const api::CreateSessionRequest& request,
+                                          CreatedDone done) {
+  Result<SessionRecord> r = impl_->NewRecord(caller, request);
+  if (!r.ok()) return done(r.status());
+  Result<ScreeningSession> engine = impl_->StartEngine(*r);
+  if (!engine.ok()) return done(engine.status());
+  auto s = std::make_shared<LiveSession>(*r);
+  {
+    MutexLock lock(&s->mu);
+    s->engine.emplace(std::move(engine).value());
+  }
+  SessionAudit audit{caller.token_id, "session.create", r->mode};
+  impl_->BeginAsyncWrite();
+  impl_->store->CreateSessionAsync(
+      std::move(r).value(), std::move(audit),
+      [impl = impl_.get(), s, done = std::move(done)](const Status& written) {
+        done(impl->FinishCreate(s, written));
+        impl->EndAsyncWrite();
+      });
+}
+
+// Once the new session is durable: it joins the sessions in memory.
+Result<api::SessionCreatedBody> ScreeningService::Impl::FinishCreate(
+    const std::shared_ptr<LiveSession>& s, const Status& written) {
+  SCREENER_RETURN_IF_ERROR(NoteWrite(written));
+  std::string id;
+  api::SessionCreatedBody out;
+  {
+    MutexLock lock(&s->mu);
+    out = {SummaryOf(*s), NextBodyOf(*s->engine)};
+    id = s->record.id;
+  }
+  WriterMutexLock sessions_lock(&sessions_mu);
+  sessions[id] = s;
   return out;
 }
 
@@ -695,10 +740,7 @@ void ScreeningService::PostTurnAsync(const Caller& caller, std::string_view sess
   Result<TurnDecision> decision = impl_->StartTurn(caller, session_id, request, &s);
   if (!decision.ok()) return done(decision.status());
   if (decision->replay) return done(std::move(*decision->replay));
-  {
-    MutexLock lock(&impl_->async_mu);
-    ++impl_->async_turns;
-  }
+  impl_->BeginAsyncWrite();
   TurnRecord record = decision->write->turn;
   auto prepared = std::make_shared<PreparedTurn>(std::move(*decision->write));
   impl_->store->AppendTurnAsync(
@@ -713,38 +755,72 @@ void ScreeningService::PostTurnAsync(const Caller& caller, std::string_view sess
         }
         if (out.ok()) out->body.turn = wire_turn;
         done(std::move(out));
-        MutexLock lock(&impl->async_mu);
-        if (--impl->async_turns == 0) impl->async_idle.SignalAll();
+        impl->EndAsyncWrite();
       });
 }
 
 Result<api::SessionEndedBody> ScreeningService::EndSession(const Caller& caller,
                                                            std::string_view session_id,
                                                            const api::EndSessionRequest& request) {
-  SCREENER_ASSIGN_OR_RETURN(std::shared_ptr<LiveSession> s, impl_->Find(session_id, caller));
-  const std::string why = request.reason.value_or("ended");
-  SCREENER_RETURN_IF_ERROR(CheckText(why, kMaxReasonChars, "reason", false));
-  api::SessionEndedBody out;
+  std::promise<Result<api::SessionEndedBody>> answered;
+  EndSessionAsync(caller, session_id, request, [&answered](Result<api::SessionEndedBody> r) {
+    answered.set_value(std::move(r));
+  });
+  return answered.get_future().get();
+}
+
+void ScreeningService::EndSessionAsync(const Caller& caller, std::string_view session_id,
+                                       const api::EndSessionRequest& request, EndedDone done) {
+  Result<std::shared_ptr<LiveSession>> found = impl_->Find(session_id, caller);
+  if (!found.ok()) return done(found.status());
+  std::shared_ptr<LiveSession> s = *found;
+  std::string why = request.reason.value_or("ended");
+  if (Status bad = CheckText(why, kMaxReasonChars, "reason", false); !bad.ok()) return done(bad);
+  std::string episode;
   {
     MutexLock lock(&s->mu);
     AwaitWrite(*s);
     if (s->record.status != "open")
-      return Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded);
-    SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(impl_->store->EndSession(
-        s->record.id, why, api::ToJson(impl_->EpisodeOf(*s, why)), impl_->bundle->bundle_id,
-        SessionAudit{caller.token_id, "session.end", why})));
+      return done(
+          Conflict("session " + s->record.id + " has already ended", reason::kSessionEnded));
+    episode = api::ToJson(impl_->EpisodeOf(*s, why));
+    s->writing = true;  // nothing changes the session until the end is written
+  }
+  impl_->BeginAsyncWrite();
+  impl_->store->EndSessionAsync(
+      std::string(session_id), why, std::move(episode), impl_->bundle->bundle_id,
+      SessionAudit{caller.token_id, "session.end", why},
+      [impl = impl_.get(), s, why, done = std::move(done)](const Status& written) {
+        done(impl->FinishEnd(s, why, written));
+        impl->EndAsyncWrite();
+      });
+}
+
+// Once the end is durable: the session is retired and leaves memory; a
+// failed write leaves it open as it was.
+Result<api::SessionEndedBody> ScreeningService::Impl::FinishEnd(
+    const std::shared_ptr<LiveSession>& s, const std::string& why, const Status& written) {
+  const Status noted = NoteWrite(written);
+  api::SessionEndedBody out;
+  std::string id;
+  {
+    MutexLock lock(&s->mu);
+    s->writing = false;
+    s->written.SignalAll();
+    if (!noted.ok()) return noted;
     s->record.status = "ended";
     s->record.end_reason = why;
-    out.summary = Impl::SummaryOf(*s);
+    out.summary = SummaryOf(*s);
     if (s->engine) out.prediction = PredictionBodyOf(s->engine->prediction());
-    Impl::Retire(*s, out.prediction);
+    Retire(*s, out.prediction);
+    id = s->record.id;
   }
-  // From now on it is read from the store (Impl::LoadEnded); a request that
-  // still holds this copy sees the same ended session. (Not under s->mu:
+  // From now on it is read from the store (LoadEnded); a request that still
+  // holds this copy sees the same ended session. (Not under s->mu:
   // DeleteParticipant takes sessions_mu before a session's mutex.)
-  WriterMutexLock sessions_lock(&impl_->sessions_mu);
-  auto it = impl_->sessions.find(std::string(session_id));
-  if (it != impl_->sessions.end() && it->second == s) impl_->sessions.erase(it);
+  WriterMutexLock sessions_lock(&sessions_mu);
+  auto it = sessions.find(id);
+  if (it != sessions.end() && it->second == s) sessions.erase(it);
   return out;
 }
 
@@ -815,21 +891,31 @@ Result<api::ParticipantDeletedBody> ScreeningService::DeleteParticipant(
   if (!caller.admin) return Status::PermissionDenied("deleting a participant needs an admin token");
   const std::string& ref = request.participant_ref;
   SCREENER_RETURN_IF_ERROR(CheckText(ref, kMaxParticipantRefChars, "participant_ref", false));
-  WriterMutexLock sessions_lock(&impl_->sessions_mu);
-  Result<ParticipantDeletion> deleted =
-      impl_->store->DeleteParticipant(ref, SessionAudit{caller.token_id, "participant.delete", ""});
-  SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(deleted.status()));
-  const ParticipantDeletion& d = *deleted;
-  for (const std::string& id : d.session_ids) {
-    auto it = impl_->sessions.find(id);
-    if (it == impl_->sessions.end()) continue;
-    MutexLock lock(&it->second->mu);
-    AwaitWrite(*it->second);
-    it->second->engine.reset();
-    it->second->turns.clear();
-    it->second->stale = "session " + id + " was deleted";
-    impl_->sessions.erase(it);
+  // The sessions leave the map under sessions_mu; their in-memory state is
+  // cleared after it is released, once any write of theirs in flight is
+  // answered (its answer may take sessions_mu: Store::AppendTurnAsync).
+  std::vector<std::shared_ptr<LiveSession>> gone;
+  Result<ParticipantDeletion> deleted = Status::Internal("DeleteParticipant: not run");
+  {
+    WriterMutexLock sessions_lock(&impl_->sessions_mu);
+    deleted = impl_->store->DeleteParticipant(
+        ref, SessionAudit{caller.token_id, "participant.delete", ""});
+    SCREENER_RETURN_IF_ERROR(impl_->NoteWrite(deleted.status()));
+    for (const std::string& id : deleted->session_ids) {
+      auto it = impl_->sessions.find(id);
+      if (it == impl_->sessions.end()) continue;
+      gone.push_back(it->second);
+      impl_->sessions.erase(it);
+    }
   }
+  for (const std::shared_ptr<LiveSession>& s : gone) {
+    MutexLock lock(&s->mu);
+    AwaitWrite(*s);
+    s->engine.reset();
+    s->turns.clear();
+    s->stale = "session " + s->record.id + " was deleted";
+  }
+  const ParticipantDeletion& d = *deleted;
   return api::ParticipantDeletedBody{static_cast<std::int64_t>(d.session_ids.size()), d.turns,
                                      d.episodes};
 }

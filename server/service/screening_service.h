@@ -147,6 +147,10 @@ class ScreeningService {
   // live session; max_turns outside 1..the bundle's. The store's errors.
   Result<api::SessionCreatedBody> CreateSession(const Caller& caller,
                                                 const api::CreateSessionRequest& request);
+  // CreateSession without waiting for the commit, as PostTurnAsync.
+  using CreatedDone = std::function<void(Result<api::SessionCreatedBody>)>;
+  void CreateSessionAsync(const Caller& caller, const api::CreateSessionRequest& request,
+                          CreatedDone done);
   // Records one answer (see the header comment). The question is the pending
   // one (chosen_by "agent", the default) or any question the session may ask
   // now (chosen_by "clinician"); question_text, when given, is the text that
@@ -177,6 +181,11 @@ class ScreeningService {
   // the store's.
   Result<api::SessionEndedBody> EndSession(const Caller& caller, std::string_view session_id,
                                            const api::EndSessionRequest& request);
+  // EndSession without waiting for the commit, as PostTurnAsync (the
+  // session takes no turn while its end is written).
+  using EndedDone = std::function<void(Result<api::SessionEndedBody>)>;
+  void EndSessionAsync(const Caller& caller, std::string_view session_id,
+                       const api::EndSessionRequest& request, EndedDone done);
   // The session with its transcript. kNotFound.
   Result<api::SessionDetailBody> GetSession(const Caller& caller, std::string_view session_id);
   // The pending question ({done} once ended). kNotFound; kFailedPrecondition

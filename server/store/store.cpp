@@ -671,11 +671,28 @@ class SqliteStore final : public Store {
                        const std::optional<SessionAudit>& audit) override {
     // Joins the group commit (see AppendTurn); the session and its audit
     // entry share one savepoint.
-    return InGroupCommit<Status>("CreateSession", [&]() REQUIRES(mu_) -> Status {
-      SCREENER_RETURN_IF_ERROR(CreateOneLocked(session));
-      if (!audit) return Status::Ok();
-      return AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
-    });
+    return InGroupCommit<Status>(
+        "CreateSession", [&]() REQUIRES(mu_) { return CreateWithAuditLocked(session, audit); });
+  }
+
+  void CreateSessionAsync(SessionRecord session, std::optional<SessionAudit> audit,
+                          WriteDone done) override {
+    auto out = std::make_shared<Status>(Status::Internal("CreateSession: not written"));
+    QueueAsync(
+        [this, out, session = std::move(session), audit = std::move(audit)]()
+            NO_THREAD_SAFETY_ANALYSIS {  // runs in WriteQueuedLocked, under mu_
+              *out = CreateWithAuditLocked(session, audit);
+              return out->ok();
+            },
+        [out, done = std::move(done)](const Status& batch) { done(batch.ok() ? *out : batch); });
+  }
+
+  // The session and its audit entry (see CreateSession).
+  Status CreateWithAuditLocked(const SessionRecord& session,
+                               const std::optional<SessionAudit>& audit) REQUIRES(mu_) {
+    SCREENER_RETURN_IF_ERROR(CreateOneLocked(session));
+    if (!audit) return Status::Ok();
+    return AuditOneLocked(audit->token_id, audit->action, session.id, audit->detail);
   }
 
   // One session insert inside the caller's transaction (see CreateSession).
@@ -783,11 +800,32 @@ class SqliteStore final : public Store {
     // Joins the group commit (see AppendTurn); the status change, the episode
     // and the audit entry share one savepoint, so they are written together
     // or not at all.
-    return InGroupCommit<Status>("EndSession", [&]() REQUIRES(mu_) -> Status {
-      SCREENER_RETURN_IF_ERROR(EndOneLocked(id, reason, episode_json, bundle_id));
-      if (!audit) return Status::Ok();
-      return AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
+    return InGroupCommit<Status>("EndSession", [&]() REQUIRES(mu_) {
+      return EndWithAuditLocked(id, reason, episode_json, bundle_id, audit);
     });
+  }
+
+  void EndSessionAsync(std::string id, std::string reason, std::string episode_json,
+                       std::string bundle_id, std::optional<SessionAudit> audit,
+                       WriteDone done) override {
+    auto out = std::make_shared<Status>(Status::Internal("EndSession: not written"));
+    QueueAsync(
+        [this, out, id = std::move(id), reason = std::move(reason),
+         episode_json = std::move(episode_json), bundle_id = std::move(bundle_id),
+         audit = std::move(audit)]() NO_THREAD_SAFETY_ANALYSIS {  // under mu_, as above
+          *out = EndWithAuditLocked(id, reason, episode_json, bundle_id, audit);
+          return out->ok();
+        },
+        [out, done = std::move(done)](const Status& batch) { done(batch.ok() ? *out : batch); });
+  }
+
+  // The end, the episode and the audit entry (see EndSession).
+  Status EndWithAuditLocked(std::string_view id, std::string_view reason,
+                            std::string_view episode_json, std::string_view bundle_id,
+                            const std::optional<SessionAudit>& audit) REQUIRES(mu_) {
+    SCREENER_RETURN_IF_ERROR(EndOneLocked(id, reason, episode_json, bundle_id));
+    if (!audit) return Status::Ok();
+    return AuditOneLocked(audit->token_id, audit->action, id, audit->detail);
   }
 
   // One session end inside the caller's transaction (see EndSession).
@@ -856,17 +894,25 @@ class SqliteStore final : public Store {
   // queues the turn (see Store::AppendTurnAsync).
   void AppendTurnAsync(TurnRecord turn, AppendDone done) override {
     if (Status bad = CheckTurn(turn); !bad.ok()) return done(bad);
-    auto* p = new PendingWrite;
     auto out = std::make_shared<Result<AppendOutcome>>(Status::Internal("AppendTurn: not written"));
-    p->write = [this, out, turn = std::move(turn)]() NO_THREAD_SAFETY_ANALYSIS {
-      // Runs inside WriteQueuedLocked, which holds mu_ (the analysis cannot
-      // follow the call through std::function).
-      *out = AppendOneLocked(turn, "AppendTurn");
-      return Inserted(*out);
-    };
-    p->on_done = [out, done = std::move(done)](const Status& batch) {
-      done(batch.ok() ? std::move(*out) : Result<AppendOutcome>(batch));
-    };
+    QueueAsync(
+        [this, out, turn = std::move(turn)]() NO_THREAD_SAFETY_ANALYSIS {
+          // Runs inside WriteQueuedLocked, which holds mu_ (the analysis
+          // cannot follow the call through std::function).
+          *out = AppendOneLocked(turn, "AppendTurn");
+          return Inserted(*out);
+        },
+        [out, done = std::move(done)](const Status& batch) {
+          done(batch.ok() ? std::move(*out) : Result<AppendOutcome>(batch));
+        });
+  }
+
+  // Queues an asynchronous write for the commit thread (started here the
+  // first time); `on_done` gets the batch's status there.
+  void QueueAsync(std::function<bool()> write, std::function<void(const Status&)> on_done) {
+    auto* p = new PendingWrite;
+    p->write = std::move(write);
+    p->on_done = std::move(on_done);
     MutexLock q(&queue_mu_);
     queue_.push_back(p);
     if (!committer_.joinable()) committer_ = std::thread([this] { CommitLoop(); });
@@ -926,25 +972,38 @@ class SqliteStore final : public Store {
       }
       status = WriteQueuedLocked(what, &finished);
     }
-    Complete(finished);
+    HandOver(finished);
     return status;
+  }
+
+  // Asynchronous writes that a synchronous caller's batch wrote go to the
+  // commit thread to be answered: `done` callbacks run there only, never on
+  // a caller's thread, which may hold locks of its own that they take.
+  void HandOver(const std::vector<PendingWrite*>& finished) {
+    if (finished.empty()) return;
+    MutexLock q(&queue_mu_);
+    answers_.insert(answers_.end(), finished.begin(), finished.end());
+    queue_cv_.Signal();  // the thread exists: it was started by their queueing
   }
 
   // The commit thread (started by the first AppendTurnAsync): writes what is
   // queued, one batch at a time, until the store closes with the queue empty.
   void CommitLoop() {
     for (;;) {
+      std::vector<PendingWrite*> finished;
+      bool write = false;
       {
         MutexLock q(&queue_mu_);
-        while (queue_.empty() && !closing_) queue_cv_.Wait(&queue_mu_);
-        if (queue_.empty()) return;  // closing, nothing left
+        while (queue_.empty() && answers_.empty() && !closing_) queue_cv_.Wait(&queue_mu_);
+        if (queue_.empty() && answers_.empty()) return;  // closing, nothing left
+        finished.swap(answers_);
+        write = !queue_.empty();
       }
-      std::vector<PendingWrite*> finished;
-      {
+      if (write) {
         MutexLock lock(&mu_);
         // Each write's outcome (the batch's failure included) goes to its
         // own caller through Complete.
-        const Status batch = WriteQueuedLocked("AppendTurn", &finished);
+        const Status batch = WriteQueuedLocked("commit thread", &finished);
         static_cast<void>(batch);
       }
       Complete(finished);
@@ -1334,7 +1393,10 @@ class SqliteStore final : public Store {
   };
   Mutex queue_mu_;
   std::vector<PendingWrite*> queue_ GUARDED_BY(queue_mu_);
-  CondVar queue_cv_;  // signalled when a write is queued or at close
+  // Asynchronous writes already written by a synchronous caller's batch,
+  // for the commit thread to answer (HandOver).
+  std::vector<PendingWrite*> answers_ GUARDED_BY(queue_mu_);
+  CondVar queue_cv_;  // signalled when a write or answer is queued, and at close
   bool closing_ GUARDED_BY(queue_mu_) = false;
   std::thread committer_ GUARDED_BY(queue_mu_);  // see CommitLoop
   sqlite3* db_ GUARDED_BY(mu_);                  // null after a failed reopen (see ConnectLocked)

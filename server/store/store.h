@@ -286,6 +286,23 @@ class Store {
   virtual Result<ParticipantDeletion> DeleteParticipant(std::string_view participant_ref,
                                                         const SessionAudit& audit) = 0;
 
+  // CreateSession and EndSession without waiting for the commit, as
+  // AppendTurnAsync below: `done` gets what the synchronous call would have
+  // returned, from the commit thread (the defaults, for test doubles: the
+  // synchronous call, then `done` on the caller's thread).
+  using WriteDone = std::function<void(Status)>;
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): queued by value
+  virtual void CreateSessionAsync(SessionRecord session, std::optional<SessionAudit> audit,
+                                  WriteDone done) {
+    done(CreateSession(session, audit));
+  }
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): queued by value
+  virtual void EndSessionAsync(std::string id, std::string reason, std::string episode_json,
+                               std::string bundle_id, std::optional<SessionAudit> audit,
+                               WriteDone done) {
+    done(EndSession(id, reason, episode_json, bundle_id, audit));
+  }
+
   // --- Turns ------------------------------------------------------------------
 
   // Appends `turn` to its session in one transaction, idempotently:
@@ -303,12 +320,17 @@ class Store {
   // AppendTurn without waiting for the commit: `done` is called exactly once
   // with what AppendTurn would have returned, after the group commit holding
   // the turn is durable (or has failed). The SQLite store queues the turn
-  // and returns at once; its commit thread (started by the first call, joined
-  // when the store is destroyed, after writing what is queued) writes the
-  // batches and calls `done` there, so `done` should be short (it delays the
-  // next batch) and may call the store. This default, for test doubles,
-  // calls AppendTurn and then `done` on the caller's thread.
+  // and returns at once; its commit thread (started by the first
+  // asynchronous call, joined when the store is destroyed, after writing
+  // what is queued) writes the batches and calls every asynchronous `done`
+  // there, also for a turn that a synchronous caller's batch wrote. So
+  // `done` should be short (it delays the next batch), may call the store
+  // and may take locks, but nothing may wait for a `done` while holding a
+  // lock that it takes. This default, for test doubles, calls AppendTurn and
+  // then `done` on the caller's thread.
   using AppendDone = std::function<void(Result<AppendOutcome>)>;
+  // By value: an implementation that queues the turn keeps both.
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   virtual void AppendTurnAsync(TurnRecord turn, AppendDone done) { done(AppendTurn(turn)); }
   // The turns of `session_id` in turn order (empty for an unknown session).
   virtual Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) = 0;

@@ -9,9 +9,11 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -25,30 +27,37 @@ class FaultyStore final : public Store {
   std::atomic<bool> fail_writes{false};             // every write and ProbeWritable: kUnavailable
   std::atomic<bool> fail_appends{false};            // AppendTurn only: kUnavailable
   std::optional<AppendOutcome::Kind> fake_outcome;  // AppendTurn answers this, writes nothing
-  // While true, AppendTurnAsync keeps each turn (nothing written, `done` not
-  // called) until ReleaseHeldAppends().
-  std::atomic<bool> hold_appends{false};
+  // While true, the asynchronous writes (AppendTurnAsync, CreateSessionAsync,
+  // EndSessionAsync) are kept (nothing written, `done` not called) until
+  // ReleaseHeldWrites().
+  std::atomic<bool> hold_writes{false};
 
   void AppendTurnAsync(TurnRecord t, AppendDone done) override {
-    if (hold_appends) {
-      std::lock_guard<std::mutex> lock(held_mu_);
-      held_.emplace_back(std::move(t), std::move(done));
-      return;
-    }
-    done(AppendTurn(t));
+    Hold([this, t = std::move(t), done = std::move(done)] { done(AppendTurn(t)); });
   }
-  // Writes the held turns (through AppendTurn, with its faults) and calls
-  // their `done` on this thread, in the order they came; returns how many.
-  int ReleaseHeldAppends() {
-    std::vector<std::pair<TurnRecord, AppendDone>> held;
+  void CreateSessionAsync(SessionRecord s, std::optional<SessionAudit> a, WriteDone done) override {
+    Hold([this, s = std::move(s), a = std::move(a), done = std::move(done)] {
+      done(CreateSession(s, a));
+    });
+  }
+  void EndSessionAsync(std::string id, std::string r, std::string e, std::string b,
+                       std::optional<SessionAudit> a, WriteDone done) override {
+    Hold([this, id = std::move(id), r = std::move(r), e = std::move(e), b = std::move(b),
+          a = std::move(a), done = std::move(done)] { done(EndSession(id, r, e, b, a)); });
+  }
+  // Writes the held writes (through the synchronous calls, with their
+  // faults) and calls their `done` on this thread, in the order they came;
+  // returns how many.
+  int ReleaseHeldWrites() {
+    std::vector<std::function<void()>> held;
     {
       std::lock_guard<std::mutex> lock(held_mu_);
       held.swap(held_);
     }
-    for (auto& [turn, done] : held) done(AppendTurn(turn));
+    for (auto& write : held) write();
     return static_cast<int>(held.size());
   }
-  int held_appends() {
+  int held_writes() {
     std::lock_guard<std::mutex> lock(held_mu_);
     return static_cast<int>(held_.size());
   }
@@ -116,8 +125,13 @@ class FaultyStore final : public Store {
  private:
   static Status Full() { return Status::Unavailable("disk full (test)"); }
   std::unique_ptr<Store> inner_;
+  void Hold(std::function<void()> write) {
+    if (!hold_writes) return write();
+    std::lock_guard<std::mutex> lock(held_mu_);
+    held_.push_back(std::move(write));
+  }
   std::mutex held_mu_;
-  std::vector<std::pair<TurnRecord, AppendDone>> held_;
+  std::vector<std::function<void()>> held_;
 };
 
 }  // namespace screener::testing

@@ -54,7 +54,7 @@ TEST(HttpServerAsyncTest, AHandlerAnsweringLaterHoldsNoPoolThread) {
   HttpServerOptions options;
   options.port = 0;
   options.threads = 1;  // one pool thread: a held one would stop everything
-  auto server = HttpServer::Create(options, [&](HttpRequest request, HttpReply reply) {
+  auto server = HttpServer::Create(options, [&](const HttpRequest& request, HttpReply reply) {
     if (request.target != "/slow") return reply(TextAnswer("fast"));
     std::lock_guard<std::mutex> lock(mu);
     held.push_back(std::move(reply));  // answered later, as a turn after its commit

@@ -312,16 +312,16 @@ struct AsyncAnswer {
 TEST_F(ScreeningServiceTest, AnAsyncTurnIsAnsweredOnlyOnceItsWriteIsDone) {
   const api::SessionCreatedBody s = NewSession();
   const std::string& id = s.summary.session_id;
-  store_->hold_appends = true;
+  store_->hold_writes = true;
   AsyncAnswer answer;
   service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), answer.Done());
   // Queued, not written: no answer yet, and the session is as it was.
   EXPECT_FALSE(answer.arrived);
-  EXPECT_EQ(store_->held_appends(), 1);
+  EXPECT_EQ(store_->held_writes(), 1);
   EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
   EXPECT_TRUE(service_->GetSession(caller_, id)->transcript.empty());
   EXPECT_TRUE(store_->GetTurns(id)->empty());
-  EXPECT_EQ(store_->ReleaseHeldAppends(), 1);
+  EXPECT_EQ(store_->ReleaseHeldWrites(), 1);
   ASSERT_TRUE(answer.arrived);
   ASSERT_TRUE(answer.result->ok()) << answer.result->status().ToString();
   EXPECT_FALSE((*answer.result)->replay);
@@ -333,16 +333,16 @@ TEST_F(ScreeningServiceTest, AnAsyncTurnIsAnsweredOnlyOnceItsWriteIsDone) {
 TEST_F(ScreeningServiceTest, AFailedAsyncWriteLeavesTheSessionAsItWas) {
   const api::SessionCreatedBody s = NewSession();
   const std::string& id = s.summary.session_id;
-  store_->hold_appends = true;
+  store_->hold_writes = true;
   store_->fail_appends = true;
   AsyncAnswer answer;
   service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), answer.Done());
-  store_->ReleaseHeldAppends();
+  store_->ReleaseHeldWrites();
   ASSERT_TRUE(answer.arrived);
   EXPECT_EQ(answer.result->status().code(), StatusCode::kUnavailable);
   EXPECT_EQ(service_->Prediction(caller_, id)->turns, 0);
   store_->fail_appends = false;
-  store_->hold_appends = false;
+  store_->hold_writes = false;
   auto retried = service_->PostTurn(caller_, id, Answer(1, s.next_question));
   ASSERT_TRUE(retried.ok()) << retried.status().ToString();
   EXPECT_FALSE(retried->replay);
@@ -351,7 +351,7 @@ TEST_F(ScreeningServiceTest, AFailedAsyncWriteLeavesTheSessionAsItWas) {
 TEST_F(ScreeningServiceTest, ARetryWaitsForTheWriteInFlightAndIsThenAReplay) {
   const api::SessionCreatedBody s = NewSession();
   const std::string& id = s.summary.session_id;
-  store_->hold_appends = true;
+  store_->hold_writes = true;
   AsyncAnswer first;
   service_->PostTurnAsync(caller_, id, Answer(1, s.next_question), first.Done());
   // The client retries before the answer came: the retry must not be
@@ -364,9 +364,9 @@ TEST_F(ScreeningServiceTest, ARetryWaitsForTheWriteInFlightAndIsThenAReplay) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_FALSE(retried);
-  EXPECT_EQ(store_->held_appends(), 1);  // the retry wrote nothing
-  store_->hold_appends = false;
-  EXPECT_EQ(store_->ReleaseHeldAppends(), 1);
+  EXPECT_EQ(store_->held_writes(), 1);  // the retry wrote nothing
+  store_->hold_writes = false;
+  EXPECT_EQ(store_->ReleaseHeldWrites(), 1);
   client.join();
   ASSERT_TRUE(first.result->ok()) << first.result->status().ToString();
   ASSERT_TRUE(retry->ok()) << retry->status().ToString();
@@ -377,17 +377,81 @@ TEST_F(ScreeningServiceTest, ARetryWaitsForTheWriteInFlightAndIsThenAReplay) {
 
 TEST_F(ScreeningServiceTest, TheServiceWaitsForAsyncTurnsInFlightWhenDestroyed) {
   const api::SessionCreatedBody s = NewSession();
-  store_->hold_appends = true;
+  store_->hold_writes = true;
   AsyncAnswer answer;
   service_->PostTurnAsync(caller_, s.summary.session_id, Answer(1, s.next_question), answer.Done());
   std::thread disk([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    store_->ReleaseHeldAppends();
+    store_->ReleaseHeldWrites();
   });
   service_.reset();
   EXPECT_TRUE(answer.arrived);  // answered before the service went away
   disk.join();
   ASSERT_TRUE(answer.result->ok()) << answer.result->status().ToString();
+}
+
+TEST_F(ScreeningServiceTest, ASessionExistsOnlyOnceItsCreationIsWritten) {
+  store_->hold_writes = true;
+  api::CreateSessionRequest r;
+  r.participant_ref = "p";
+  std::atomic<bool> arrived{false};
+  std::optional<Result<api::SessionCreatedBody>> created;
+  service_->CreateSessionAsync(caller_, r, [&](Result<api::SessionCreatedBody> c) {
+    created.emplace(std::move(c));
+    arrived = true;
+  });
+  EXPECT_FALSE(arrived);
+  EXPECT_EQ(service_->open_sessions(), 0);
+  EXPECT_EQ(store_->ReleaseHeldWrites(), 1);
+  ASSERT_TRUE(arrived);
+  ASSERT_TRUE(created->ok()) << created->status().ToString();
+  const std::string id = (*created)->summary.session_id;
+  EXPECT_EQ(service_->open_sessions(), 1);
+  EXPECT_TRUE(service_->GetSession(caller_, id).ok());
+  EXPECT_TRUE((*store_->GetSession(id)).has_value());
+}
+
+TEST_F(ScreeningServiceTest, ATurnWaitsForTheEndInFlight) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->hold_writes = true;
+  std::optional<Result<api::SessionEndedBody>> ended;
+  service_->EndSessionAsync(caller_, id, {},
+                            [&](Result<api::SessionEndedBody> e) { ended.emplace(std::move(e)); });
+  std::atomic<bool> answered{false};
+  std::optional<Result<TurnResult>> turn;
+  std::thread client([&] {
+    turn.emplace(service_->PostTurn(caller_, id, Answer(1, s.next_question)));
+    answered = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(answered);               // waits for the end in flight
+  EXPECT_EQ(store_->held_writes(), 1);  // the end only
+  store_->hold_writes = false;
+  EXPECT_EQ(store_->ReleaseHeldWrites(), 1);
+  client.join();
+  ASSERT_TRUE(ended.has_value() && ended->ok()) << ended->status().ToString();
+  EXPECT_EQ(turn->status().reason(), reason::kSessionEnded);
+  EXPECT_TRUE(store_->GetTurns(id)->empty());
+}
+
+TEST_F(ScreeningServiceTest, AFailedEndLeavesTheSessionOpen) {
+  const api::SessionCreatedBody s = NewSession();
+  const std::string& id = s.summary.session_id;
+  store_->hold_writes = true;
+  store_->fail_writes = true;
+  std::optional<Result<api::SessionEndedBody>> ended;
+  service_->EndSessionAsync(caller_, id, {},
+                            [&](Result<api::SessionEndedBody> e) { ended.emplace(std::move(e)); });
+  EXPECT_FALSE(ended.has_value());
+  EXPECT_EQ(store_->ReleaseHeldWrites(), 1);
+  ASSERT_TRUE(ended.has_value());
+  EXPECT_EQ(ended->status().code(), StatusCode::kUnavailable);
+  store_->fail_writes = false;
+  store_->hold_writes = false;
+  EXPECT_EQ(service_->GetSession(caller_, id)->summary.status, "open");
+  EXPECT_TRUE(service_->PostTurn(caller_, id, Answer(1, s.next_question)).ok());
+  EXPECT_TRUE(service_->EndSession(caller_, id, {}).ok());
 }
 
 TEST_F(ScreeningServiceTest, EachStoreRefusalHasItsOwnReasonAndChangesNothing) {

@@ -24,6 +24,7 @@
 #include <functional>
 #include <future>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -760,6 +761,66 @@ TEST_F(StoreTest, AsyncAppendsDecideAsAppendTurnDoesOnTheCommitThread) {
             StatusCode::kFailedPrecondition);  // past max_turns
   ASSERT_EQ(store_->GetTurns("s")->size(), 3u);
   EXPECT_EQ((*store_->GetTurns("s"))[1].response_text, MakeTurn("s", 2).response_text);
+}
+
+TEST_F(StoreTest, AsyncSessionWritesDecideAsTheSynchronousOnes) {
+  const std::int64_t token = NewToken();
+  const auto wait = [](auto call) {
+    std::promise<Status> done;
+    call([&done](Status s) { done.set_value(std::move(s)); });
+    return done.get_future().get();
+  };
+  const SessionAudit audit{token, "session.create", "live"};
+  EXPECT_TRUE(wait([&](Store::WriteDone d) {
+                store_->CreateSessionAsync(MakeSession("s", token), audit, std::move(d));
+              }).ok());
+  EXPECT_EQ(wait([&](Store::WriteDone d) {
+              store_->CreateSessionAsync(MakeSession("s", token), audit, std::move(d));
+            }).code(),
+            StatusCode::kAlreadyExists);
+  const auto end = [&](Store::WriteDone d) {
+    store_->EndSessionAsync("s", "done", "{}", "b", SessionAudit{token, "session.end", ""},
+                            std::move(d));
+  };
+  EXPECT_TRUE(wait(end).ok());
+  EXPECT_EQ(wait(end).code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ((*store_->GetSession("s"))->status, "ended");
+  EXPECT_TRUE(store_->GetEpisode("s")->has_value());
+  EXPECT_EQ(store_->AuditLog(10)->size(), 2u);  // one create, one end
+}
+
+TEST(StoreAsyncTest, EveryAsyncAnswerComesFromTheCommitThread) {
+  TempDir dir;
+  std::unique_ptr<Store> store = MustOpen(dir.File("screener.db"), {});
+  ASSERT_NE(store, nullptr);
+  Result<std::string> token = store->CreateToken("clinician", "t");
+  ASSERT_TRUE(token.ok());
+  const std::int64_t id = (*store->FindToken(*token))->id;
+  constexpr int kTurns = 200;
+  ASSERT_TRUE(store->CreateSession(MakeSession("s", id, kTurns)).ok());
+  std::mutex mu;
+  std::set<std::thread::id> answered_on;
+  std::atomic<int> inserted{0};
+  // Synchronous writes beside them lead batches that hold queued turns too.
+  std::atomic<bool> queued{false};
+  std::thread writer([&] {
+    while (!queued) ASSERT_TRUE(store->Audit(id, "probe", "s", "").ok());
+  });
+  for (int n = 1; n <= kTurns; ++n) {
+    store->AppendTurnAsync(MakeTurn("s", n), [&](Result<AppendOutcome> r) {
+      std::lock_guard<std::mutex> lock(mu);
+      answered_on.insert(std::this_thread::get_id());
+      if (r.ok() && r->kind == AppendOutcome::kInserted) ++inserted;
+    });
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  queued = true;
+  writer.join();
+  store.reset();  // answers everything queued
+  EXPECT_EQ(inserted.load(), kTurns);
+  EXPECT_EQ(answered_on.size(), 1u);
+  EXPECT_EQ(answered_on.count(std::this_thread::get_id()), 0u);
+  EXPECT_EQ(answered_on.count(writer.get_id()), 0u);
 }
 
 TEST(StoreAsyncTest, DestroyingTheStoreWritesWhatIsQueuedFirst) {
