@@ -218,7 +218,9 @@ struct Api::Impl {
     if (!body.ok()) return reply(ProblemOf(body.status()));
     service->EndSessionAsync(
         r.caller, r.id, *body,
-        [reply = std::move(reply)](Result<api::SessionEndedBody> ended) { reply(Reply(ended)); });
+        [reply = std::move(reply)](const Result<api::SessionEndedBody>& ended) {
+          reply(Reply(ended));
+        });
   }
   HttpResponse DeleteParticipant(const RouteRequest& r) {
     auto body = api::ParseParticipantDeletionRequest(r.http.body, r.http.Header("content-type"));
@@ -331,7 +333,7 @@ void Api::Impl::CreateSession(const RouteRequest& r, Respond reply) {
   auto body = api::ParseCreateSessionRequest(r.http.body, r.http.Header("content-type"));
   if (!body.ok()) return reply(ProblemOf(body.status()));
   service->CreateSessionAsync(
-      r.caller, *body, [reply = std::move(reply)](Result<api::SessionCreatedBody> created) {
+      r.caller, *body, [reply = std::move(reply)](const Result<api::SessionCreatedBody>& created) {
         HttpResponse resp = Reply(created, 201);
         if (created.ok())
           resp.headers.emplace_back("Location", "/v1/sessions/" + created->summary.session_id);
@@ -343,7 +345,7 @@ void Api::Impl::PostTurn(const RouteRequest& r, Respond reply) {
   auto body = api::ParseTurnRequest(r.http.body, r.http.Header("content-type"));
   if (!body.ok()) return reply(ProblemOf(body.status()));
   service->PostTurnAsync(r.caller, r.id, *body,
-                         [reply = std::move(reply)](Result<service::TurnResult> result) {
+                         [reply = std::move(reply)](const Result<service::TurnResult>& result) {
                            if (!result.ok()) return reply(ProblemOf(result.status()));
                            HttpResponse resp = JsonResponse(200, api::ToJson(result->body));
                            if (result->replay)

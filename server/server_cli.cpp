@@ -166,7 +166,7 @@ Status InstallSignalHandlers() {
 // transport event.
 Result<std::unique_ptr<HttpServer>> CreateHttpServer(const HttpServerOptions& ho, Api* api_ptr,
                                                      const std::shared_ptr<spdlog::logger>& log) {
-  auto handler = [api_ptr, log](HttpRequest req, HttpReply reply) {
+  auto handler = [api_ptr, log](const HttpRequest& req, HttpReply reply) {
     const auto t0 = std::chrono::steady_clock::now();
     api_ptr->HandleAsync(
         req, [t0, log, reply = std::move(reply)](HttpResponse r, const RequestInfo& info) {

@@ -502,7 +502,7 @@ Result<PreparedTurn> ScreeningService::Impl::PrepareTurn(LiveSession& s, TurnRec
 Result<TurnResult> ScreeningService::Impl::FinishTurn(LiveSession& s, PreparedTurn prepared,
                                                       const Result<AppendOutcome>& appended) {
   SCREENER_RETURN_IF_ERROR(NoteWrite(appended.status()));
-  const AppendOutcome outcome = *appended;
+  const AppendOutcome& outcome = *appended;
   const std::string n = std::to_string(prepared.turn.turn);
   switch (outcome.kind) {
     case AppendOutcome::kInserted:
@@ -745,7 +745,7 @@ void ScreeningService::PostTurnAsync(const Caller& caller, std::string_view sess
   auto prepared = std::make_shared<PreparedTurn>(std::move(*decision->write));
   impl_->store->AppendTurnAsync(
       std::move(record), [impl = impl_.get(), s, prepared, wire_turn = request.turn,
-                          done = std::move(done)](Result<AppendOutcome> appended) {
+                          done = std::move(done)](const Result<AppendOutcome>& appended) {
         Result<TurnResult> out = Status::Internal("PostTurn: not finished");
         {
           MutexLock lock(&s->mu);

@@ -291,17 +291,18 @@ class Store {
   // returned, from the commit thread (the defaults, for test doubles: the
   // synchronous call, then `done` on the caller's thread).
   using WriteDone = std::function<void(Status)>;
-  // NOLINTNEXTLINE(performance-unnecessary-value-param): queued by value
+  // By value: an implementation that queues the write keeps its arguments.
+  // NOLINTBEGIN(performance-unnecessary-value-param)
   virtual void CreateSessionAsync(SessionRecord session, std::optional<SessionAudit> audit,
                                   WriteDone done) {
     done(CreateSession(session, audit));
   }
-  // NOLINTNEXTLINE(performance-unnecessary-value-param): queued by value
   virtual void EndSessionAsync(std::string id, std::string reason, std::string episode_json,
                                std::string bundle_id, std::optional<SessionAudit> audit,
                                WriteDone done) {
     done(EndSession(id, reason, episode_json, bundle_id, audit));
   }
+  // NOLINTEND(performance-unnecessary-value-param)
 
   // --- Turns ------------------------------------------------------------------
 
@@ -330,8 +331,9 @@ class Store {
   // then `done` on the caller's thread.
   using AppendDone = std::function<void(Result<AppendOutcome>)>;
   // By value: an implementation that queues the turn keeps both.
-  // NOLINTNEXTLINE(performance-unnecessary-value-param)
+  // NOLINTBEGIN(performance-unnecessary-value-param)
   virtual void AppendTurnAsync(TurnRecord turn, AppendDone done) { done(AppendTurn(turn)); }
+  // NOLINTEND(performance-unnecessary-value-param)
   // The turns of `session_id` in turn order (empty for an unknown session).
   virtual Result<std::vector<TurnRecord>> GetTurns(std::string_view session_id) = 0;
 

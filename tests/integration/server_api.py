@@ -654,8 +654,8 @@ s, b, _ = call(srv, "GET", "/v1/questions", token=A)
 problem("at the connection cap other requests get 503", s, b, 503)
 more = [socket.create_connection(("127.0.0.1", srv.port)) for _ in range(8)]
 # Until the server has accepted them all (slower on a loaded machine), a probe
-# may still find room in the reserve: ask again for up to 3 s.
-for _ in range(30):
+# may still find room in the reserve: ask again for up to 10 s.
+for _ in range(100):
     time.sleep(0.1)
     st, body = raw_request(srv, b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
     if st == 503:

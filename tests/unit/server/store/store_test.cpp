@@ -807,7 +807,7 @@ TEST(StoreAsyncTest, EveryAsyncAnswerComesFromTheCommitThread) {
     while (!queued) ASSERT_TRUE(store->Audit(id, "probe", "s", "").ok());
   });
   for (int n = 1; n <= kTurns; ++n) {
-    store->AppendTurnAsync(MakeTurn("s", n), [&](Result<AppendOutcome> r) {
+    store->AppendTurnAsync(MakeTurn("s", n), [&](const Result<AppendOutcome>& r) {
       std::lock_guard<std::mutex> lock(mu);
       answered_on.insert(std::this_thread::get_id());
       if (r.ok() && r->kind == AppendOutcome::kInserted) ++inserted;
@@ -840,10 +840,11 @@ TEST(StoreAsyncTest, DestroyingTheStoreWritesWhatIsQueuedFirst) {
     // interleaved, so batches mix sessions.
     for (int n = 1; n <= kTurns; ++n)
       for (int s = 0; s < kSessions; ++s)
-        store->AppendTurnAsync(MakeTurn("s" + std::to_string(s), n), [&](Result<AppendOutcome> r) {
-          ++answered;
-          if (r.ok() && r->kind == AppendOutcome::kInserted) ++inserted;
-        });
+        store->AppendTurnAsync(MakeTurn("s" + std::to_string(s), n),
+                               [&](const Result<AppendOutcome>& r) {
+                                 ++answered;
+                                 if (r.ok() && r->kind == AppendOutcome::kInserted) ++inserted;
+                               });
   }  // the destructor writes the queue before it closes
   EXPECT_EQ(answered.load(), kSessions * kTurns);
   EXPECT_EQ(inserted.load(), kSessions * kTurns);
