@@ -29,7 +29,9 @@
 // Ownership: the bundle, catalogue and store are borrowed and must outlive
 // the service.
 // Thread-safety: every method may be called concurrently; calls on one
-// session are serialised by that session's mutex.
+// session are serialised by that session's mutex, and a turn or end waits
+// while another write of the same session is in flight (reads do not: they
+// see the session as it was before that write).
 #pragma once
 
 #include <cstdint>
