@@ -21,125 +21,16 @@
 #include <vector>
 
 #include "server/store/store.h"
+#include "tests/unit/server/store/fault_vfs.h"
 #include "tests/unit/test_paths.h"
 
 namespace screener {
 namespace {
 
 using screener::testing::TempDir;
-
-// --- The VFS shim --------------------------------------------------------------
-
-enum class Fault { kIoError, kDiskFull, kShortWrite };
-
-struct FaultState {
-  std::atomic<long> points{0};     // write, sync and truncate calls so far
-  std::atomic<long> fail_from{0};  // 0: no fault; else fail every point >= this
-  Fault fault = Fault::kIoError;
-};
-FaultState g_faults;
-sqlite3_vfs* g_real = nullptr;
-
-struct ShimFile {
-  sqlite3_file base;
-  sqlite3_file* real;  // allocated right after this struct
-};
-
-sqlite3_file* Real(sqlite3_file* f) { return reinterpret_cast<ShimFile*>(f)->real; }
-
-// Counts one I/O point; the error to return for it, or SQLITE_OK.
-int Point(int io_error) {
-  const long n = ++g_faults.points;
-  const long from = g_faults.fail_from.load();
-  if (from == 0 || n < from) return SQLITE_OK;
-  return g_faults.fault == Fault::kDiskFull ? SQLITE_FULL : io_error;
-}
-
-int ShimWrite(sqlite3_file* f, const void* data, int n, sqlite3_int64 offset) {
-  const int rc = Point(SQLITE_IOERR_WRITE);
-  if (rc == SQLITE_OK) return Real(f)->pMethods->xWrite(Real(f), data, n, offset);
-  if (g_faults.fault == Fault::kShortWrite && n > 1)  // half of it reaches the file
-    (void)Real(f)->pMethods->xWrite(Real(f), data, n / 2, offset);
-  return rc;
-}
-int ShimSync(sqlite3_file* f, int flags) {
-  const int rc = Point(SQLITE_IOERR_FSYNC);
-  return rc != SQLITE_OK ? rc : Real(f)->pMethods->xSync(Real(f), flags);
-}
-int ShimTruncate(sqlite3_file* f, sqlite3_int64 size) {
-  const int rc = Point(SQLITE_IOERR_TRUNCATE);
-  return rc != SQLITE_OK ? rc : Real(f)->pMethods->xTruncate(Real(f), size);
-}
-int ShimClose(sqlite3_file* f) { return Real(f)->pMethods->xClose(Real(f)); }
-int ShimRead(sqlite3_file* f, void* out, int n, sqlite3_int64 offset) {
-  return Real(f)->pMethods->xRead(Real(f), out, n, offset);
-}
-int ShimFileSize(sqlite3_file* f, sqlite3_int64* size) {
-  return Real(f)->pMethods->xFileSize(Real(f), size);
-}
-int ShimLock(sqlite3_file* f, int level) { return Real(f)->pMethods->xLock(Real(f), level); }
-int ShimUnlock(sqlite3_file* f, int level) { return Real(f)->pMethods->xUnlock(Real(f), level); }
-int ShimCheckReservedLock(sqlite3_file* f, int* out) {
-  return Real(f)->pMethods->xCheckReservedLock(Real(f), out);
-}
-int ShimFileControl(sqlite3_file* f, int op, void* arg) {
-  return Real(f)->pMethods->xFileControl(Real(f), op, arg);
-}
-int ShimSectorSize(sqlite3_file* f) { return Real(f)->pMethods->xSectorSize(Real(f)); }
-int ShimDeviceCharacteristics(sqlite3_file* f) {
-  return Real(f)->pMethods->xDeviceCharacteristics(Real(f));
-}
-int ShimShmMap(sqlite3_file* f, int page, int size, int extend, void volatile** out) {
-  return Real(f)->pMethods->xShmMap(Real(f), page, size, extend, out);
-}
-int ShimShmLock(sqlite3_file* f, int offset, int n, int flags) {
-  return Real(f)->pMethods->xShmLock(Real(f), offset, n, flags);
-}
-void ShimShmBarrier(sqlite3_file* f) { Real(f)->pMethods->xShmBarrier(Real(f)); }
-int ShimShmUnmap(sqlite3_file* f, int del) { return Real(f)->pMethods->xShmUnmap(Real(f), del); }
-
-const sqlite3_io_methods kShimMethods = {
-    2,  // no xFetch / xUnfetch: the store does not use memory-mapped I/O
-    ShimClose,
-    ShimRead,
-    ShimWrite,
-    ShimTruncate,
-    ShimSync,
-    ShimFileSize,
-    ShimLock,
-    ShimUnlock,
-    ShimCheckReservedLock,
-    ShimFileControl,
-    ShimSectorSize,
-    ShimDeviceCharacteristics,
-    ShimShmMap,
-    ShimShmLock,
-    ShimShmBarrier,
-    ShimShmUnmap,
-    nullptr,
-    nullptr};
-
-int ShimOpen(sqlite3_vfs* vfs, const char* name, sqlite3_file* f, int flags, int* out_flags) {
-  auto* shim = reinterpret_cast<ShimFile*>(f);
-  shim->real = reinterpret_cast<sqlite3_file*>(shim + 1);
-  const int rc = g_real->xOpen(g_real, name, shim->real, flags, out_flags);
-  shim->base.pMethods =
-      rc == SQLITE_OK && shim->real->pMethods != nullptr ? &kShimMethods : nullptr;
-  (void)vfs;
-  return rc;
-}
-
-// Registers the shim as the default VFS (once per process).
-void InstallShim() {
-  static sqlite3_vfs shim;
-  if (g_real != nullptr) return;
-  g_real = sqlite3_vfs_find(nullptr);
-  shim = *g_real;
-  shim.zName = "screener-faults";
-  shim.szOsFile = static_cast<int>(sizeof(ShimFile)) + g_real->szOsFile;
-  shim.xOpen = ShimOpen;
-  ASSERT_EQ(sqlite3_vfs_register(&shim, /*makeDflt=*/1), SQLITE_OK);
-}
+using screener::testing::fault_vfs::Fault;
+using screener::testing::fault_vfs::g_faults;
+using screener::testing::fault_vfs::InstallShim;
 
 // --- The workload ----------------------------------------------------------------
 
@@ -260,8 +151,11 @@ void CheckFile(const std::string& path, const Acknowledged& ack, const std::stri
 
 class StoreFaultTest : public ::testing::TestWithParam<Fault> {
  protected:
-  void SetUp() override { InstallShim(); }
-  void TearDown() override { g_faults.fail_from = 0; }
+  void SetUp() override { ASSERT_TRUE(InstallShim()); }
+  void TearDown() override {
+    g_faults.fail_from = 0;
+    g_faults.fail_opens_from = 0;
+  }
   void Sweep(bool async);
 };
 
@@ -306,6 +200,45 @@ void StoreFaultTest::Sweep(bool async) {
   // and are retried by SQLite later).
   EXPECT_GT(failed_points, total / 2) << failed_points << " of " << total;
   std::printf("fault sweep: %ld I/O points, %d made a call fail\n", total, failed_points);
+}
+
+// Opening a new file and reopening one with data, with the N-th open of
+// either failing: Store::Open reports kUnavailable (the server does not
+// start) or, when SQLite absorbed the failure, opens; once the fault goes
+// away the file opens, holds what the workload wrote and is intact.
+TEST_P(StoreFaultTest, EveryOpenFailsCleanlyAndTheFileStaysWhole) {
+  g_faults.fault = GetParam();
+  for (const bool existing : {false, true}) {
+    long total = 0;
+    {
+      TempDir dir;
+      if (existing) (void)RunWorkload(**Store::Open(dir.File("db")), /*async=*/false);
+      const long before = g_faults.opens;
+      ASSERT_TRUE(Store::Open(dir.File("db")).ok());
+      total = g_faults.opens - before;
+    }
+    ASSERT_GE(total, 1);
+    int refused = 0;
+    for (long k = 1; k <= total; ++k) {
+      const std::string where = std::string(existing ? "reopen" : "create") + ", open " +
+                                std::to_string(k) + " failing: ";
+      TempDir dir;
+      Acknowledged ack;
+      if (existing) ack = RunWorkload(**Store::Open(dir.File("db")), /*async=*/false);
+      g_faults.fail_opens_from = g_faults.opens + k;
+      {
+        auto store = Store::Open(dir.File("db"));
+        refused += store.ok() ? 0 : 1;
+        if (!store.ok())
+          EXPECT_TRUE(Transient(store.status().code())) << where << store.status().ToString();
+      }
+      g_faults.fail_opens_from = 0;
+      CheckFile(dir.File("db"), ack, where);
+    }
+    EXPECT_GE(refused, 1) << "no failed open reached Store::Open";
+    std::printf("open faults, %s file: %ld opens, %d refused the open\n",
+                existing ? "existing" : "new", total, refused);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, StoreFaultTest,
