@@ -26,6 +26,7 @@
 
 #include "common/hash.h"
 #include "common/mutex.h"
+#include "server/store/checkpointer.h"
 
 namespace screener {
 namespace {
@@ -555,7 +556,13 @@ class SqliteStore final : public Store {
 
  public:
   SqliteStore(std::string path, StoreOptions options, sqlite3* db)
-      : path_(std::move(path)), options_(std::move(options)), db_(db) {}
+      : path_(std::move(path)),
+        options_(std::move(options)),
+        checkpointer_(std::make_unique<WalCheckpointer>(path_, options_.checkpoint_pages,
+                                                        options_.checkpoint_force_pages)),
+        db_(db) {
+    checkpointer_->InstallWalHook(db);
+  }
   ~SqliteStore() override {
     std::thread committer;
     {
@@ -565,6 +572,7 @@ class SqliteStore final : public Store {
       committer.swap(committer_);
     }
     if (committer.joinable()) committer.join();  // after writing what is queued
+    checkpointer_.reset();  // so that the writer's close is the last one (it checkpoints)
     MutexLock lock(&mu_);
     CloseLocked();
   }
@@ -1357,6 +1365,7 @@ class SqliteStore final : public Store {
     Result<sqlite3*> fresh = OpenConnection(path_, options_, /*create=*/false, Now());
     if (!fresh.ok()) return fresh.status().WithContext(std::string(what) + ": reopening");
     db_ = *fresh;
+    if (checkpointer_) checkpointer_->InstallWalHook(db_);
     if (write && sqlite3_db_readonly(db_, "main") == 1) {
       return Status::Unavailable(std::string(what) + ": database " + path_ +
                                  " is read-only (file or file system not writable)");
@@ -1399,7 +1408,10 @@ class SqliteStore final : public Store {
   CondVar queue_cv_;  // signalled when a write or answer is queued, and at close
   bool closing_ GUARDED_BY(queue_mu_) = false;
   std::thread committer_ GUARDED_BY(queue_mu_);  // see CommitLoop
-  sqlite3* db_ GUARDED_BY(mu_);                  // null after a failed reopen (see ConnectLocked)
+  // Null only while the store closes; outlives every hook installed on db_
+  // (reset after the commit thread has joined, before db_ closes).
+  std::unique_ptr<WalCheckpointer> checkpointer_;
+  sqlite3* db_ GUARDED_BY(mu_);  // null after a failed reopen (see ConnectLocked)
   bool reopen_before_write_ GUARDED_BY(mu_) = false;  // see WriteLocked
   // Keyed by SQL address.
   std::unordered_map<const char*, sqlite3_stmt*> cache_ GUARDED_BY(mu_);

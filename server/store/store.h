@@ -63,6 +63,11 @@ struct StoreOptions {
   // a fake. Stored times never go backwards within a row (updated/ended/revoked
   // times are at least the creation time) even if this clock does.
   std::function<std::int64_t()> clock_ms;
+  // WAL checkpoints (docs/store.md, "Checkpoints"): a commit that leaves at
+  // least `checkpoint_pages` pages in the WAL asks a background thread for a
+  // checkpoint; one that leaves `checkpoint_force_pages` runs it itself.
+  int checkpoint_pages = 1000;
+  int checkpoint_force_pages = 2000;
 };
 
 // Prefix of every plaintext token, so a leaked token is recognisable (secret

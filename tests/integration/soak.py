@@ -6,7 +6,14 @@ stays flat (end within 1.5x of the level after warm-up), its file descriptors
 come back to where they were, and the p99 of the well-behaved turns stays
 within 2x of the same clients' p99 on an idle server.
 
-usage: soak.py BIN_DIR SOURCE_DIR [SECONDS] [SESSIONS]   (default 1800 s, 1,000 sessions)
+The pipelined and garbage clients reconnect every PAUSE seconds (0.1: 50
+connections/s of each kind over the 5 clients of a kind); with --flood they
+reconnect as fast as the server lets them (a connection flood, which on this
+2-core machine takes most of a core of Python beside the server, so that the
+p99 then measures the CPU the test harness takes as much as the server).
+
+usage: soak.py BIN_DIR SOURCE_DIR [SECONDS] [SESSIONS] [--flood]
+       (default 1800 s, 1,000 sessions)
 """
 import json
 import os
@@ -22,9 +29,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import server_lib as lib  # noqa: E402
 from server_lib import Server, call, check, finish, run, train_tiny_bundle  # noqa: E402
 
-BIN = sys.argv[1]
-SECONDS = int(sys.argv[3]) if len(sys.argv) > 3 else 1800
-SESSIONS = int(sys.argv[4]) if len(sys.argv) > 4 else 1000
+FLOOD = "--flood" in sys.argv
+ARGS = [a for a in sys.argv if a != "--flood"]
+BIN = ARGS[1]
+SECONDS = int(ARGS[3]) if len(ARGS) > 3 else 1800
+SESSIONS = int(ARGS[4]) if len(ARGS) > 4 else 1000
+PAUSE = 0.0 if FLOOD else 0.1
 RATE = SESSIONS / 2  # turns/s over all sessions: one answer per session every 2 s
 TMP = tempfile.mkdtemp(prefix="screener-soak-")
 lib.SERVER, lib.LOG_DIR = os.path.join(BIN, "screener-server"), TMP
@@ -64,9 +74,11 @@ def misbehave(port, stop, kind, rng):
                 elif kind == "pipelined":  # three requests in one write
                     s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n" * 3)
                     s.recv(65536)
+                    stop.wait(PAUSE)
                 else:  # garbage bytes
-                    s.sendall(bytes(rng.getrandbits(8) for _ in range(rng.randint(1, 4096))))
+                    s.sendall(rng.randbytes(rng.randint(1, 4096)))
                     s.recv(65536)
+                    stop.wait(PAUSE)
         except OSError:
             time.sleep(0.1)
 
@@ -109,7 +121,8 @@ check("file descriptors do not leak", fds_end <= fds_start + 5, f"{fds_start} ->
 check("p99 of well-behaved turns within 2x of an idle server's", load["p99_ms"] <= 2 * idle["p99_ms"],
       f"{load['p99_ms']:.2f} ms against idle {idle['p99_ms']:.2f} ms")
 peak = max((m for m, _ in samples), default=rss_end)
-print(f"soak: {SECONDS} s, {SESSIONS} sessions paced at {RATE:.0f} turns/s, 20 misbehaving clients; "
+print(f"soak: {SECONDS} s, {SESSIONS} sessions paced at {RATE:.0f} turns/s, 20 misbehaving clients "
+      f"({'flooding' if FLOOD else f'pipelined and garbage ones every {PAUSE} s'}); "
       f"{load['turns']} turns ({load['turns_per_second']:.0f}/s), {load['errors']} errors; p99 "
       f"{load['p99_ms']:.2f} ms (idle {idle['p99_ms']:.2f} ms, warm-up {warm['p99_ms']:.2f} ms); "
       f"RSS {rss_start:.1f} -> {rss_end:.1f} MiB (peak {peak:.1f}); fds {fds_start} -> {fds_end}")
