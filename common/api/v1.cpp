@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/api/json_writer.h"
 #include "common/utf8.h"
 
 namespace screener::api {
@@ -13,61 +14,45 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json Question(const QuestionBody& q) {
-  return {{"id", q.id}, {"text", q.text}, {"category", q.category}};
+// The bodies' parts, written into `w` (an object's members, or a value).
+void WriteQuestion(JsonWriter& w, const QuestionBody& q) {
+  w.BeginObject().Field("id", q.id).Field("text", q.text).Field("category", q.category);
+  w.EndObject();
 }
 
-json Next(const NextQuestionBody& n) {
-  json j;
-  j["done"] = n.done;
-  if (n.done) return j;
-  j["turn"] = n.turn;
-  j["question"] = Question(n.question);
-  j["policy"] = n.policy;
-  j["value_kind"] = n.value_kind;
-  json cands = json::array();
-  for (const CandidateBody& c : n.candidates) cands.push_back({{"id", c.id}, {"value", c.value}});
-  j["candidates"] = cands;
-  j["masked_categories"] = n.masked_categories;
-  return j;
-}
-
-json Prediction(const PredictionBody& p) {
-  json j;
-  j["turns"] = p.turns;
-  j["answers"] = p.answers;
-  if (p.label.empty()) {
-    j["label"] = nullptr;
-    j["p_mci"] = nullptr;
-    j["p_nl"] = nullptr;
-    j["p_mci_low"] = nullptr;
-    j["p_mci_high"] = nullptr;
-  } else {
-    j["label"] = p.label;
-    j["p_mci"] = p.p_mci;
-    j["p_nl"] = p.p_nl;
-    j["p_mci_low"] = p.p_mci_low;
-    j["p_mci_high"] = p.p_mci_high;
+void WriteNext(JsonWriter& w, const NextQuestionBody& n) {
+  w.BeginObject().Field("done", n.done);
+  if (!n.done) {
+    w.Field("turn", n.turn).Key("question");
+    WriteQuestion(w, n.question);
+    w.Field("policy", n.policy).Field("value_kind", n.value_kind).Key("candidates").BeginArray();
+    for (const CandidateBody& c : n.candidates)
+      w.BeginObject().Field("id", c.id).Field("value", c.value).EndObject();
+    w.EndArray().Key("masked_categories").Strings(n.masked_categories);
   }
-  j["outlook_answers"] = p.outlook_answers;
-  j["tau"] = p.tau;
-  j["confident_streak"] = p.confident_streak;
-  j["early_stop"] = p.early_stop;
-  return j;
+  w.EndObject();
 }
 
-json Summary(const SessionSummaryBody& s) {
-  json j;
-  j["session_id"] = s.session_id;
-  j["participant_ref"] = s.participant_ref;
-  j["mode"] = s.mode;
-  if (!s.simulator.empty()) j["simulator"] = s.simulator;
-  j["max_turns"] = s.max_turns;
-  j["status"] = s.status;
-  j["bundle_id"] = s.bundle_id;
-  j["created_ms"] = s.created_ms;
-  j["turns"] = s.turns;
-  return j;
+void WritePrediction(JsonWriter& w, const PredictionBody& p) {
+  w.BeginObject().Field("turns", p.turns).Field("answers", p.answers);
+  if (p.label.empty()) {
+    for (const char* k : {"label", "p_mci", "p_nl", "p_mci_low", "p_mci_high"}) w.Key(k).Null();
+  } else {
+    w.Field("label", p.label).Field("p_mci", p.p_mci).Field("p_nl", p.p_nl);
+    w.Field("p_mci_low", p.p_mci_low).Field("p_mci_high", p.p_mci_high);
+  }
+  w.Field("outlook_answers", p.outlook_answers).Field("tau", p.tau);
+  w.Field("confident_streak", p.confident_streak).Field("early_stop", p.early_stop);
+  w.EndObject();
+}
+
+// The summary's members (the caller opens and closes the object).
+void WriteSummaryFields(JsonWriter& w, const SessionSummaryBody& s) {
+  w.Field("session_id", s.session_id).Field("participant_ref", s.participant_ref);
+  w.Field("mode", s.mode);
+  if (!s.simulator.empty()) w.Field("simulator", s.simulator);
+  w.Field("max_turns", s.max_turns).Field("status", s.status).Field("bundle_id", s.bundle_id);
+  w.Field("created_ms", s.created_ms).Field("turns", s.turns);
 }
 
 // Reads a request body as nlohmann's parser does, for what its DOM parser
@@ -169,106 +154,120 @@ std::optional<std::string> OptionalString(const json& j, const char* key) {
 
 }  // namespace
 
-std::string ToJson(const NextQuestionBody& body) { return Next(body).dump(); }
-std::string ToJson(const PredictionBody& body) { return Prediction(body).dump(); }
+std::string ToJson(const NextQuestionBody& body) {
+  JsonWriter w;
+  WriteNext(w, body);
+  return w.Take();
+}
+
+std::string ToJson(const PredictionBody& body) {
+  JsonWriter w;
+  WritePrediction(w, body);
+  return w.Take();
+}
 
 std::string ToJson(const SessionCreatedBody& body) {
-  json j = Summary(body.summary);
-  j["next_question"] = Next(body.next_question);
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject();
+  WriteSummaryFields(w, body.summary);
+  WriteNext(w.Key("next_question"), body.next_question);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const SessionDetailBody& body) {
-  json j = Summary(body.summary);
-  json transcript = json::array();
-  for (const TranscriptEntryBody& t : body.transcript)
-    transcript.push_back({{"turn", t.turn},
-                          {"question_id", t.question_id},
-                          {"question_text", t.question_text},
-                          {"response_text", t.response_text},
-                          {"p_mci", t.p_mci},
-                          {"tau", t.tau},
-                          {"chosen_by", t.chosen_by}});
-  j["transcript"] = transcript;
-  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
-  if (body.next_question) j["next_question"] = Next(*body.next_question);
-  if (!body.stale.empty()) j["stale"] = body.stale;
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject();
+  WriteSummaryFields(w, body.summary);
+  w.Key("transcript").BeginArray();
+  for (const TranscriptEntryBody& t : body.transcript) {
+    w.BeginObject().Field("turn", t.turn).Field("question_id", t.question_id);
+    w.Field("question_text", t.question_text).Field("response_text", t.response_text);
+    w.Field("p_mci", t.p_mci).Field("tau", t.tau).Field("chosen_by", t.chosen_by).EndObject();
+  }
+  w.EndArray();
+  if (body.prediction) WritePrediction(w.Key("prediction"), *body.prediction);
+  if (body.next_question) WriteNext(w.Key("next_question"), *body.next_question);
+  if (!body.stale.empty()) w.Field("stale", body.stale);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const TurnResultBody& body) {
-  json j;
-  j["turn"] = body.turn;
-  j["prediction"] = Prediction(body.prediction);
-  j["next_question"] = Next(body.next_question);
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject().Field("turn", body.turn);
+  WritePrediction(w.Key("prediction"), body.prediction);
+  WriteNext(w.Key("next_question"), body.next_question);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const SessionEndedBody& body) {
-  json j = Summary(body.summary);
-  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject();
+  WriteSummaryFields(w, body.summary);
+  if (body.prediction) WritePrediction(w.Key("prediction"), *body.prediction);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const SessionListBody& body) {
-  json items = json::array();
-  for (const SessionListItemBody& r : body.sessions)
-    items.push_back({{"session_id", r.session_id},
-                     {"participant_ref", r.participant_ref},
-                     {"mode", r.mode},
-                     {"status", r.status},
-                     {"max_turns", r.max_turns},
-                     {"bundle_id", r.bundle_id},
-                     {"created_ms", r.created_ms}});
-  json j{{"sessions", items}};
-  j["next"] = body.next.empty() ? json(nullptr) : json(body.next);
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject().Key("sessions").BeginArray();
+  for (const SessionListItemBody& r : body.sessions) {
+    w.BeginObject().Field("session_id", r.session_id).Field("participant_ref", r.participant_ref);
+    w.Field("mode", r.mode).Field("status", r.status).Field("max_turns", r.max_turns);
+    w.Field("bundle_id", r.bundle_id).Field("created_ms", r.created_ms).EndObject();
+  }
+  w.EndArray().Key("next");
+  if (body.next.empty()) {
+    w.Null();
+  } else {
+    w.String(body.next);
+  }
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const QuestionListBody& body) {
-  json arr = json::array();
-  for (const QuestionBody& q : body.questions) arr.push_back(Question(q));
-  return json{{"questions", arr}}.dump();
+  JsonWriter w;
+  w.BeginObject().Key("questions").BeginArray();
+  for (const QuestionBody& q : body.questions) WriteQuestion(w, q);
+  return w.EndArray().EndObject().Take();
 }
 
-std::string ToJson(const HealthBody& body) { return json{{"status", body.status}}.dump(); }
+std::string ToJson(const HealthBody& body) {
+  return JsonWriter().BeginObject().Field("status", body.status).EndObject().Take();
+}
 
 std::string ToJson(const ReadyBody& body) {
-  return json{{"status", "ready"}, {"bundle_id", body.bundle_id}}.dump();
+  JsonWriter w;
+  w.BeginObject().Field("status", "ready").Field("bundle_id", body.bundle_id);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const ParticipantDeletedBody& body) {
-  return json{{"deleted",
-               {{"sessions", body.sessions}, {"turns", body.turns}, {"episodes", body.episodes}}}}
-      .dump();
+  JsonWriter w;
+  w.BeginObject().Key("deleted").BeginObject().Field("sessions", body.sessions);
+  w.Field("turns", body.turns).Field("episodes", body.episodes);
+  return w.EndObject().EndObject().Take();
 }
 
 std::string ToJson(const EpisodeBody& body) {
-  json j;
-  j["session_id"] = body.session_id;
-  j["bundle_id"] = body.bundle_id;
-  j["mode"] = body.mode;
-  json turns = json::array();
-  for (const EpisodeTurnBody& t : body.turns)
-    turns.push_back({{"turn", t.turn},
-                     {"question_id", t.question_id},
-                     {"p_mci", t.p_mci},
-                     {"tau", t.tau},
-                     {"chosen_by", t.chosen_by}});
-  j["turns"] = turns;
-  if (body.prediction) j["prediction"] = Prediction(*body.prediction);
-  j["reason"] = body.reason;
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject().Field("session_id", body.session_id).Field("bundle_id", body.bundle_id);
+  w.Field("mode", body.mode).Key("turns").BeginArray();
+  for (const EpisodeTurnBody& t : body.turns) {
+    w.BeginObject().Field("turn", t.turn).Field("question_id", t.question_id);
+    w.Field("p_mci", t.p_mci).Field("tau", t.tau).Field("chosen_by", t.chosen_by).EndObject();
+  }
+  w.EndArray();
+  if (body.prediction) WritePrediction(w.Key("prediction"), *body.prediction);
+  return w.Field("reason", body.reason).EndObject().Take();
 }
 
+// A detail may quote request bytes; the writer replaces bytes that are not
+// UTF-8, so they cannot turn an error into a 500.
 std::string ToJson(const ProblemBody& body) {
-  json j;
-  j["type"] = body.type;
-  j["title"] = body.title;
-  j["status"] = body.status;
-  j["detail"] = body.detail;
-  // A detail may quote request bytes; they must not turn an error into a 500.
-  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+  JsonWriter w;
+  w.BeginObject().Field("type", body.type).Field("title", body.title);
+  w.Field("status", body.status).Field("detail", body.detail);
+  return w.EndObject().Take();
 }
 
 Result<CreateSessionRequest> ParseCreateSessionRequest(std::string_view body,
@@ -328,28 +327,28 @@ Result<ParticipantDeletionRequest> ParseParticipantDeletionRequest(std::string_v
 }
 
 std::string ToJson(const CreateSessionRequest& request) {
-  json j;
-  j["participant_ref"] = request.participant_ref;
-  if (request.mode) j["mode"] = *request.mode;
-  if (request.simulator) j["simulator"] = *request.simulator;
-  if (request.max_turns) j["max_turns"] = *request.max_turns;
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject().Field("participant_ref", request.participant_ref);
+  if (request.mode) w.Field("mode", *request.mode);
+  if (request.simulator) w.Field("simulator", *request.simulator);
+  if (request.max_turns) w.Field("max_turns", *request.max_turns);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const TurnRequest& request) {
-  json j;
-  j["turn"] = request.turn;
-  j["question_id"] = request.question_id;
-  if (!request.response_text.empty()) j["response_text"] = request.response_text;
-  if (!request.chosen_by.empty()) j["chosen_by"] = request.chosen_by;
-  if (!request.question_text.empty()) j["question_text"] = request.question_text;
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject().Field("turn", request.turn).Field("question_id", request.question_id);
+  if (!request.response_text.empty()) w.Field("response_text", request.response_text);
+  if (!request.chosen_by.empty()) w.Field("chosen_by", request.chosen_by);
+  if (!request.question_text.empty()) w.Field("question_text", request.question_text);
+  return w.EndObject().Take();
 }
 
 std::string ToJson(const EndSessionRequest& request) {
-  json j = json::object();
-  if (request.reason) j["reason"] = *request.reason;
-  return j.dump();
+  JsonWriter w;
+  w.BeginObject();
+  if (request.reason) w.Field("reason", *request.reason);
+  return w.EndObject().Take();
 }
 
 }  // namespace screener::api

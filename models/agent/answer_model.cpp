@@ -169,46 +169,48 @@ double AnswerModel::ProbabilityMci(const Evidence& evidence) const {
   return Calibrated(LogOdds(evidence));
 }
 
-// The Gauss-Hermite sum of one class: the log-odds after an answer s at
-// each node are a quadratic in s (LogOdds of Add, in closed form), and the
-// binary entropy of the calibrated P = logistic(z) is
-// log(1 + exp(-|z|)) + |z| exp(-|z|) / (1 + exp(-|z|)): two transcendental
-// functions per node instead of three, over the ten nodes at once (Eigen's
-// packet exp and log).
-double AnswerModel::NodeEntropySum(const Evidence& e, std::size_t question, double center,
-                                   double spread) const {
-  using Nodes = Eigen::Array<double, std::size(kHermiteNodes), 1>;
-  const Nodes nodes = Eigen::Map<const Nodes>(kHermiteNodes);
-  const Nodes weights = Eigen::Map<const Nodes>(kHermiteWeights);
-  const double w = 1.0 / p_.noise_var[question];
-  const double shrink = p_.person_var / (1.0 + p_.person_var * (e.precision + w));
-  const Nodes s = center + spread * nodes;
-  Nodes loglik[2];
-  for (int c = 0; c < 2; ++c) {
-    const Nodes r = s - p_.class_mean[c][question];
-    const Nodes sum = e.weighted_sum[c] + w * r;
-    loglik[c] = -0.5 * (e.weighted_square[c] + w * r.square() - shrink * sum.square());
-  }
-  const Nodes log_odds = p_.prior_log_odds + loglik[1] - loglik[0];
-  const Nodes z = (p_.calibration_a * log_odds + p_.calibration_b).abs();
-  const Nodes t = (-z).exp();
-  const Nodes entropy = (1.0 + t).log() + z * t / (1.0 + t);
-  return (weights * entropy).sum();
-}
-
+// After one more answer s to `question` the log-odds are linear in s: both
+// classes' log-likelihoods have the same s^2 term (the same precision
+// w - shrink w^2), so it cancels in their difference, L(s) = alpha + beta s
+// (LogOdds of Add, expanded). Each class's predictive distribution of s is
+// Gaussian; its Gauss-Hermite nodes s = centre + spread x_i give
+// z = a L(s) + b = u + v x_i, and the binary entropy of the calibrated
+// P = logistic(z) is log(1 + exp(-|z|)) + |z| exp(-|z|) / (1 + exp(-|z|)).
+// Both classes' ten nodes are one array of 20 (Eigen's packet exp and log).
 double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question) const {
   const double p = ProbabilityMci(e);
-  const double denom = 1.0 + p_.person_var * e.precision;
-  const double person_post_var = p_.person_var / denom;
-  const double spread = std::sqrt(2.0 * (p_.noise_var[question] + person_post_var));
-  double expected = 0.0;
+  const double tau2 = p_.person_var, w = 1.0 / p_.noise_var[question];
+  const double denom = 1.0 + tau2 * e.precision;
+  const double spread = std::sqrt(2.0 * (p_.noise_var[question] + tau2 / denom));
+  const double k = tau2 / (1.0 + tau2 * (e.precision + w));  // shrink after the answer
+  const double quad = w - k * w * w;
+  const double m[2] = {p_.class_mean[0][question], p_.class_mean[1][question]};
+  const double(&a)[2] = e.weighted_square;
+  const double(&b)[2] = e.weighted_sum;
+  const double beta = quad * (m[1] - m[0]) + k * w * (b[1] - b[0]);
+  const double alpha =
+      p_.prior_log_odds -
+      0.5 * (a[1] - k * b[1] * b[1] + quad * m[1] * m[1] + 2.0 * k * w * b[1] * m[1]) +
+      0.5 * (a[0] - k * b[0] * b[0] + quad * m[0] * m[0] + 2.0 * k * w * b[0] * m[0]);
+  constexpr Eigen::Index kNodes = std::size(kHermiteNodes);
+  using Nodes = Eigen::Array<double, kNodes, 1>;
+  using Lanes = Eigen::Array<double, 2 * kNodes, 1>;
+  const Nodes nodes = Eigen::Map<const Nodes>(kHermiteNodes);
+  const Nodes weights = Eigen::Map<const Nodes>(kHermiteWeights);
+  const double v = p_.calibration_a * beta * spread;
+  Lanes z, lane_weights;
   for (int c = 0; c < 2; ++c) {
-    const double weight = c == 1 ? p : 1.0 - p;
-    if (weight <= 0.0) continue;
-    const double center = p_.class_mean[c][question] + p_.person_var * e.weighted_sum[c] / denom;
-    expected += weight * NodeEntropySum(e, question, center, spread) / std::sqrt(std::numbers::pi);
+    const double centre = m[c] + tau2 * b[c] / denom;
+    const double u = p_.calibration_a * (alpha + beta * centre) + p_.calibration_b;
+    const double class_weight = (c == 1 ? p : 1.0 - p) / std::sqrt(std::numbers::pi);
+    z.segment<kNodes>(c * kNodes) = (u + v * nodes).abs();
+    lane_weights.segment<kNodes>(c * kNodes) = class_weight * weights;
   }
-  return Entropy(p) - expected;
+  using Floats = Eigen::Array<float, 2 * kNodes, 1>;
+  const Floats zf = z.cast<float>();
+  const Floats t = (-zf).exp();
+  const Floats entropy = (1.0f + t).log() + zf * t / (1.0f + t);
+  return Entropy(p) - (lane_weights * entropy.cast<double>()).sum();
 }
 
 // Notation (docs/method.md, "The outlook"): d_q = mu[1][q] - mu[0][q],

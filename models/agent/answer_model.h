@@ -80,7 +80,9 @@ class AnswerModel {
   // Calibrated P(MCI); the prior alone (calibrated) when there is no answer.
   double ProbabilityMci(const Evidence& evidence) const;
   // Expected reduction of the entropy (nats) of P(MCI) from one answer to
-  // `question`, under the model's predictive distribution of that answer.
+  // `question`, under the model's predictive distribution of that answer
+  // (a 10-node Gauss-Hermite rule per class; the node entropies in single
+  // precision, so within 1e-7 nats of the same rule in double).
   double ExpectedInformation(const Evidence& evidence, std::size_t question) const;
 
   // The outlook: the central `coverage` range of P(MCI) after `ahead` more
@@ -111,9 +113,6 @@ class AnswerModel {
  private:
   explicit AnswerModel(Parameters p) : p_(std::move(p)) {}
   double Calibrated(double log_odds) const;
-  // ExpectedInformation's quadrature of one class (answer_model.cpp).
-  double NodeEntropySum(const Evidence& e, std::size_t question, double center,
-                        double spread) const;
   Parameters p_;
 };
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -58,7 +60,9 @@ TEST(AnswerModelTest, TheSeparatingQuestionCarriesTheInformation) {
   const double informative = m->ExpectedInformation({}, 0);
   const double useless = m->ExpectedInformation({}, 1);
   EXPECT_GT(informative, 0.05);
-  EXPECT_NEAR(useless, 0.0, 1e-9);
+  // The entropies are summed from single-precision exp and log (see the
+  // next tests): a few 1e-8 nats of rounding.
+  EXPECT_NEAR(useless, 0.0, 1e-7);
   // Information never exceeds the current entropy.
   const double p = 1.0 / 3.0;
   EXPECT_LT(informative, -p * std::log(p) - (1 - p) * std::log(1 - p));
@@ -96,6 +100,59 @@ TEST(AnswerModelTest, ExpectedInformationMatchesItsDefinition) {
     }
     EXPECT_NEAR(m->ExpectedInformation(e, 0), entropy(p) - expected, 2e-4);
   }
+}
+
+// The same 10-node Gauss-Hermite rule as the model's, in double precision
+// through the public calls (the entropy of ProbabilityMci(Add(...)) at each
+// node): the model's single-precision entropies stay within 1e-7 nats of it
+// over random models, evidence and questions.
+TEST(AnswerModelTest, ExpectedInformationIsWithinSinglePrecisionOfTheDoubleRule) {
+  static constexpr double kNodes[] = {-3.4361591188377376, -2.5327316742327897, -1.7566836492998818,
+                                      -1.0366108297895136, -0.3429013272237046, 0.3429013272237046,
+                                      1.0366108297895136,  1.7566836492998818,  2.5327316742327897,
+                                      3.4361591188377376};
+  static constexpr double kWeights[] = {
+      7.640432855232621e-06, 0.0013436457467812327, 0.033874394455481063, 0.2401386110823147,
+      0.6108626337353258,    0.6108626337353258,    0.2401386110823147,   0.033874394455481063,
+      0.0013436457467812327, 7.640432855232621e-06};
+  auto entropy = [](double p) {
+    return p <= 0 || p >= 1 ? 0.0 : -p * std::log(p) - (1 - p) * std::log(1 - p);
+  };
+  Rng rng(20190804);
+  auto normal = [](Rng& r) { return r.Normal(); };
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    AnswerModel::Parameters params = TwoQuestions();
+    params.class_mean[0] = {normal(rng), normal(rng)};
+    params.class_mean[1] = {normal(rng), normal(rng)};
+    params.noise_var = {0.2 + std::abs(normal(rng)), 0.2 + std::abs(normal(rng))};
+    params.calibration_a = 0.3 + std::abs(normal(rng));
+    params.calibration_b = 0.5 * normal(rng);
+    auto m = AnswerModel::Create(params);
+    ASSERT_TRUE(m.ok()) << m.status().ToString();
+    AnswerModel::Evidence e;
+    for (int i = trial % 7; i > 0; --i) {
+      const float a = static_cast<float>(normal(rng));
+      const std::size_t q = static_cast<std::size_t>(i % 2);
+      e = m->Add(e, q, m->Score(q, &a));
+    }
+    for (std::size_t q = 0; q < 2; ++q) {
+      const double p = m->ProbabilityMci(e), tau2 = params.person_var;
+      const double denom = 1 + tau2 * e.precision;
+      const double spread = std::sqrt(2 * (params.noise_var[q] + tau2 / denom));
+      double expected = 0;
+      for (int c = 0; c < 2; ++c) {
+        const double centre = params.class_mean[c][q] + tau2 * e.weighted_sum[c] / denom;
+        for (std::size_t i = 0; i < std::size(kNodes); ++i)
+          expected += (c == 1 ? p : 1 - p) * kWeights[i] / std::sqrt(M_PI) *
+                      entropy(m->ProbabilityMci(m->Add(e, q, centre + spread * kNodes[i])));
+      }
+      const double diff = std::abs(m->ExpectedInformation(e, q) - (entropy(p) - expected));
+      worst = std::max(worst, diff);
+      EXPECT_LT(diff, 1e-7) << "trial " << trial << ", question " << q;
+    }
+  }
+  std::printf("expected information: worst difference from the double rule %.2e nats\n", worst);
 }
 
 TEST(AnswerModelTest, CorrelatedAnswersCountLessThanIndependentOnes) {
