@@ -67,7 +67,7 @@ void WalCheckpointer::CheckpointOnce() {
       return;
     }
     // Reads the header, so that the connection knows the file is in WAL mode.
-    sqlite3_exec(db_, "PRAGMA schema_version", nullptr, nullptr, nullptr);
+    (void)sqlite3_exec(db_, "PRAGMA schema_version", nullptr, nullptr, nullptr);
   }
   const int rc =
       sqlite3_wal_checkpoint_v2(db_, "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);

@@ -131,7 +131,7 @@ std::string ApiFaultTest::Screen(Api& api, Outcome* run, int turns, std::string*
   HttpResponse c = Send(api, run, "POST", "/v1/sessions", {{"participant_ref", "P-1"}}, 201);
   if (c.status != 201) return "";
   const json created = json::parse(c.body);
-  const std::string id = created["session_id"];
+  std::string id = created["session_id"];
   *next = created["next_question"]["question"]["id"];
   for (int n = 1; n <= turns; ++n) {
     const json turn = {{"turn", n}, {"question_id", *next}, {"response_text", Answer(n)}};

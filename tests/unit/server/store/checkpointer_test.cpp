@@ -56,7 +56,8 @@ class CheckpointTest : public ::testing::Test {
   static void Append(Store& store, int from, int to) {
     for (int n = from; n <= to; ++n) {
       std::promise<bool> done;
-      store.AppendTurnAsync(BigTurn(n), [&](Result<AppendOutcome> r) { done.set_value(r.ok()); });
+      store.AppendTurnAsync(BigTurn(n),
+                            [&](const Result<AppendOutcome>& r) { done.set_value(r.ok()); });
       ASSERT_TRUE(done.get_future().get()) << "turn " << n;
     }
   }
