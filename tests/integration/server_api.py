@@ -643,7 +643,11 @@ check("the address waits, even with a valid token", s == 429, str(s))
 srv.stop()
 
 # ---------------------------------------------------------------- connection cap and probe reserve
-srv = Server(DB, "--max-connections", "2")
+# A read timeout longer than the checks below: the idle connections must hold
+# their slots throughout (at the default 10 s, on a loaded machine, the first
+# ones timed out while the probes were still being retried, and a probe found
+# room again).
+srv = Server(DB, "--max-connections", "2", "--read-timeout-ms", "60000")
 idle = [socket.create_connection(("127.0.0.1", srv.port)) for _ in range(2)]
 time.sleep(0.3)
 s, b, _ = call(srv, "GET", "/healthz")
