@@ -242,15 +242,7 @@ TEST_P(ApiFaultTest, EveryIoPointIs503ThenRecoversWithNothingLost) {
 INSTANTIATE_TEST_SUITE_P(Faults, ApiFaultTest,
                          ::testing::Values(Fault::kIoError, Fault::kDiskFull, Fault::kShortWrite),
                          [](const auto& info) {
-                           switch (info.param) {
-                             case Fault::kIoError:
-                               return std::string("EIO");
-                             case Fault::kDiskFull:
-                               return std::string("ENOSPC");
-                             case Fault::kShortWrite:
-                               return std::string("ShortWrite");
-                           }
-                           return std::string("unknown");
+                           return testing::fault_vfs::FaultName(info.param);
                          });
 
 }  // namespace

@@ -13,10 +13,24 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <string>
 
 namespace screener::testing::fault_vfs {
 
 enum class Fault { kIoError, kDiskFull, kShortWrite };
+
+// A fault's name, for the sweeps' parameterized test names.
+inline std::string FaultName(Fault f) {
+  switch (f) {
+    case Fault::kIoError:
+      return "EIO";
+    case Fault::kDiskFull:
+      return "ENOSPC";
+    case Fault::kShortWrite:
+      return "ShortWrite";
+  }
+  return "unknown";
+}
 
 struct FaultState {
   std::atomic<long> points{0};           // write, sync and truncate calls so far
