@@ -3,7 +3,10 @@ project(screener VERSION 0.1.0 LANGUAGES CXX)
 
 # Options ---------------------------------------------------------------------
 option(SCREENER_BUILD_TESTS "Build unit and integration tests" ON)
-option(SCREENER_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench" ON)
+# The benchmarks (tests/bench) are built by the scripts that run them
+# (scripts/bench, bench-dqn, bench-server, slow-tests pass ON), not by the
+# default build that scripts/test and scripts/serve make.
+option(SCREENER_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench" OFF)
 # The fuzz build (scripts/fuzz, docs/reliability.md): clang only, every object
 # with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage;
 # builds only the libraries without libtorch and the harnesses in tests/fuzz.

@@ -43,7 +43,10 @@ Result<SimulationResult> SimulateOne(ScreeningApi& api,
   for (int guard = 0; !next.done; ++guard) {
     if (guard >= kSimulateTurnsGuard)
       return abandon(Status::Internal("the server never finished session " + id));
-    auto turn = api.PostTurn(id, {next.turn, next.question.id, ""});
+    api::TurnRequest request;
+    request.turn = next.turn;
+    request.question_id = next.question.id;
+    auto turn = api.PostTurn(id, request);
     if (!turn.ok()) return abandon(turn.status());
     last_question = next.question.id;
     prediction = turn->prediction;

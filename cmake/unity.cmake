@@ -18,9 +18,8 @@ set(_screener_unity_targets
     screener_runtime screener_torchscript screener_trainer screener_lab screener_store
     screener_server screener_client screener_eval
     unit_client unit_models_agent unit_models_cohort unit_models_runtime unit_models_text
-    unit_models_trainer unit_server unit_server_store)
-# Not yet: unit_common, unit_models_learn, unit_models_eval
-# (helpers of the same name in several of their files).
+    unit_models_trainer unit_server unit_server_store
+    unit_common unit_models_learn unit_models_eval)
 if(SCREENER_UNITY)
   foreach(_t ${_screener_unity_targets})
     if(TARGET ${_t})

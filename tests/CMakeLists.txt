@@ -6,6 +6,11 @@
 # SCREENER_UNIT_FILTER (regex on file names) builds a subset, for development.
 set(SCREENER_UNIT_FILTER "" CACHE STRING "Only unit test files whose name matches this regex")
 
+# Test code is compiled at SCREENER_TEST_OPT (default -O1, after the build
+# type's -O3): the code under test keeps its libraries' optimisation, and the
+# test files (over 40% of a cold build's compile time) cost about a third less.
+set(SCREENER_TEST_OPT "-O1" CACHE STRING "Optimisation flag for the unit-test executables' own files")
+
 # The source tree's absolute path is compiled into test_paths.cpp alone, so
 # that a clone elsewhere misses ccache for one file, not for every test.
 add_library(screener_test_paths STATIC ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_paths.cpp)
@@ -27,6 +32,11 @@ function(screener_unit_tests folder library)
   endif()
   string(REPLACE "/" "_" _name ${folder})
   add_executable(unit_${_name} ${_srcs})
+  # Tests build structs by aggregate initialisation, leaving defaulted fields
+  # out; gcc 12 at -O1 also reports a Result<T> moved out of as a delete of
+  # a non-heap object (a known false positive).
+  target_compile_options(unit_${_name} PRIVATE ${SCREENER_TEST_OPT} -Wno-missing-field-initializers
+                                               -Wno-free-nonheap-object)
   target_link_libraries(unit_${_name} PRIVATE ${library} ${ARG_LINK} screener_test_paths
                                                GTest::gtest GTest::gtest_main GTest::gmock)
   math(EXPR _last "${ARG_SHARDS} - 1")

@@ -1,17 +1,17 @@
 #include "models/learn/torch_threads.h"
 
+#include <ATen/Parallel.h>
 #include <dlfcn.h>
-#include <torch/torch.h>
 
 namespace screener {
 
 TorchThreadsScope::TorchThreadsScope(int threads) {
   if (threads <= 0) return;
-  previous_ = torch::get_num_threads();
-  torch::set_num_threads(threads);
+  previous_ = at::get_num_threads();
+  at::set_num_threads(threads);
   // libtorch computes matrix products in whatever BLAS libblas.so.3 is;
   // OpenBLAS's pthread build keeps its own pool (one thread per core by
-  // default) that torch::set_num_threads does not reach. Single-threaded
+  // default) that at::set_num_threads does not reach. Single-threaded
   // scopes run side by side on worker threads, so they ask OpenBLAS for one
   // thread too (process-wide; not restored, since concurrent scopes would
   // race). Other BLAS builds lack the symbol and are left alone.
@@ -23,7 +23,7 @@ TorchThreadsScope::TorchThreadsScope(int threads) {
 }
 
 TorchThreadsScope::~TorchThreadsScope() {
-  if (previous_ > 0) torch::set_num_threads(previous_);
+  if (previous_ > 0) at::set_num_threads(previous_);
 }
 
 }  // namespace screener

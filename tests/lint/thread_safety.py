@@ -12,6 +12,7 @@ to nothing under gcc, so only this check enforces them.
 Usage: thread_safety.py BUILD_DIR/compile_commands.json [SOURCE_PREFIX ...]
 (default prefix: server/). Exit 0 when clean, 1 on any finding or failure.
 """
+import concurrent.futures
 import json
 import os
 import shlex
@@ -47,8 +48,7 @@ def main():
         entries = json.load(f)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     root = os.path.dirname(root)  # tests/lint -> the source root
-    checked, findings = 0, 0
-    seen = set()
+    jobs, seen = [], set()
     for e in entries:
         path = os.path.normpath(os.path.join(e["directory"], e["file"]))
         rel = os.path.relpath(path, root)
@@ -57,8 +57,13 @@ def main():
         seen.add(rel)
         cmd = [CLANG, "-fsyntax-only", "-Wthread-safety", "-Werror=thread-safety",
                "-Wno-unknown-warning-option", *clang_args(e), path]
-        r = subprocess.run(cmd, cwd=e["directory"], capture_output=True, text=True)
-        checked += 1
+        jobs.append((rel, cmd, e["directory"]))
+    # One clang per core: each file's check is independent.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        results = list(pool.map(
+            lambda j: subprocess.run(j[1], cwd=j[2], capture_output=True, text=True), jobs))
+    checked, findings = len(jobs), 0
+    for (rel, _, _), r in zip(jobs, results):
         lines = [l for l in r.stderr.splitlines() if "thread-safety" in l or "error:" in l]
         if r.returncode != 0 or lines:
             findings += max(1, len(lines))

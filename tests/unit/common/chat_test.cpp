@@ -656,7 +656,7 @@ TEST(ChatParseErrorsSource, MessageUsesTheGivenSource) {
 // The real file: CHILDES Brown/Eve 010600a.cha
 // ---------------------------------------------------------------------------
 
-std::string ReadFile(const std::string& path) {
+std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -666,7 +666,7 @@ std::string ReadFile(const std::string& path) {
 class ChatParseEve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    contents_ = new std::string(ReadFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
+    contents_ = new std::string(ReadWholeFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
   }
   static void TearDownTestSuite() {
     delete contents_;

@@ -16,7 +16,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-void WriteText(const std::string& path, const std::string& text) {
+void WriteInputFile(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
@@ -39,8 +39,8 @@ class ImporterTest : public ::testing::Test {
             Line("P1", "P1-C1", 5, "participant", "i went to the store, uh, with my daughter") +
             Line("P2", "P2-C1", 1, "interviewer", "when did you start working?") +
             Line("P2", "P2-C1", 2, "participant", "in nineteen fifty two");
-    WriteText(dir_.File("in.jsonl"), good_);
-    WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,NL\n");
+    WriteInputFile(dir_.File("in.jsonl"), good_);
+    WriteInputFile(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,NL\n");
   }
 
   ImportOptions Options(const std::string& input) {
@@ -101,7 +101,7 @@ void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
 class ImporterBadInput : public ImporterTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(ImporterBadInput, FailsNamingFileAndLineAndWritesNothing) {
-  WriteText(dir_.File("bad.jsonl"), GetParam().contents);
+  WriteInputFile(dir_.File("bad.jsonl"), GetParam().contents);
   auto report = ImportCorpus(*cat_, Options("bad.jsonl"), Out());
   ASSERT_FALSE(report.ok());
   EXPECT_EQ(report.status().code(), StatusCode::kInvalidArgument);
@@ -110,7 +110,7 @@ TEST_P(ImporterBadInput, FailsNamingFileAndLineAndWritesNothing) {
 }
 
 TEST_P(ImporterBadInput, SkipBadImportsTheRestAndReportsTheSkip) {
-  WriteText(dir_.File("bad.jsonl"), GetParam().contents);
+  WriteInputFile(dir_.File("bad.jsonl"), GetParam().contents);
   ImportOptions o = Options("bad.jsonl");
   o.inputs.push_back(dir_.File("in.jsonl"));
   o.skip_bad = true;
@@ -153,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(ImporterTest, MissingLabelFailsOrDropsTheParticipant) {
-  WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\n");
+  WriteInputFile(dir_.File("labels.csv"), "participant,label\nP1,MCI\n");
   auto report = ImportCorpus(*cat_, Options("in.jsonl"), Out());
   ASSERT_FALSE(report.ok());
   EXPECT_THAT(report.status().message(),
@@ -168,7 +168,7 @@ TEST_F(ImporterTest, MissingLabelFailsOrDropsTheParticipant) {
 }
 
 TEST_F(ImporterTest, SkipBadSkipsABadLabelRowAndThenTheUnlabelledParticipant) {
-  WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,XX\n");
+  WriteInputFile(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,XX\n");
   ImportOptions o = Options("in.jsonl");
   o.skip_bad = true;
   auto report = ImportCorpus(*cat_, o, Out());
@@ -181,7 +181,7 @@ TEST_F(ImporterTest, SkipBadSkipsABadLabelRowAndThenTheUnlabelledParticipant) {
 }
 
 TEST_F(ImporterTest, UnknownLabelIsAnErrorNamingTheLine) {
-  WriteText(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,dementia\n");
+  WriteInputFile(dir_.File("labels.csv"), "participant,label\nP1,MCI\nP2,dementia\n");
   auto report = ImportCorpus(*cat_, Options("in.jsonl"), Out());
   ASSERT_FALSE(report.ok());
   EXPECT_THAT(report.status().message(), HasSubstr("labels.csv:3: unknown label \"dementia\""));
@@ -190,14 +190,14 @@ TEST_F(ImporterTest, UnknownLabelIsAnErrorNamingTheLine) {
 TEST_F(ImporterTest, FailedImportLeavesEarlierOutputIntact) {
   ASSERT_TRUE(ImportCorpus(*cat_, Options("in.jsonl"), Out()).ok());
   const std::string before = *ReadFile(Out() + "/transcripts.jsonl");
-  WriteText(dir_.File("bad.jsonl"), "{not json}\n");
+  WriteInputFile(dir_.File("bad.jsonl"), "{not json}\n");
   ASSERT_FALSE(ImportCorpus(*cat_, Options("bad.jsonl"), Out()).ok());
   EXPECT_EQ(*ReadFile(Out() + "/transcripts.jsonl"), before);
 }
 
 TEST_F(ImporterTest, RefusesAnOutputDirectoryHoldingOtherFiles) {
   fs::create_directories(Out());
-  WriteText(Out() + "/notes.txt", "mine");
+  WriteInputFile(Out() + "/notes.txt", "mine");
   auto report = ImportCorpus(*cat_, Options("in.jsonl"), Out());
   ASSERT_FALSE(report.ok());
   EXPECT_EQ(report.status().code(), StatusCode::kFailedPrecondition);
@@ -205,7 +205,7 @@ TEST_F(ImporterTest, RefusesAnOutputDirectoryHoldingOtherFiles) {
 }
 
 TEST_F(ImporterTest, UnsupportedFileTypeAndMissingInput) {
-  WriteText(dir_.File("x.txt"), "hi");
+  WriteInputFile(dir_.File("x.txt"), "hi");
   ImportOptions o = Options("x.txt");
   auto r = ImportCorpus(*cat_, o, Out());
   ASSERT_FALSE(r.ok());
@@ -230,7 +230,7 @@ const char* kChat =
     "*PAR:\ta dog [: cat] on a sofa . [+ exc]\n@End\n";
 
 TEST_F(ImporterTest, ChatFileBecomesTurnsWithFillersKept) {
-  WriteText(dir_.File("S01-1.cha"), kChat);
+  WriteInputFile(dir_.File("S01-1.cha"), kChat);
   ImportOptions o;
   o.inputs = {dir_.File("S01-1.cha")};
   o.participant_pattern = "^([A-Z0-9]+)-";
@@ -251,8 +251,8 @@ TEST_F(ImporterTest, ChatFileBecomesTurnsWithFillersKept) {
 TEST_F(ImporterTest, ChatFilesWithOneStemInTwoFoldersStayTwoConversations) {
   fs::create_directories(dir_.File("cookie"));
   fs::create_directories(dir_.File("recall"));
-  WriteText(dir_.File("cookie/S01-1.cha"), kChat);
-  WriteText(dir_.File("recall/S01-1.cha"), kChat);
+  WriteInputFile(dir_.File("cookie/S01-1.cha"), kChat);
+  WriteInputFile(dir_.File("recall/S01-1.cha"), kChat);
   ImportOptions o;
   o.inputs = {dir_.File("cookie"), dir_.File("recall")};
   o.participant_pattern = "^([A-Z0-9]+)-";
@@ -269,7 +269,8 @@ TEST_F(ImporterTest, ChatFilesWithOneStemInTwoFoldersStayTwoConversations) {
 }
 
 TEST_F(ImporterTest, ChatUnknownSpeakerAndMissingBeginNameFileAndLine) {
-  WriteText(dir_.File("eve.cha"), *ReadFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
+  WriteInputFile(dir_.File("eve.cha"),
+                 *ReadFile(testing::SourcePath("tests/fixtures/chat/eve.cha")));
   ImportOptions o;
   o.inputs = {dir_.File("eve.cha")};
   o.strict_speakers = true;
@@ -297,7 +298,7 @@ TEST_F(ImporterTest, ChatUnknownSpeakerAndMissingBeginNameFileAndLine) {
 
   std::string no_begin = kChat;
   no_begin.erase(no_begin.find("@Begin\n"), 7);
-  WriteText(dir_.File("nobegin.cha"), no_begin);
+  WriteInputFile(dir_.File("nobegin.cha"), no_begin);
   o.inputs = {dir_.File("nobegin.cha")};
   r = ImportCorpus(*cat_, o, Out());
   ASSERT_FALSE(r.ok());

@@ -65,8 +65,9 @@ TEST_F(QuestionMapperTest, EveryCanonicalTextAndParaphraseMapsToItsEntry) {
   QuestionMapper m(cat());
   for (std::size_t q = 0; q < cat().size(); ++q) {
     const Question& question = cat().question(q);
-    if (question.category != Category::kUnspecified)
+    if (question.category != Category::kUnspecified) {
       EXPECT_EQ(m.Map(question.text).question, q) << question.id << ": " << question.text;
+    }
     for (const auto& p : question.paraphrases)
       EXPECT_EQ(m.Map(p).question, q) << question.id << ": " << p;
   }

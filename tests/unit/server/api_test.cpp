@@ -366,7 +366,9 @@ TEST_F(ApiTest, OutOfRangeNumbersAndInvalidUtf8Are400NotServerErrors) {
     EXPECT_EQ(r.status, 400) << c.body << " -> " << r.body;
     ASSERT_NO_THROW(json::parse(r.body)) << r.body;
     const std::string detail = json::parse(r.body)["detail"];
-    if (!c.field.empty()) EXPECT_THAT(detail, HasSubstr("field '" + c.field + "'")) << c.body;
+    if (!c.field.empty()) {
+      EXPECT_THAT(detail, HasSubstr("field '" + c.field + "'")) << c.body;
+    }
     EXPECT_THAT(detail, ::testing::Not(HasSubstr("json.exception"))) << detail;
   }
   EXPECT_EQ(store_->GetTurns(id)->size(), 0u);

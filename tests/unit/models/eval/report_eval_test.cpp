@@ -9,7 +9,7 @@
 namespace screener {
 namespace {
 
-using json = nlohmann::ordered_json;
+using ojson = nlohmann::ordered_json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -32,9 +32,9 @@ Result<std::string> Markdown(const std::string& text) {
   return RenderEvaluationMarkdown(r);
 }
 
-json Metric(double mean, double sd) { return {{"mean", mean}, {"sd", sd}}; }
+ojson Metric(double mean, double sd) { return {{"mean", mean}, {"sd", sd}}; }
 
-json Row(const std::string& policy, int k, double auc) {
+ojson Row(const std::string& policy, int k, double auc) {
   return {{"policy", policy},
           {"k", k},
           {"auc", Metric(auc, 0.05)},
@@ -44,15 +44,15 @@ json Row(const std::string& policy, int k, double auc) {
           {"per_split_auc", {auc - 0.05, auc + 0.05}}};
 }
 
-json Question(const std::string& id, int count) {
+ojson Question(const std::string& id, int count) {
   return {
       {"question", id}, {"category", "social"}, {"text", "a <b>question</b>?"}, {"count", count}};
 }
 
 // A small evaluation document shaped like RunEvaluation's, with a hostile
 // question id and encoder id.
-json Document() {
-  json d;
+ojson Document() {
+  ojson d;
   d["format"] = "screener.evaluation/1";
   d["versions"] = {
       {"screener", "0.1.0"}, {"libtorch", "1.13.0"}, {"liblinear", 230}, {"compiler", "12.2.0"}};
@@ -69,7 +69,7 @@ json Document() {
   d["participants"] = 12;
   d["mci"] = 5;
   d["unlabelled_skipped"] = 0;
-  json pp = json::array();
+  ojson pp = ojson::array();
   for (int i = 0; i < 12; ++i)
     pp.push_back({{"participant", "S" + std::to_string(i)},
                   {"label", i < 5 ? "MCI" : "NL"},
@@ -87,8 +87,8 @@ json Document() {
                                {"relative_to_baseline", 0.795},
                                {"unseen_question_share", Metric(0.3, 0.1)},
                                {"per_participant", pp}};
-  d["simulators"] = json::array();
-  json rows = json::array();
+  d["simulators"] = ojson::array();
+  ojson rows = ojson::array();
   rows.push_back(Row("corpus_all", 0, 0.9));
   for (const char* p : {"corpus", "pi", "pi_real", "random", "ranked"})
     for (int k : {1, 3, 5}) rows.push_back(Row(p, k, 0.6 + 0.05 * k));
@@ -96,9 +96,9 @@ json Document() {
   d["rows"] = rows;
   d["policy"] = {{"windows",
                   {{{"turns", "1-5"}, {"top", {Question("<script>alert(1)</script>", 9)}}},
-                   {{"turns", "6-10"}, {"top", json::array()}},
-                   {{"turns", "11-15"}, {"top", json::array()}},
-                   {{"turns", "16-20"}, {"top", json::array()}}}},
+                   {{"turns", "6-10"}, {"top", ojson::array()}},
+                   {{"turns", "11-15"}, {"top", ojson::array()}},
+                   {{"turns", "16-20"}, {"top", ojson::array()}}}},
                  {"last15_top10", {Question("social.familiar_faces", 4)}},
                  {"budget", 5},
                  {"episodes", 8},
@@ -176,7 +176,7 @@ TEST(RenderEvaluationHtmlTest, EscapesEveryDocumentString) {
 }
 
 TEST(RenderEvaluationHtmlTest, MissingOrMistypedFieldIsNamed) {
-  json d = Document();
+  ojson d = Document();
   d.erase("rows");
   auto r = Html(d.dump());
   ASSERT_FALSE(r.ok());
@@ -209,8 +209,8 @@ TEST(RenderEvaluationHtmlTest, MissingOrMistypedFieldIsNamed) {
 }
 
 TEST(RenderEvaluationHtmlTest, NoParticipantsEvaluatedStillRenders) {
-  json d = Document();
-  d["simulator_evaluation"]["per_participant"] = json::array();
+  ojson d = Document();
+  d["simulator_evaluation"]["per_participant"] = ojson::array();
   auto html = Html(d.dump());
   ASSERT_TRUE(html.ok()) << html.status().message();
   EXPECT_EQ(Count(*html, "<svg"), 1);
@@ -218,7 +218,7 @@ TEST(RenderEvaluationHtmlTest, NoParticipantsEvaluatedStillRenders) {
 }
 
 TEST(EvaluationResultTest, ToJsonOfFromJsonGivesTheSameDocument) {
-  json d = Document();
+  ojson d = Document();
   d["options"] = {{"profile", "quick"},
                   {"encoder", "lexical"},
                   {"classifier", "lr_l1"},
@@ -244,7 +244,7 @@ TEST(RenderEvaluationMarkdownTest, TablesPerPolicy) {
 }
 
 TEST(RenderEvaluationMarkdownTest, MissingRowsIsNamed) {
-  json d = Document();
+  ojson d = Document();
   d.erase("rows");
   auto r = Markdown(d.dump());
   ASSERT_FALSE(r.ok());

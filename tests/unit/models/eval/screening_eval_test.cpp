@@ -318,7 +318,9 @@ TEST_F(ScreeningEvalTest, LiveUsesTheGivenRespondentAndRefusesToRunWithoutOne) {
   for (const ScreeningRow& r : e->rows) {
     // Greedy and ranked ask everyone the same questions, who all answer
     // alike: nobody can be told apart.
-    if (r.policy != "random") EXPECT_DOUBLE_EQ(r.auc.mean, 0.5) << r.policy << "@" << r.k;
+    if (r.policy != "random") {
+      EXPECT_DOUBLE_EQ(r.auc.mean, 0.5) << r.policy << "@" << r.k;
+    }
     EXPECT_DOUBLE_EQ(r.mean_questions, r.k);  // every question askable
   }
   EXPECT_EQ(e->test_people_per_split, e->rows.front().interviews / 2);

@@ -72,7 +72,9 @@ TEST_P(BlasMlpGradientTest, ForwardAndGradientsMatchLibtorch) {
   ty.backward(Tensor(dy, {r, 5}));
   ExpectNear({y, rows * sizes.back()}, ty.detach(), 1e-5, "output");
   // The output ReLU must have cut something, or the test would not see it.
-  if (GetParam()) EXPECT_GT((ty == 0).sum().item<int>(), 0);
+  if (GetParam()) {
+    EXPECT_GT((ty == 0).sum().item<int>(), 0);
+  }
   const std::span<const float> g = net.grads();
   std::size_t at = 0;
   for (std::size_t l = 0; l < ref.w.size(); ++l) {

@@ -94,14 +94,14 @@ Dataset SmallCohort(std::size_t n, std::size_t mci, std::size_t p, std::uint64_t
   return d;
 }
 
-struct Split {
+struct HeldOutSplit {
   std::vector<std::size_t> train, test;
 };
 
 // Stratified shuffle split with `test_fraction` of each class held out.
-Split StratifiedSplit(const std::vector<int>& y, double test_fraction, std::uint64_t seed) {
+HeldOutSplit StratifiedSplit(const std::vector<int>& y, double test_fraction, std::uint64_t seed) {
   TestRng rng(seed);
-  Split s;
+  HeldOutSplit s;
   for (int label : {0, 1}) {
     std::vector<std::size_t> members;
     for (std::size_t i = 0; i < y.size(); ++i) {
@@ -143,7 +143,7 @@ std::unique_ptr<Classifier> MakeQuick(const std::string& name) {
 }
 
 // Standardises with training statistics, fits, and returns the test AUC.
-double HeldOutAuc(Classifier& clf, const Dataset& d, const Split& s, std::uint64_t seed) {
+double HeldOutAuc(Classifier& clf, const Dataset& d, const HeldOutSplit& s, std::uint64_t seed) {
   Standardizer st;
   st.Fit(d.x.Rows(s.train));
   const Status fit = clf.Fit(st.Transform(d.x.Rows(s.train)), Labels(d.y, s.train), seed);
@@ -248,7 +248,7 @@ class ClassifierKindTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ClassifierKindTest, LearnsLinearlySeparableData) {
   const Dataset d = Separable(200, 10, 11);
-  const Split s = StratifiedSplit(d.y, 0.35, 12);
+  const HeldOutSplit s = StratifiedSplit(d.y, 0.35, 12);
   const auto clf = Make(GetParam());
   const double auc = HeldOutAuc(*clf, d, s, 7);
   EXPECT_GE(auc, 0.95) << clf->HyperparametersJson();
@@ -273,7 +273,7 @@ TEST_P(ClassifierKindTest, RandomLabelsGiveChanceAuc) {
 
 TEST_P(ClassifierKindTest, SameSeedSameProbabilities) {
   const Dataset d = SmallCohort(41, 14, 30, 31);
-  const Split s = StratifiedSplit(d.y, 0.35, 32);  // 26 train (9 MCI), 15 test
+  const HeldOutSplit s = StratifiedSplit(d.y, 0.35, 32);  // 26 train (9 MCI), 15 test
   ASSERT_EQ(s.train.size(), 26u);
   Standardizer st;
   st.Fit(d.x.Rows(s.train));

@@ -229,8 +229,9 @@ TEST_P(StoreFaultTest, EveryOpenFailsCleanlyAndTheFileStaysWhole) {
       {
         auto store = Store::Open(dir.File("db"));
         refused += store.ok() ? 0 : 1;
-        if (!store.ok())
+        if (!store.ok()) {
           EXPECT_TRUE(Transient(store.status().code())) << where << store.status().ToString();
+        }
       }
       g_faults.fail_opens_from = 0;
       CheckFile(dir.File("db"), ack, where);
