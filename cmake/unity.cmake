@@ -24,6 +24,9 @@ if(SCREENER_UNITY)
   foreach(_t ${_screener_unity_targets})
     if(TARGET ${_t})
       set_target_properties(${_t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+      # gcc takes a batch's included .cpp for a header and then warns of every
+      # class whose member has a type from the file's anonymous namespace.
+      target_compile_options(${_t} PRIVATE -Wno-subobject-linkage)
     endif()
   endforeach()
 endif()

@@ -25,6 +25,7 @@
 #include "server/admin_cli.h"
 #include "server/api.h"
 #include "server/http_server.h"
+#include "server/log_sink.h"
 #include "server/store/backup.h"
 #include "server/store/store.h"
 
@@ -62,9 +63,12 @@ struct ServerLogs {
 
 ServerLogs MakeServerLogs() {
   // Asynchronous: request threads only queue their log line; one thread
-  // writes them to stderr (flushed at start-up and at shutdown).
+  // gathers them (BatchedFdSink) and writes them to stderr in batches: once
+  // a second, at once for a warning or an error, and at shutdown.
   spdlog::init_thread_pool(8192, 1);
-  auto log = spdlog::create_async<spdlog::sinks::stderr_sink_mt>("screener-server");
+  auto log = spdlog::create_async<BatchedFdSink>("screener-server", STDERR_FILENO);
+  log->flush_on(spdlog::level::warn);
+  spdlog::flush_every(std::chrono::seconds(1));
   // Start-up and shutdown lines are written synchronously (a supervisor or a
   // test reading the log right after start sees them).
   auto boot = spdlog::stderr_logger_mt("screener-server-boot");
@@ -237,6 +241,7 @@ int Serve(const ServeArgs& a) {
   server->reset();
   svc.api.reset();
   svc.store.reset();   // closes the database (WAL checkpoint)
+  logs.log->flush();   // queued behind the last request lines
   spdlog::shutdown();  // drains the request-log queue first
   logs.boot->info("stopped cleanly");
   return 0;

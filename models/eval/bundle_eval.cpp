@@ -26,7 +26,13 @@ void Rescale(const ResponseScaler& target, EncodedCorpus* corpus) {
 }
 
 SplitModels BundleModels(const Bundle& bundle) {
-  SplitModels m{*bundle.answer_model, StopRuleFit{}, bundle.policy, 0.0, bundle.agent_horizon};
+  SplitModels m{*bundle.answer_model,
+                StopRuleFit{},
+                bundle.policy,
+                0.0,
+                bundle.agent_horizon,
+                std::nullopt,
+                {}};
   m.stop.rule = bundle.stop_rule;
   int mci = 0;
   for (const BundleParticipant& p : bundle.participants) mci += p.label;

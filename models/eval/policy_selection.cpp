@@ -91,8 +91,13 @@ Result<SplitModels> FitFoldModels(const EncodedCorpus& corpus,
       std::max(2, std::min({ao.calibration_folds, mci, static_cast<int>(y.size()) - mci}));
   SCREENER_ASSIGN_OR_RETURN(AnswerModel model, FitAnswerModel(corpus, train, catalogue.size(), ao,
                                                               DeriveSeed(seed, 1), nullptr));
-  SplitModels m{std::move(model), StopRuleFit{}, std::nullopt,
-                static_cast<double>(mci) / static_cast<double>(y.size()), o.agent.budget};
+  SplitModels m{std::move(model),
+                StopRuleFit{},
+                std::nullopt,
+                static_cast<double>(mci) / static_cast<double>(y.size()),
+                o.agent.budget,
+                std::nullopt,
+                {}};
   if (Wants(o, "dqn")) {
     SCREENER_ASSIGN_OR_RETURN(
         auto respondents,

@@ -107,7 +107,7 @@ Result<SplitModels> FitSplitModels(const Shared& sh, const Split& split, std::ui
   StopRuleFitOptions so = o.stop_rule;
   so.budget = sh.budget + 1;
   SCREENER_ASSIGN_OR_RETURN(StopRuleFit stop, FitStopRule(report.paths, so));
-  SplitModels m{std::move(model), stop, std::nullopt, 0.0, sh.budget};
+  SplitModels m{std::move(model), stop, std::nullopt, 0.0, sh.budget, std::nullopt, {}};
   const std::vector<int> y = sh.corpus->Labels(split.train);
   m.base_rate = static_cast<double>(std::count(y.begin(), y.end(), 1)) / y.size();
   if (o.dqn) {

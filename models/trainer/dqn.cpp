@@ -414,8 +414,14 @@ Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentPart
   SCREENER_ASSIGN_OR_RETURN(
       std::unique_ptr<DqnTrainer> trainer,
       DqnTrainer::Create(env->state_dim(), env->num_actions(), options, DeriveSeed(seed, 1)));
-  AgentTraining t{env, options, std::move(trainer), Rng(DeriveSeed(seed, 2)),
-                  ReplayBuffer(static_cast<std::size_t>(options.replay_capacity))};
+  AgentTraining t{env,
+                  options,
+                  std::move(trainer),
+                  Rng(DeriveSeed(seed, 2)),
+                  ReplayBuffer(static_cast<std::size_t>(options.replay_capacity)),
+                  AgentTrainReport{},
+                  {},
+                  {}};
   t.start = start;
   SCREENER_RETURN_IF_ERROR(FillFromCorpus(train, &t));
   SCREENER_RETURN_IF_ERROR(Pretrain(&t));
