@@ -30,7 +30,7 @@ namespace screener::server {
 
 class BatchedFdSink final : public spdlog::sinks::base_sink<std::mutex> {
  public:
-  explicit BatchedFdSink(int fd = 2, std::size_t batch_bytes = 64 * 1024);
+  explicit BatchedFdSink(int fd = 2, std::size_t batch_bytes = std::size_t{64} * 1024);
   ~BatchedFdSink() override;
 
   BatchedFdSink(const BatchedFdSink&) = delete;
