@@ -169,6 +169,24 @@ double AnswerModel::ProbabilityMci(const Evidence& evidence) const {
   return Calibrated(LogOdds(evidence));
 }
 
+// The terms of ExpectedInformation that depend on the evidence alone.
+struct AnswerModel::EvidenceTerms {
+  double p = 0;            // calibrated P(MCI) now
+  double entropy = 0;      // its binary entropy
+  double denom = 0;        // 1 + tau2 * precision
+  double class_weight[2];  // P(class) / sqrt(pi), the Gauss-Hermite rule's weight
+};
+
+AnswerModel::EvidenceTerms AnswerModel::TermsOf(const Evidence& e) const {
+  EvidenceTerms t;
+  t.p = ProbabilityMci(e);
+  t.entropy = Entropy(t.p);
+  t.denom = 1.0 + p_.person_var * e.precision;
+  for (int c = 0; c < 2; ++c)
+    t.class_weight[c] = (c == 1 ? t.p : 1.0 - t.p) / std::sqrt(std::numbers::pi);
+  return t;
+}
+
 // After one more answer s to `question` the log-odds are linear in s: both
 // classes' log-likelihoods have the same s^2 term (the same precision
 // w - shrink w^2), so it cancels in their difference, L(s) = alpha + beta s
@@ -177,11 +195,10 @@ double AnswerModel::ProbabilityMci(const Evidence& evidence) const {
 // z = a L(s) + b = u + v x_i, and the binary entropy of the calibrated
 // P = logistic(z) is log(1 + exp(-|z|)) + |z| exp(-|z|) / (1 + exp(-|z|)).
 // Both classes' ten nodes are one array of 20 (Eigen's packet exp and log).
-double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question) const {
-  const double p = ProbabilityMci(e);
+double AnswerModel::InformationOf(const EvidenceTerms& t, const Evidence& e,
+                                  std::size_t question) const {
   const double tau2 = p_.person_var, w = 1.0 / p_.noise_var[question];
-  const double denom = 1.0 + tau2 * e.precision;
-  const double spread = std::sqrt(2.0 * (p_.noise_var[question] + tau2 / denom));
+  const double spread = std::sqrt(2.0 * (p_.noise_var[question] + tau2 / t.denom));
   const double k = tau2 / (1.0 + tau2 * (e.precision + w));  // shrink after the answer
   const double quad = w - k * w * w;
   const double m[2] = {p_.class_mean[0][question], p_.class_mean[1][question]};
@@ -200,17 +217,27 @@ double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question)
   const double v = p_.calibration_a * beta * spread;
   Lanes z, lane_weights;
   for (int c = 0; c < 2; ++c) {
-    const double centre = m[c] + tau2 * b[c] / denom;
+    const double centre = m[c] + tau2 * b[c] / t.denom;
     const double u = p_.calibration_a * (alpha + beta * centre) + p_.calibration_b;
-    const double class_weight = (c == 1 ? p : 1.0 - p) / std::sqrt(std::numbers::pi);
     z.segment<kNodes>(c * kNodes) = (u + v * nodes).abs();
-    lane_weights.segment<kNodes>(c * kNodes) = class_weight * weights;
+    lane_weights.segment<kNodes>(c * kNodes) = t.class_weight[c] * weights;
   }
   using Floats = Eigen::Array<float, 2 * kNodes, 1>;
   const Floats zf = z.cast<float>();
-  const Floats t = (-zf).exp();
-  const Floats entropy = (1.0f + t).log() + zf * t / (1.0f + t);
-  return Entropy(p) - (lane_weights * entropy.cast<double>()).sum();
+  const Floats ex = (-zf).exp();
+  const Floats entropy = (1.0f + ex).log() + zf * ex / (1.0f + ex);
+  return t.entropy - (lane_weights * entropy.cast<double>()).sum();
+}
+
+double AnswerModel::ExpectedInformation(const Evidence& e, std::size_t question) const {
+  return InformationOf(TermsOf(e), e, question);
+}
+
+void AnswerModel::ExpectedInformation(const Evidence& e, std::span<const std::size_t> questions,
+                                      std::span<double> out) const {
+  const EvidenceTerms t = TermsOf(e);
+  for (std::size_t i = 0; i < questions.size() && i < out.size(); ++i)
+    out[i] = InformationOf(t, e, questions[i]);
 }
 
 // Notation (docs/method.md, "The outlook"): d_q = mu[1][q] - mu[0][q],

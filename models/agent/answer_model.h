@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -84,6 +85,12 @@ class AnswerModel {
   // (a 10-node Gauss-Hermite rule per class; the node entropies in single
   // precision, so within 1e-7 nats of the same rule in double).
   double ExpectedInformation(const Evidence& evidence, std::size_t question) const;
+  // The same for each of `questions` (out[i] for questions[i]), the
+  // evidence's own terms computed once: equal, bit for bit, to the calls one
+  // by one. Precondition: out.size() == questions.size(), each question <
+  // num_questions().
+  void ExpectedInformation(const Evidence& evidence, std::span<const std::size_t> questions,
+                           std::span<double> out) const;
 
   // The outlook: the central `coverage` range of P(MCI) after `ahead` more
   // answers to questions drawn uniformly without replacement from
@@ -113,6 +120,10 @@ class AnswerModel {
  private:
   explicit AnswerModel(Parameters p) : p_(std::move(p)) {}
   double Calibrated(double log_odds) const;
+  struct EvidenceTerms;  // ExpectedInformation's terms of the evidence alone
+  EvidenceTerms TermsOf(const Evidence& evidence) const;
+  double InformationOf(const EvidenceTerms& terms, const Evidence& evidence,
+                       std::size_t question) const;
   Parameters p_;
 };
 

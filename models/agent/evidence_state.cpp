@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "models/agent/dialogue_env.h"
 
@@ -54,9 +55,13 @@ std::vector<float> EvidenceState::Features() const {
   f[1] = static_cast<float>(log_odds / 5.0);
   f[2] = static_cast<float>(evidence_.answers / (budget_ + 1.0));
   f[3] = static_cast<float>(1.0 / (1.0 + model_->parameters().person_var * evidence_.precision));
+  std::vector<std::size_t> questions(n);
+  std::iota(questions.begin(), questions.end(), std::size_t{0});
+  std::vector<double> information(n);
+  model_->ExpectedInformation(evidence_, questions, information);
   for (std::size_t q = 0; q < n; ++q) {
     f[kScalars + q] = asked_[q] ? 1.0f : 0.0f;
-    f[kScalars + n + q] = static_cast<float>(10.0 * model_->ExpectedInformation(evidence_, q));
+    f[kScalars + n + q] = static_cast<float>(10.0 * information[q]);
   }
   return f;
 }

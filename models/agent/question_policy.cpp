@@ -19,9 +19,14 @@ std::vector<PolicyCandidate> Best(std::vector<PolicyCandidate> all, std::size_t 
 std::vector<PolicyCandidate> GreedyPolicy::Choose(const AnswerModel::Evidence& evidence,
                                                   const std::vector<unsigned char>& mask,
                                                   std::size_t top) {
-  std::vector<PolicyCandidate> all;
+  std::vector<std::size_t> allowed;
   for (std::size_t q = 0; q < mask.size() && q < model_->num_questions(); ++q)
-    if (mask[q]) all.push_back({q, model_->ExpectedInformation(evidence, q)});
+    if (mask[q]) allowed.push_back(q);
+  std::vector<double> information(allowed.size());
+  model_->ExpectedInformation(evidence, allowed, information);
+  std::vector<PolicyCandidate> all;
+  all.reserve(allowed.size());
+  for (std::size_t i = 0; i < allowed.size(); ++i) all.push_back({allowed[i], information[i]});
   return Best(std::move(all), top);
 }
 

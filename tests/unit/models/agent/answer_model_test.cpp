@@ -105,7 +105,8 @@ TEST(AnswerModelTest, ExpectedInformationMatchesItsDefinition) {
 // The same 10-node Gauss-Hermite rule as the model's, in double precision
 // through the public calls (the entropy of ProbabilityMci(Add(...)) at each
 // node): the model's single-precision entropies stay within 1e-7 nats of it
-// over random models, evidence and questions.
+// over random models, evidence and questions; the batched call equals the
+// single one.
 TEST(AnswerModelTest, ExpectedInformationIsWithinSinglePrecisionOfTheDoubleRule) {
   static constexpr double kNodes[] = {-3.4361591188377376, -2.5327316742327897, -1.7566836492998818,
                                       -1.0366108297895136, -0.3429013272237046, 0.3429013272237046,
@@ -151,6 +152,13 @@ TEST(AnswerModelTest, ExpectedInformationIsWithinSinglePrecisionOfTheDoubleRule)
       worst = std::max(worst, diff);
       EXPECT_LT(diff, 1e-7) << "trial " << trial << ", question " << q;
     }
+    // The batched call (the agent's state, greedy) gives the same bits, in
+    // any order and with repeats.
+    const std::vector<std::size_t> questions = {1, 0, 1};
+    std::vector<double> batch(questions.size());
+    m->ExpectedInformation(e, questions, batch);
+    for (std::size_t i = 0; i < questions.size(); ++i)
+      EXPECT_EQ(batch[i], m->ExpectedInformation(e, questions[i])) << "trial " << trial;
   }
   std::printf("expected information: worst difference from the double rule %.2e nats\n", worst);
 }
