@@ -6,12 +6,11 @@
 // logger::flush_on) and when it is destroyed.
 //
 // Contract: lines reach the descriptor whole and in the order they were
-// logged; a line is never split across two writes unless it alone exceeds
-// the batch. At most one second of info lines is lost if the process dies
-// with no chance to flush (kill -9, a crash); warnings and errors are written
-// at once.
+// logged (a batch holds only whole lines; a short write(2) is continued). At
+// most one second of info lines is lost if the process dies with no chance
+// to flush (kill -9, a crash); warnings and errors are written at once.
 // Errors: a failed or short write(2) is retried for EINTR and partial writes;
-// any other failure drops that batch (the log must never stop the server)
+// any other failure drops the rest of that batch (the log must never stop the server)
 // and is counted (dropped_bytes()).
 // Ownership: does not own `fd` (stderr by default); the descriptor must
 // outlive the sink.
