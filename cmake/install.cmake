@@ -1,4 +1,5 @@
-# `cmake --install build [--prefix P]`: the three binaries in P/bin; the schema
+# `cmake --install build [--prefix P]`: the three binaries in P/bin, the
+# libtorch plugin in P/lib/screener; the schema
 # and the clinician's page in P/share/screener/{schema,web}, where installed
 # binaries look first (common/catalogue.h, ShippedDir); the docs; and, made
 # at build time from the binaries themselves, bash completions
@@ -7,6 +8,9 @@
 include(GNUInstallDirs)
 set(_bins screener screener-lab screener-server)
 install(TARGETS ${_bins} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The libtorch plugin, where the binaries look for it (common/torch_plugin.h:
+# <bin>/../lib/screener; a private library, so not the multiarch libdir).
+install(TARGETS screener_torch LIBRARY DESTINATION lib/screener)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/schema/ DESTINATION ${CMAKE_INSTALL_DATADIR}/screener/schema)
 install(DIRECTORY ${CMAKE_BINARY_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/screener/web
         OPTIONAL)

@@ -15,7 +15,7 @@
 # SCREENER_UNITY=OFF builds every file on its own.
 set(_screener_unity_targets
     screener_common screener_api screener_text screener_cohort screener_learn screener_agent
-    screener_runtime screener_torchscript screener_trainer screener_lab screener_store
+    screener_runtime screener_torch_impl screener_trainer screener_lab screener_store
     screener_server screener_client screener_eval
     unit_client unit_models_agent unit_models_cohort unit_models_runtime unit_models_text
     unit_models_trainer unit_server unit_server_store

@@ -1,8 +1,9 @@
 # screener_common: status, catalogue, corpus formats, CHAT reader, question
-# mapping, import pipeline, stats, progress. Depends on nothing of ours.
+# mapping, import pipeline, stats, progress, the libtorch plugin's loader.
+# Depends on nothing of ours.
 screener_library(screener_common
   DEPS nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog)
+  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog ${CMAKE_DL_LIBS})
 # Only the file that needs the schema path gets it (the other objects stay the
 # same across checkouts, which keeps compiler caches warm).
 set_source_files_properties(catalogue.cpp PROPERTIES

@@ -32,6 +32,7 @@ RUN apt-get update -q \
 # The binaries look for schema/ and the page where the build tree had them.
 COPY --from=build /opt/screener/build/bin/screener-server /opt/screener/build/bin/screener-lab \
      /opt/screener/build/bin/screener /opt/screener/build/bin/
+COPY --from=build /opt/screener/build/lib/screener /opt/screener/build/lib/screener
 COPY --from=build /opt/screener/build/web /opt/screener/build/web
 COPY --from=build /opt/screener/schema /opt/screener/schema
 COPY docker/entrypoint.sh /opt/screener/entrypoint.sh

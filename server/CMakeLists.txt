@@ -5,8 +5,7 @@ add_subdirectory(store)
 add_subdirectory(service)
 
 if(SCREENER_FUZZ)
-  # The fuzz build: the edge without the command line (server_cli.cpp links
-  # the TorchScript encoder, hence libtorch).
+  # The fuzz build: the edge without the command line.
   add_library(screener_server STATIC api.cpp http_server.cpp metrics.cpp process_metrics.cpp
                                      web_root.cpp)
   target_include_directories(screener_server PUBLIC ${PROJECT_SOURCE_DIR})
@@ -19,11 +18,13 @@ if(SCREENER_FUZZ)
 endif()
 
 screener_library(screener_server
-  DEPS screener_service screener_api screener_store screener_runtime screener_torchscript screener_common
+  DEPS screener_service screener_api screener_store screener_runtime screener_common
   PRIVATE_DEPS screener_build_info Boost::system OpenSSL::SSL OpenSSL::Crypto CLI11::CLI11 spdlog::spdlog
                nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(screener-server tools/screener_server_main.cpp)
 target_link_libraries(screener-server PRIVATE screener_server)
+# A bundle of the TorchScript encoder opens the libtorch plugin (common/torch_plugin.h).
+add_dependencies(screener-server screener_torch)
 # Where scripts/build puts the built page (client/web): served by default.
 target_compile_definitions(screener_server PRIVATE SCREENER_WEB_DIR_DEFAULT="${CMAKE_BINARY_DIR}/web")

@@ -21,7 +21,7 @@
 #include "common/catalogue.h"
 #include "common/cli_conventions.h"
 #include "models/runtime/bundle.h"
-#include "models/torchscript/any_encoder.h"
+#include "models/text/any_encoder.h"
 #include "server/admin_cli.h"
 #include "server/api.h"
 #include "server/http_server.h"

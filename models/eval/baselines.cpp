@@ -9,8 +9,8 @@
 #include "common/random.h"
 #include "common/stats.h"
 #include "models/learn/versions.h"
+#include "models/text/any_encoder.h"
 #include "models/text/encoding_cache.h"
-#include "models/torchscript/any_encoder.h"
 
 namespace screener {
 

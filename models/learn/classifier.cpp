@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "common/torch_plugin.h"
 #include "models/learn/classifier_internal.h"
 
 namespace screener {
@@ -372,6 +373,16 @@ Result<ClassifierOptions> Normalize(ClassifierOptions o) {
 }
 
 }  // namespace
+
+Result<std::unique_ptr<Classifier>> classifier_internal::MakeMlpClassifier(
+    const MlpOptions& options) {
+  SCREENER_ASSIGN_OR_RETURN(
+      auto make, TorchPluginFunction<classifier_internal::MakeMlpClassifierFn>(
+                     classifier_internal::kMakeMlpClassifierSymbol, "the mlp classifier"));
+  std::unique_ptr<Classifier> out;
+  make(options, &out);
+  return out;
+}
 
 const std::vector<std::string>& ClassifierNames() {
   static const std::vector<std::string> names = {"lr_l1", "svm_l1", "svm_l2", "rf", "mlp"};

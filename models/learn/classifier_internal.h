@@ -80,6 +80,11 @@ enum class LinearKind { kLogisticL1, kSvmL1, kSvmL2 };
 std::unique_ptr<Classifier> MakeLinearClassifier(LinearKind kind,
                                                  const LinearClassifierOptions& options);
 std::unique_ptr<Classifier> MakeRandomForestClassifier(const RandomForestOptions& options);
-std::unique_ptr<Classifier> MakeMlpClassifier(const MlpOptions& options);
+// "mlp" is trained by libtorch in the libtorch plugin (common/torch_plugin.h):
+// kFailedPrecondition when the plugin cannot be opened.
+Result<std::unique_ptr<Classifier>> MakeMlpClassifier(const MlpOptions& options);
+// The plugin's entry point for it (models/torch/plugin.cpp).
+inline constexpr char kMakeMlpClassifierSymbol[] = "screener_torch_make_mlp_classifier";
+using MakeMlpClassifierFn = void (*)(const MlpOptions& options, std::unique_ptr<Classifier>* out);
 
 }  // namespace screener::classifier_internal

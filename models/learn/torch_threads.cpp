@@ -1,14 +1,36 @@
 #include "models/learn/torch_threads.h"
 
-#include <ATen/Parallel.h>
 #include <dlfcn.h>
 
+#include "common/torch_plugin.h"
+
 namespace screener {
+namespace {
+
+struct ThreadFns {
+  TorchGetThreadsFn get = nullptr;
+  TorchSetThreadsFn set = nullptr;
+};
+
+// libtorch's thread functions in the plugin, opening it (every scope's work
+// may reach libtorch); both null when it cannot be opened: then nothing here
+// runs libtorch, and whatever needs it reports the plugin's error itself.
+ThreadFns PluginThreadFns() {
+  auto get = TorchPluginFunction<TorchGetThreadsFn>(kTorchGetThreadsSymbol, "libtorch threads");
+  auto set = TorchPluginFunction<TorchSetThreadsFn>(kTorchSetThreadsSymbol, "libtorch threads");
+  if (!get.ok() || !set.ok()) return {};
+  return {*get, *set};
+}
+
+}  // namespace
 
 TorchThreadsScope::TorchThreadsScope(int threads) {
   if (threads <= 0) return;
-  previous_ = at::get_num_threads();
-  at::set_num_threads(threads);
+  const ThreadFns fns = PluginThreadFns();
+  if (fns.set != nullptr) {
+    previous_ = fns.get();
+    fns.set(threads);
+  }
   // libtorch computes matrix products in whatever BLAS libblas.so.3 is;
   // OpenBLAS's pthread build keeps its own pool (one thread per core by
   // default) that at::set_num_threads does not reach. Single-threaded
@@ -23,7 +45,7 @@ TorchThreadsScope::TorchThreadsScope(int threads) {
 }
 
 TorchThreadsScope::~TorchThreadsScope() {
-  if (previous_ > 0) at::set_num_threads(previous_);
+  if (previous_ > 0) PluginThreadFns().set(previous_);
 }
 
 }  // namespace screener

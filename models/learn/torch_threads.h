@@ -1,14 +1,22 @@
-// Scoped libtorch intra-op thread count (no libtorch header here: callers
-// that only run work in such a scope need not include libtorch).
+// Scoped libtorch intra-op thread count (no libtorch header here: libtorch is
+// reached through the plugin, common/torch_plugin.h, which a scope opens).
 #pragma once
 
 namespace screener {
+
+// The plugin's entry points for libtorch's thread count (models/torch/plugin.cpp).
+inline constexpr char kTorchGetThreadsSymbol[] = "screener_torch_get_num_threads";
+inline constexpr char kTorchSetThreadsSymbol[] = "screener_torch_set_num_threads";
+using TorchGetThreadsFn = int (*)();
+using TorchSetThreadsFn = void (*)(int threads);
 
 // Sets libtorch's intra-op thread count to `threads` (if > 0) for this
 // scope and restores it afterwards. With libtorch's OpenMP backend (Debian's
 // build; at::get_parallel_info()) the count is per calling thread, so fits on
 // other threads and other libtorch users keep theirs; only threads that make
-// their first libtorch call meanwhile start from this count.
+// their first libtorch call meanwhile start from this count. A scope opens the
+// libtorch plugin, so that work inside it that reaches libtorch runs at this
+// count; when the plugin cannot be opened only OpenBLAS's count is set.
 class TorchThreadsScope {
  public:
   explicit TorchThreadsScope(int threads);

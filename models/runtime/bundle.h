@@ -101,7 +101,7 @@ struct Bundle {
 // this build reads format 2: retrain it (scripts/serve does)"; catalogue or
 // encoder mismatch, or an encoder kind `make_encoder` cannot build: the plain
 // MakeEncoder builds every kind but torchscript, which needs
-// models/torchscript's MakeAnyEncoder).
+// models/text/any_encoder.h's MakeAnyEncoder).
 Result<std::unique_ptr<Bundle>> LoadBundle(const std::string& dir,
                                            const QuestionCatalogue& catalogue,
                                            const EncoderMaker& make_encoder = MakeEncoder);

@@ -36,8 +36,9 @@ bool EncoderNeedsFitting(const EncoderSpec& spec);
 
 // Creates the encoder; `training_texts` are used only by kinds that fit.
 // Errors name the missing file or the unknown kind. The torchscript kind is
-// refused with kFailedPrecondition: it needs libtorch, and programs that link
-// it use MakeAnyEncoder (models/torchscript/any_encoder.h) instead.
+// refused with kFailedPrecondition: it needs libtorch, and the programs that may
+// run it (through the libtorch plugin) use MakeAnyEncoder
+// (models/text/any_encoder.h) instead.
 Result<std::unique_ptr<Encoder>> MakeEncoder(const EncoderSpec& spec,
                                              const std::vector<std::string>& training_texts,
                                              std::uint64_t seed);

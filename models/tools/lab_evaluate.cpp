@@ -9,9 +9,9 @@
 #include "models/eval/report.h"
 #include "models/eval/report_screening.h"
 #include "models/eval/screening_eval.h"
+#include "models/text/any_encoder.h"
 #include "models/tools/lab_flags.h"
 #include "models/tools/lab_live.h"
-#include "models/torchscript/any_encoder.h"
 #include "models/trainer/answer_model_fit.h"
 
 namespace screener {

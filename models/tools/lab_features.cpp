@@ -7,8 +7,8 @@
 #include "common/hash.h"
 #include "common/random.h"
 #include "models/eval/baselines.h"
+#include "models/text/any_encoder.h"
 #include "models/tools/lab_flags.h"
-#include "models/torchscript/any_encoder.h"
 
 namespace screener {
 namespace {

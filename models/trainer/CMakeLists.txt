@@ -1,6 +1,6 @@
 # screener_trainer: training of simulators, scorer and agent, and the bundle
-# writer (libtorch).
+# writer. Plain C++; the per-participant simulators and the torch DQN backend
+# are trained in the libtorch plugin (models/torch).
 screener_library(screener_trainer
-  DEPS screener_runtime screener_agent screener_learn screener_torchscript screener_text
-       screener_common
-  PRIVATE_DEPS Eigen3::Eigen ${TORCH_LIBRARIES} Threads::Threads)
+  DEPS screener_runtime screener_agent screener_learn screener_text screener_common
+  PRIVATE_DEPS Eigen3::Eigen Threads::Threads)

@@ -8,7 +8,7 @@
 #include "common/hash.h"
 #include "common/random.h"
 #include "models/learn/torch_threads.h"
-#include "models/torchscript/any_encoder.h"
+#include "models/text/any_encoder.h"
 #include "models/trainer/user_simulator_trainer.h"
 
 namespace screener {

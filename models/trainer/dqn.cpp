@@ -146,9 +146,12 @@ Result<std::unique_ptr<DqnTrainer>> DqnTrainer::Create(std::size_t state_dim,
     impl->options = options;
     impl->state_dim = state_dim;
     impl->num_actions = num_actions;
-    impl->learner = options.backend == DqnBackend::kBlas
-                        ? MakeBlasDqnLearner(state_dim, num_actions, options)
-                        : MakeTorchDqnLearner(state_dim, num_actions, options);
+    if (options.backend == DqnBackend::kBlas) {
+      impl->learner = MakeBlasDqnLearner(state_dim, num_actions, options);
+    } else {
+      SCREENER_ASSIGN_OR_RETURN(impl->learner,
+                                MakeTorchDqnLearner(state_dim, num_actions, options));
+    }
     impl->learner->Load(InitialWeights(state_dim, num_actions, options, seed));
     impl->batch = EmptyBatch(static_cast<std::size_t>(options.batch_size), state_dim, num_actions);
     impl->q.resize(num_actions);

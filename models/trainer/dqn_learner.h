@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/status.h"
 #include "models/agent/q_policy.h"
 #include "models/trainer/dqn.h"
 
@@ -48,7 +49,14 @@ class DqnLearner {
 
 std::unique_ptr<DqnLearner> MakeBlasDqnLearner(std::size_t state_dim, std::size_t num_actions,
                                                const DqnOptions& options);
-std::unique_ptr<DqnLearner> MakeTorchDqnLearner(std::size_t state_dim, std::size_t num_actions,
-                                                const DqnOptions& options);
+// The libtorch learner lives in the libtorch plugin (common/torch_plugin.h):
+// kFailedPrecondition when the plugin cannot be opened.
+Result<std::unique_ptr<DqnLearner>> MakeTorchDqnLearner(std::size_t state_dim,
+                                                        std::size_t num_actions,
+                                                        const DqnOptions& options);
+// The plugin's entry point for it (models/torch/plugin.cpp).
+inline constexpr char kMakeTorchDqnLearnerSymbol[] = "screener_torch_make_dqn_learner";
+using MakeTorchDqnLearnerFn = void (*)(std::size_t state_dim, std::size_t num_actions,
+                                       const DqnOptions& options, std::unique_ptr<DqnLearner>* out);
 
 }  // namespace screener

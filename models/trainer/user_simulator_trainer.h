@@ -42,4 +42,13 @@ Result<UserSimulator> TrainUserSimulator(const std::vector<std::size_t>& questio
                                          std::size_t num_questions, std::size_t dim,
                                          const UserSimulatorOptions& options, std::uint64_t seed);
 
+// The training runs in the libtorch plugin (common/torch_plugin.h):
+// kFailedPrecondition when the plugin cannot be opened. Its entry point
+// (models/torch/plugin.cpp):
+inline constexpr char kTrainUserSimulatorSymbol[] = "screener_torch_train_user_simulator";
+using TrainUserSimulatorFn = void (*)(const std::vector<std::size_t>& questions,
+                                      const std::vector<float>& targets, std::size_t num_questions,
+                                      std::size_t dim, const UserSimulatorOptions& options,
+                                      std::uint64_t seed, Result<UserSimulator>* out);
+
 }  // namespace screener

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "models/text/wordpiece.h"
-#include "models/torchscript/torchscript_encoder.h"
+#include "models/torch/torchscript_encoder.h"
 
 namespace screener {
 namespace {

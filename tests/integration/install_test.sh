@@ -18,6 +18,9 @@ P="$ROOT/opt/screener"
 check "cmake --install" env DESTDIR="$ROOT" cmake --install "$BIN/.." --prefix /opt/screener
 check "binaries installed" test -x "$P/bin/screener" -a -x "$P/bin/screener-lab" -a -x "$P/bin/screener-server"
 check "schema installed" test -s "$P/share/screener/schema/questions.json"
+check "the libtorch plugin installed where the binaries look" test -s "$P/lib/screener/libscreener-torch.so"
+check "the installed binaries link no libtorch (they open the plugin)" \
+  sh -c "! ldd '$P/bin/screener-server' '$P/bin/screener-lab' | grep -q libtorch"
 check "bash completions installed" grep -q "complete -F _screener_lab screener-lab" \
   "$P/share/bash-completion/completions/screener-lab"
 if command -v help2man >/dev/null; then
@@ -25,7 +28,25 @@ if command -v help2man >/dev/null; then
 fi
 cd "$TMP"
 check "the installed screener-lab runs with its installed schema" \
-  env -u SCREENER_SCHEMA_DIR "$P/bin/screener-lab" synth --participants 4 --out "$TMP/syn"
+  env -u SCREENER_SCHEMA_DIR "$P/bin/screener-lab" synth --participants 12 --mci-fraction 0.4 --seed 5 --out "$TMP/syn"
+# The libtorch DQN backend runs in the plugin: the installed screener-lab
+# opens the installed plugin, and says where it looked without it.
+check "the installed screener-lab imports" env -u SCREENER_SCHEMA_DIR -u SCREENER_TORCH_PLUGIN \
+  "$P/bin/screener-lab" import "$TMP/syn/transcripts.jsonl" --labels "$TMP/syn/labels.csv" --out "$TMP/c"
+check "the installed screener-lab trains with the installed plugin" \
+  env -u SCREENER_SCHEMA_DIR -u SCREENER_TORCH_PLUGIN "$P/bin/screener-lab" train --corpus "$TMP/c" \
+  --out "$TMP/bundle" --profile quick --quiet --episodes 2 --dqn-backend torch
+mv "$P/lib/screener/libscreener-torch.so" "$TMP/plugin.so"
+if env -u SCREENER_SCHEMA_DIR -u SCREENER_TORCH_PLUGIN "$P/bin/screener-lab" train --corpus "$TMP/c" \
+  --out "$TMP/bundle2" --profile quick --quiet --episodes 2 --dqn-backend torch 2>"$TMP/err"; then
+  check "without the plugin, training fails" false
+else
+  check "without the plugin, the error names where it looked" \
+    grep -q "$P/bin/../lib/screener/libscreener-torch.so" "$TMP/err"
+fi
+check "without the plugin, no bundle is left" test ! -e "$TMP/bundle2"
+mv "$TMP/plugin.so" "$P/lib/screener/libscreener-torch.so"
+
 echo '{"version": 1, "questions": "damaged"}' >"$P/share/screener/schema/questions.json"
 if env -u SCREENER_SCHEMA_DIR "$P/bin/screener-lab" synth --participants 4 --out "$TMP/syn2" 2>"$TMP/err"; then
   check "a damaged installed schema is what the installed binary reads" false
@@ -62,6 +83,8 @@ check "the container's runtime packages cover the binaries' libraries (missing:$
   test -z "$missing"
 dpkg-deb -c "$deb" >"$TMP/contents"
 check "the .deb installs under /usr" grep -q './usr/bin/screener-server$' "$TMP/contents"
+check "the .deb carries the libtorch plugin" grep -q './usr/lib/screener/libscreener-torch.so$' "$TMP/contents"
+check "the .deb depends on libtorch (for the plugin)" sh -c "dpkg-deb -f '$deb' Depends | grep -q libtorch"
 dpkg-deb -x "$deb" "$TMP/debroot"
 check "the packaged screener-server runs" sh -c "'$TMP/debroot/usr/bin/screener-server' --version | grep -q screener-server"
 check "the packaged schema is where the binaries look" test -s "$TMP/debroot/usr/share/screener/schema/questions.json"

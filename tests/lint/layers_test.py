@@ -3,12 +3,14 @@
 
 1. Includes: a source file in folder F includes project headers only from the
    folders F may use (LAYERS below); tests and benchmarks may use any.
-2. libtorch headers appear only in the folders that may link libtorch.
+2. libtorch headers appear only in the libtorch plugin (models/torch), but
+   for libtorch's version header in models/learn/versions.cpp.
 3. The synthetic generator (models/cohort) is linked by no learning target:
    only the offline tool screener-lab (which generates cohorts) and tests.
-4. Link graph (cmake --graphviz of the build tree): the plain-C++ targets reach
-   no libtorch; screener-server reaches it only through screener_torchscript;
-   the client `screener` reaches none, and `ldd` of the built client lists none.
+4. Link graph (cmake --graphviz of the build tree): no library or program
+   reaches libtorch or the plugin's code at link time (they open the plugin,
+   common/torch_plugin.h), and `ldd` of the three built programs lists no
+   libtorch.
 
 Usage: layers_test.py SOURCE_DIR BUILD_DIR. Prints each finding as
 `file:line: problem` and exits 1 when there is one.
@@ -24,34 +26,38 @@ LAYERS = {
     'common': [],
     'common/api': ['common'],
     'models/text': ['common'],
-    'models/torchscript': ['common', 'models/text'],
     'models/learn': ['common', 'models/text'],
     'models/cohort': ['common'],
     'models/agent': ['common', 'models/text'],
     'models/runtime': ['common', 'models/text', 'models/agent'],
-    'models/trainer': ['common', 'models/text', 'models/torchscript', 'models/learn',
-                       'models/agent', 'models/runtime'],
-    'models/eval': ['common', 'models/text', 'models/torchscript', 'models/learn',
-                    'models/agent', 'models/runtime', 'models/trainer'],
-    'models/tools': ['common', 'models/text', 'models/torchscript', 'models/learn',
-                     'models/cohort', 'models/agent', 'models/runtime', 'models/trainer',
-                     'models/eval'],
+    'models/trainer': ['common', 'models/text', 'models/learn', 'models/agent', 'models/runtime'],
+    'models/torch': ['common', 'models/text', 'models/learn', 'models/agent', 'models/runtime',
+                     'models/trainer'],
+    'models/eval': ['common', 'models/text', 'models/learn', 'models/agent', 'models/runtime',
+                    'models/trainer'],
+    'models/tools': ['common', 'models/text', 'models/learn', 'models/cohort', 'models/agent',
+                     'models/runtime', 'models/trainer', 'models/eval'],
     'server/store': ['common'],
     'server/service': ['common', 'common/api', 'models/text', 'models/agent', 'models/runtime',
                        'server/store'],
-    'server': ['common', 'common/api', 'models/text', 'models/torchscript', 'models/agent',
-               'models/runtime', 'server/store', 'server/service'],
+    'server': ['common', 'common/api', 'models/text', 'models/agent', 'models/runtime',
+               'server/store', 'server/service'],
     'server/tools': ['server'],
     'client': ['common', 'common/api', 'models/text', 'models/agent', 'models/runtime',
                'server/store'],
     'client/cli': ['client'],
 }
-TORCH_FOLDERS = {'models/torchscript', 'models/learn', 'models/trainer', 'models/eval',
-                 'models/tools'}
-# Targets that must not reach libtorch at link time.
+TORCH_FOLDERS = {'models/torch'}
+# The one libtorch header outside the plugin: the version recorded in results.
+TORCH_HEADER_EXCEPTIONS = {('models/learn/versions.cpp', 'torch/version.h')}
+# Targets that must not reach libtorch (or the plugin's code) at link time.
 PLAIN_TARGETS = ['screener_common', 'screener_api', 'screener_text', 'screener_cohort',
-                 'screener_agent', 'screener_runtime', 'screener_store', 'screener_service',
-                 'screener_client', 'screener']
+                 'screener_learn', 'screener_agent', 'screener_runtime', 'screener_trainer',
+                 'screener_eval', 'screener_lab', 'screener_store', 'screener_service',
+                 'screener_server', 'screener_client', 'screener', 'screener-lab',
+                 'screener-server']
+# Programs whose `ldd` must list no libtorch.
+PLAIN_PROGRAMS = ['screener', 'screener-lab', 'screener-server']
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
 
@@ -87,7 +93,8 @@ def check_includes(src, findings):
                         continue
                     kind, target = m.groups()
                     if kind == '<' and (target.startswith('torch/') or target.startswith('ATen/')):
-                        if layer not in TORCH_FOLDERS:
+                        if layer not in TORCH_FOLDERS and \
+                                (rel, target) not in TORCH_HEADER_EXCEPTIONS:
                             findings.append(f'{rel}:{n}: libtorch header <{target}> outside '
                                             f'the libtorch layers')
                         continue
@@ -141,7 +148,11 @@ def reaches_torch(start, names, edges, stop=()):
             continue
         seen.add(node)
         label = names[node]
-        if 'torch' in label.lower() and label != 'screener_torchscript' or 'c10' in label:
+        if label == 'screener_torch':
+            # The plugin is a MODULE library: CMake cannot link it, so an edge
+            # to it is a build-order dependency (built with the program).
+            continue
+        if 'torch' in label.lower() or 'c10' in label:
             return trail
         if label in stop:
             continue
@@ -158,24 +169,19 @@ def check_links(build, findings):
         trail = reaches_torch(by_name[t], names, edges)
         if trail:
             findings.append(f'{t}: links libtorch through ' + ' -> '.join(trail))
-    if 'screener-server' in by_name:
-        trail = reaches_torch(by_name['screener-server'], names, edges,
-                              stop=('screener_torchscript',))
-        if trail:
-            findings.append('screener-server: reaches libtorch other than through '
-                            'screener_torchscript: ' + ' -> '.join(trail))
 
 
 def check_ldd(build, findings):
-    """The built client loads no libtorch (the link graph could miss a flag)."""
-    exe = os.path.join(build, 'bin', 'screener')
-    if not os.path.exists(exe):
-        findings.append(f'{exe}: not built')
-        return
-    out = subprocess.run(['ldd', exe], capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        if 'torch' in line or 'libc10' in line:
-            findings.append(f'{exe}: loads {line.strip()}')
+    """The built programs load no libtorch (the link graph could miss a flag)."""
+    for program in PLAIN_PROGRAMS:
+        exe = os.path.join(build, 'bin', program)
+        if not os.path.exists(exe):
+            findings.append(f'{exe}: not built')
+            continue
+        out = subprocess.run(['ldd', exe], capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            if 'torch' in line or 'libc10' in line:
+                findings.append(f'{exe}: loads {line.strip()}')
 
 
 def main():

@@ -1,6 +1,6 @@
-#include "models/torchscript/any_encoder.h"
+#include "models/text/any_encoder.h"
 
-#include "models/torchscript/torchscript_encoder.h"
+#include "common/torch_plugin.h"
 
 namespace screener {
 
@@ -12,8 +12,12 @@ Result<std::unique_ptr<Encoder>> MakeAnyEncoder(const EncoderSpec& spec,
     return Status::InvalidArgument(
         "torchscript: needs a module (--model FILE.pt) and its vocabulary (--vocab vocab.txt)");
   SCREENER_ASSIGN_OR_RETURN(
-      auto e, TorchscriptEncoder::Load(spec.torchscript_module, spec.torchscript_vocab, {}));
-  return std::unique_ptr<Encoder>(std::move(e));
+      auto load, TorchPluginFunction<LoadTorchscriptEncoderFn>(kLoadTorchscriptEncoderSymbol,
+                                                               "the torchscript encoder"));
+  Result<std::unique_ptr<Encoder>> out =
+      Status::Internal("the torchscript encoder returned nothing");
+  load(spec.torchscript_module, spec.torchscript_vocab, &out);
+  return out;
 }
 
 }  // namespace screener

@@ -6,8 +6,8 @@
 #include <limits>
 #include <tuple>
 
-#include "models/learn/fused_adam.h"
-#include "models/trainer/dqn_learner.h"
+#include "models/torch/fused_adam.h"
+#include "models/torch/torch_entries.h"
 
 namespace screener {
 namespace {
@@ -140,8 +140,8 @@ double TorchDqnLearner::Update(const DqnBatch& b) {
 
 }  // namespace
 
-std::unique_ptr<DqnLearner> MakeTorchDqnLearner(std::size_t state_dim, std::size_t num_actions,
-                                                const DqnOptions& options) {
+std::unique_ptr<DqnLearner> MakeDqnLearnerWithTorch(std::size_t state_dim, std::size_t num_actions,
+                                                    const DqnOptions& options) {
   return std::make_unique<TorchDqnLearner>(state_dim, num_actions, options);
 }
 

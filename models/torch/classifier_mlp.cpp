@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "models/learn/classifier_internal.h"
-#include "models/learn/torch_threads.h"
+#include "models/torch/torch_entries.h"
 
 namespace screener::classifier_internal {
 namespace {
@@ -125,7 +125,7 @@ class MlpClassifier final : public Classifier {
     const std::uint64_t model_seed = DeriveSeed(seed, kStreamModel);
 
     try {
-      TorchThreadsScope threads(options_.num_threads);
+      AtenThreadsScope threads(options_.num_threads);
       // Hidden size by inner CV; the grid is ascending and only a strictly
       // better AUC wins, so ties go to the smaller network.
       int best_hidden = options_.hidden_grid.front();
@@ -242,8 +242,12 @@ class MlpClassifier final : public Classifier {
 
 }  // namespace
 
-std::unique_ptr<Classifier> MakeMlpClassifier(const MlpOptions& options) {
-  return std::make_unique<MlpClassifier>(options);
+}  // namespace screener::classifier_internal
+
+namespace screener {
+
+std::unique_ptr<Classifier> MakeMlpClassifierWithTorch(const MlpOptions& options) {
+  return std::make_unique<classifier_internal::MlpClassifier>(options);
 }
 
-}  // namespace screener::classifier_internal
+}  // namespace screener

@@ -1,7 +1,5 @@
-// User simulator training with libtorch; the weights are exported to the
-// plain-C++ UserSimulator.
-#include "models/trainer/user_simulator_trainer.h"
-
+// User simulator training with libtorch (models/trainer/user_simulator_trainer.h
+// states the contract); the weights are exported to the plain-C++ UserSimulator.
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
@@ -11,8 +9,9 @@
 #include <limits>
 
 #include "common/random.h"
-#include "models/learn/fused_adam.h"
-#include "models/learn/torch_util.h"
+#include "models/torch/fused_adam.h"
+#include "models/torch/torch_entries.h"
+#include "models/torch/torch_util.h"
 
 namespace screener {
 namespace {
@@ -189,10 +188,11 @@ UserSimulator::Weights WeightsOf(SimNet& net, const SimulatorData& d, int hidden
 
 }  // namespace
 
-Result<UserSimulator> TrainUserSimulator(const std::vector<std::size_t>& questions,
-                                         const std::vector<float>& targets,
-                                         std::size_t num_questions, std::size_t dim,
-                                         const UserSimulatorOptions& options, std::uint64_t seed) {
+Result<UserSimulator> TrainUserSimulatorWithTorch(const std::vector<std::size_t>& questions,
+                                                  const std::vector<float>& targets,
+                                                  std::size_t num_questions, std::size_t dim,
+                                                  const UserSimulatorOptions& options,
+                                                  std::uint64_t seed) {
   const SimulatorData data{questions, targets, num_questions, dim};
   SCREENER_RETURN_IF_ERROR(CheckSimulatorInputs(data, options));
   try {

@@ -1,4 +1,4 @@
-#include "models/torchscript/torchscript_encoder.h"
+#include "models/torch/torchscript_encoder.h"
 
 #include <ATen/Parallel.h>
 #include <gmock/gmock.h>
