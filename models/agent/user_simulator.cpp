@@ -1,5 +1,5 @@
 // UserSimulator: inference on exported weights (training is
-// models/trainer/user_simulator_trainer.cpp).
+// models/torch/user_simulator_trainer.cpp).
 #include "models/agent/user_simulator.h"
 
 #include <algorithm>
