@@ -25,7 +25,7 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update -q \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
        libtorch1.13 libopenblas0-pthread libfasttext0 liblinear4 libspdlog1.10 libfmt9 \
-       libboost-system1.74.0 libsqlite3-0 libssl3 ca-certificates \
+       libboost-system1.74.0 libsqlite3-0 libjemalloc2 libssl3 ca-certificates \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin screener \
     && mkdir -p /data && chown screener:screener /data

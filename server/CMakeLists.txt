@@ -24,6 +24,13 @@ screener_library(screener_server
 
 add_executable(screener-server tools/screener_server_main.cpp)
 target_link_libraries(screener-server PRIVATE screener_server)
+# jemalloc as the server's malloc (docs/dependencies.md): about 11% less CPU per
+# durable turn than glibc's (docs/benchmarks.md). Not under the sanitizers,
+# which bring their own allocator.
+if(NOT SCREENER_SANITIZE)
+  find_library(JEMALLOC_LIBRARY NAMES jemalloc REQUIRED)
+  target_link_libraries(screener-server PRIVATE ${JEMALLOC_LIBRARY})
+endif()
 # A bundle of the TorchScript encoder opens the libtorch plugin (common/torch_plugin.h).
 add_dependencies(screener-server screener_torch)
 # Where scripts/build puts the built page (client/web): served by default.
