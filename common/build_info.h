@@ -19,6 +19,13 @@ struct BuildInfo {
 const BuildInfo& GetBuildInfo();
 
 // "<binary> <version> (commit <commit>, <build type> build)", one line.
+// "version commit build_type": what the libtorch plugin and the programs
+// compare (common/torch_plugin.h).
+inline std::string BuildId() {
+  const BuildInfo& b = GetBuildInfo();
+  return b.version + " " + b.commit + " " + b.build_type;
+}
+
 inline std::string VersionLine(const std::string& binary) {
   const BuildInfo& b = GetBuildInfo();
   return binary + " " + b.version + " (commit " + b.commit + ", " + b.build_type + " build)";

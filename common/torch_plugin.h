@@ -11,8 +11,9 @@
 // tree's build/lib/screener, an installed prefix's lib/screener).
 //
 // Errors: kFailedPrecondition when the module cannot be opened (the message
-// names the path, the loader's reason and what needs it) or lacks a symbol
-// (a module of another build).
+// names the path, the loader's reason and what needs it), comes from another
+// build than the program (when the program said which, ExpectTorchPluginBuild)
+// or lacks a symbol. A failed open is not retried within the process.
 //
 // Thread-safety: all functions may be called from any thread; the module is
 // opened at most once per process and never closed (objects it made may
@@ -41,5 +42,14 @@ Result<Fn> TorchPluginFunction(const char* symbol, const char* needed_for) {
 
 // True once the plugin has been opened (never opens it).
 bool TorchPluginLoaded();
+
+// The build the plugin must come from (the programs pass their BuildInfo's
+// version, commit and build type, common/build_info.h, before anything opens
+// it). Unset (tests): any plugin with the entry points is used.
+void ExpectTorchPluginBuild(std::string build);
+
+// The plugin's entry point that names its build (models/torch/plugin.cpp).
+inline constexpr char kTorchPluginBuildSymbol[] = "screener_torch_build";
+using TorchPluginBuildFn = const char* (*)();
 
 }  // namespace screener

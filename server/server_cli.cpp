@@ -20,6 +20,7 @@
 #include "common/build_info.h"
 #include "common/catalogue.h"
 #include "common/cli_conventions.h"
+#include "common/torch_plugin.h"
 #include "models/runtime/bundle.h"
 #include "models/text/any_encoder.h"
 #include "server/admin_cli.h"
@@ -275,6 +276,7 @@ void AddServeOptions(CLI::App& app, ServeArgs* a) {
 }  // namespace
 
 int RunServerCli(int argc, char** argv) {
+  ExpectTorchPluginBuild(BuildId());
   CLI::App app{"screener-server: the MCI screening service (HTTP/JSON)"};
   AddCliConventions(&app, VersionLine("screener-server"));
   ServeArgs a;

@@ -60,7 +60,7 @@ screener_unit_tests(common screener_common)
 screener_unit_tests(common/api screener_api)
 screener_unit_tests(models/text screener_text)
 # The libtorch plugin's classes, linked as a static library.
-screener_unit_tests(models/torch screener_torch_impl)
+screener_unit_tests(models/torch screener_torch_impl PLUGIN)
 # blas_mlp_test holds the plain network to libtorch autograd.
 find_package(Torch REQUIRED)
 screener_unit_tests(models/learn screener_learn PLUGIN LINK screener_cohort ${TORCH_LIBRARIES})

@@ -29,6 +29,7 @@ TorchThreadsScope::TorchThreadsScope(int threads) {
   const ThreadFns fns = PluginThreadFns();
   if (fns.set != nullptr) {
     previous_ = fns.get();
+    restore_ = fns.set;
     fns.set(threads);
   }
   // libtorch computes matrix products in whatever BLAS libblas.so.3 is;
@@ -45,7 +46,7 @@ TorchThreadsScope::TorchThreadsScope(int threads) {
 }
 
 TorchThreadsScope::~TorchThreadsScope() {
-  if (previous_ > 0) PluginThreadFns().set(previous_);
+  if (restore_ != nullptr && previous_ > 0) restore_(previous_);
 }
 
 }  // namespace screener

@@ -26,6 +26,7 @@ class TorchThreadsScope {
 
  private:
   int previous_ = 0;
+  TorchSetThreadsFn restore_ = nullptr;  // set when the plugin's count was changed
 };
 
 }  // namespace screener

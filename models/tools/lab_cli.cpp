@@ -6,11 +6,13 @@
 
 #include "common/build_info.h"
 #include "common/cli_conventions.h"
+#include "common/torch_plugin.h"
 #include "models/tools/lab_flags.h"
 
 namespace screener {
 
 int RunLab(int argc, char** argv) {
+  ExpectTorchPluginBuild(BuildId());
   CLI::App app{"screener-lab: offline tool of the Screener MCI screening service"};
   app.require_subcommand(1);
   AddCliConventions(&app, VersionLine("screener-lab"));

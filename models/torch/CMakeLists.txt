@@ -4,10 +4,11 @@
 # (common/torch_plugin.h). screener_torch_impl is the same code as a static
 # library, for the unit tests of its classes.
 #
-# The module carries its own copy of the plain-C++ libraries it uses, so they
+# The module carries its own copy of the plain-C++ libraries it uses (and the
+# build information it names itself by), so they
 # are compiled as position-independent code (-fno-semantic-interposition keeps
 # their calls as direct as in an executable).
-set(_plain screener_common screener_text screener_learn screener_agent)
+set(_plain screener_common screener_text screener_learn screener_agent screener_build_info)
 set_target_properties(${_plain} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 foreach(_t ${_plain})
   target_compile_options(${_t} PRIVATE -fno-semantic-interposition)
@@ -23,9 +24,12 @@ target_link_libraries(screener_torch_impl
   PRIVATE Eigen3::Eigen Threads::Threads)
 
 add_library(screener_torch MODULE plugin.cpp)
-target_link_libraries(screener_torch PRIVATE screener_torch_impl)
-# Every symbol resolved when the module is linked, not when it is opened.
-target_link_options(screener_torch PRIVATE -Wl,--no-undefined)
+target_link_libraries(screener_torch PRIVATE screener_torch_impl screener_build_info)
+# Every symbol resolved when the module is linked, not when it is opened
+# (not under the sanitizers, whose runtime the program brings).
+if(NOT SCREENER_SANITIZE)
+  target_link_options(screener_torch PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(screener_torch PROPERTIES
   OUTPUT_NAME screener-torch
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/screener)

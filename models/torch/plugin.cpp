@@ -1,7 +1,11 @@
 // The entry points of libscreener-torch.so, looked up by name through
 // common/torch_plugin.h. Each is extern "C" (an unmangled name to look up)
-// with C++ parameters, checked against the function type its caller uses;
-// no exception leaves one (the implementations return Status).
+// with C++ parameters, checked against the function type its caller uses.
+// The training and loading entry points return their errors as Status; an
+// exception from libtorch or an allocation (the DQN learner's construction,
+// a learner's or classifier's later calls) reaches the caller as
+// std::exception, as it did when libtorch was linked (DqnTrainer::Create and
+// the classifier's Fit catch it).
 #include <ATen/Parallel.h>
 
 #include <memory>
@@ -9,6 +13,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "common/build_info.h"
+#include "common/torch_plugin.h"
 #include "models/learn/classifier_internal.h"
 #include "models/learn/torch_threads.h"
 #include "models/text/any_encoder.h"
@@ -16,6 +22,11 @@
 #include "models/torch/torchscript_encoder.h"
 
 extern "C" {
+
+const char* screener_torch_build() {
+  static const std::string build = screener::BuildId();
+  return build.c_str();
+}
 
 void screener_torch_make_mlp_classifier(const screener::MlpOptions& options,
                                         std::unique_ptr<screener::Classifier>* out) {
@@ -56,6 +67,7 @@ void screener_torch_set_num_threads(int threads) { at::set_num_threads(threads);
 }  // extern "C"
 
 // Each entry point has the type its caller casts the looked-up address to.
+static_assert(std::is_same_v<decltype(&screener_torch_build), screener::TorchPluginBuildFn>);
 static_assert(std::is_same_v<decltype(&screener_torch_make_mlp_classifier),
                              screener::classifier_internal::MakeMlpClassifierFn>);
 static_assert(

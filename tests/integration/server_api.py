@@ -167,6 +167,12 @@ check("prediction rests on 1 answer", p1["answers"] == 1, str(p1))
 check("early_stop is the bundle's stop rule", p1["early_stop"] == (
     rule["min_answers"] > 0 and p1["answers"] >= rule["min_answers"]
     and max(p1["p_mci"], p1["p_nl"]) >= rule["confidence"]), str((p1, rule)))
+# A bundle of a plain encoder needs no libtorch: after a whole turn the
+# server still has not opened the libtorch plugin (nor libtorch itself).
+with open(f"/proc/{srv.proc.pid}/maps") as fh:
+    maps = fh.read()
+check("a turn of a plain-encoder bundle maps no libtorch",
+      "libtorch" not in maps and "libscreener-torch" not in maps)
 nq = b["next_question"]
 check("agent question has candidates", 1 <= len(nq.get("candidates", [])) <= 3
       and nq["candidates"][0]["id"] == nq["question"]["id"])

@@ -15,6 +15,8 @@
 
 #include "common/corpus.h"
 #include "common/hash.h"
+#include "common/torch_plugin.h"
+#include "models/text/any_encoder.h"
 
 namespace screener {
 namespace {
@@ -452,6 +454,39 @@ TEST_F(TorchscriptEncoderTest, BadOptions) {
   options = {};
   options.num_threads = -1;
   EXPECT_THAT(LoadError(module, options).message(), HasSubstr("num_threads"));
+}
+
+// The way programs reach the encoder: MakeAnyEncoder opens the libtorch
+// plugin (built beside this test) and loads the module there; the vectors
+// are those of the class loaded here directly.
+TEST_F(TorchscriptEncoderTest, MakeAnyEncoderLoadsThroughThePlugin) {
+  const std::string module = SaveModule("mean.pt", kMeanPoolForward);
+  EncoderSpec spec;
+  spec.kind = "torchscript";
+  spec.torchscript_module = module;
+  spec.torchscript_vocab = vocab_;
+  auto via_plugin = MakeAnyEncoder(spec, {}, 1);
+  ASSERT_TRUE(via_plugin.ok()) << via_plugin.status().ToString();
+  EXPECT_TRUE(TorchPluginLoaded());
+  auto direct = LoadOk(module);
+  ASSERT_NE(direct, nullptr);
+  EXPECT_EQ((*via_plugin)->id(), direct->id());
+  std::vector<float> v((*via_plugin)->dim());
+  ASSERT_TRUE((*via_plugin)->Encode("the cat sat.", v.data()).ok());
+  EXPECT_EQ(v, EncodeOne(*direct, "the cat sat."));
+}
+
+TEST_F(TorchscriptEncoderTest, MakeAnyEncoderNamesAModuleThatIsNotTorchscript) {
+  const std::string module = Path("not.pt");
+  std::ofstream(module, std::ios::binary) << "not a module";
+  EncoderSpec spec;
+  spec.kind = "torchscript";
+  spec.torchscript_module = module;
+  spec.torchscript_vocab = vocab_;
+  auto r = MakeAnyEncoder(spec, {}, 1);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(r.status().message(), HasSubstr(module));
 }
 
 }  // namespace
