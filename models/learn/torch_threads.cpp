@@ -24,9 +24,10 @@ ThreadFns PluginThreadFns() {
 
 }  // namespace
 
-TorchThreadsScope::TorchThreadsScope(int threads) {
+TorchThreadsScope::TorchThreadsScope(int threads, Libtorch libtorch) {
   if (threads <= 0) return;
-  const ThreadFns fns = PluginThreadFns();
+  const bool open = libtorch == Libtorch::kOpen || TorchPluginLoaded();
+  const ThreadFns fns = open ? PluginThreadFns() : ThreadFns{};
   if (fns.set != nullptr) {
     previous_ = fns.get();
     restore_ = fns.set;

@@ -17,9 +17,13 @@ using TorchSetThreadsFn = void (*)(int threads);
 // their first libtorch call meanwhile start from this count. A scope opens the
 // libtorch plugin, so that work inside it that reaches libtorch runs at this
 // count; when the plugin cannot be opened only OpenBLAS's count is set.
+// A scope whose work cannot reach libtorch (the OpenBLAS DQN backend) passes
+// Libtorch::kIfOpen: it sets libtorch's count only if the plugin is already
+// open, so a program that needs no libtorch never opens it.
 class TorchThreadsScope {
  public:
-  explicit TorchThreadsScope(int threads);
+  enum class Libtorch { kOpen, kIfOpen };
+  explicit TorchThreadsScope(int threads, Libtorch libtorch = Libtorch::kOpen);
   ~TorchThreadsScope();
   TorchThreadsScope(const TorchThreadsScope&) = delete;
   TorchThreadsScope& operator=(const TorchThreadsScope&) = delete;

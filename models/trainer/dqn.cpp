@@ -412,7 +412,9 @@ Result<QPolicy> TrainAgent(DialogueEnvironment* env, const std::vector<AgentPart
                            const std::function<void(const TrainProgress&)>& progress,
                            AgentTrainReport* report) {
   SCREENER_RETURN_IF_ERROR(CheckTrainInputs(train, options));
-  TorchThreadsScope threads(options.num_threads);
+  TorchThreadsScope threads(options.num_threads, options.backend == DqnBackend::kTorch
+                                                     ? TorchThreadsScope::Libtorch::kOpen
+                                                     : TorchThreadsScope::Libtorch::kIfOpen);
   const auto start = std::chrono::steady_clock::now();
   SCREENER_ASSIGN_OR_RETURN(
       std::unique_ptr<DqnTrainer> trainer,

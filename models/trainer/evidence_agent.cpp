@@ -141,7 +141,9 @@ Result<QPolicy> TrainEvidenceAgent(const AnswerModel& model,
                                    std::uint64_t seed, EvidenceAgentReport* report) {
   SCREENER_RETURN_IF_ERROR(CheckInputs(model, respondents, catalogue, greeting, options));
   const auto start = std::chrono::steady_clock::now();
-  TorchThreadsScope threads(options.dqn.num_threads);
+  TorchThreadsScope threads(options.dqn.num_threads, options.dqn.backend == DqnBackend::kTorch
+                                                         ? TorchThreadsScope::Libtorch::kOpen
+                                                         : TorchThreadsScope::Libtorch::kIfOpen);
   SCREENER_ASSIGN_OR_RETURN(std::unique_ptr<DqnTrainer> trainer,
                             DqnTrainer::Create(EvidenceState::Dim(catalogue.size()),
                                                catalogue.size(), options.dqn, DeriveSeed(seed, 1)));

@@ -78,6 +78,9 @@ check "missing field named" err_has "rows"
 
 # Train: a bundle whose manifest matches its schema; no overwrite without --force.
 run 0 "train" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2
+# The default training path (OpenBLAS DQN, population simulator) needs no libtorch.
+run 0 "train without the libtorch plugin" env SCREENER_TORCH_PLUGIN=/nonexistent/libscreener-torch.so \
+  "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle-no-torch" --profile quick --quiet --episodes 2
 check "manifest matches schema" $V "$SRC/schema/bundle-manifest.schema.json" "$TMP/bundle/manifest.json"
 run 1 "train again without --force" "$LAB" train --corpus "$TMP/c" --out "$TMP/bundle" --profile quick --quiet --episodes 2
 check "existing bundle reported" err_has "exists"
