@@ -25,6 +25,9 @@ target_link_libraries(screener_torch_impl
 
 add_library(screener_torch MODULE plugin.cpp)
 target_link_libraries(screener_torch PRIVATE screener_torch_impl screener_build_info)
+# Only plugin.cpp's entry points are exported: the copies of the static
+# libraries inside stay the module's own (bound locally, never interposed).
+target_link_options(screener_torch PRIVATE -Wl,--exclude-libs,ALL)
 # Every symbol resolved when the module is linked, not when it is opened
 # (not under the sanitizers, whose runtime the program brings).
 if(NOT SCREENER_SANITIZE)
