@@ -1,7 +1,11 @@
 // Runs one job per split on a pool of worker threads (the evaluation's
 // harnesses): job s's result lands at index s whatever thread ran it, so
-// results do not depend on the thread count. Each worker limits libtorch to
-// one intra-op thread.
+// results do not depend on the thread count. Each worker limits OpenBLAS,
+// and libtorch if the plugin is open, to one thread; the worker does not open
+// the plugin itself: work that reaches libtorch opens it in a scope of its
+// own (TrainSimulators, a torch DQN backend's training) or was loaded before
+// the workers start (a TorchScript encoder), so an evaluation that needs no
+// libtorch never loads it.
 //
 // Errors: the first failing split's status, in split order.
 // Thread-safety: `run` is called concurrently for different splits;
@@ -30,7 +34,7 @@ Result<std::vector<T>> RunSplitsInParallel(std::size_t count, int threads,
   int done = 0;
   std::mutex mu;
   auto worker = [&] {
-    TorchThreadsScope one(1);
+    TorchThreadsScope one(1, TorchThreadsScope::Libtorch::kIfOpen);
     for (std::size_t s = next++; s < count; s = next++) {
       outputs[s] = run(s);
       std::lock_guard<std::mutex> lock(mu);
