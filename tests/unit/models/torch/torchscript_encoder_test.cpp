@@ -90,6 +90,15 @@ class TorchscriptEncoderTest : public ::testing::Test {
     return v;
   }
 
+  // The encoder spec a program passes to MakeAnyEncoder for `module`.
+  EncoderSpec SpecOf(const std::string& module) const {
+    EncoderSpec spec;
+    spec.kind = "torchscript";
+    spec.torchscript_module = module;
+    spec.torchscript_vocab = vocab_;
+    return spec;
+  }
+
   std::filesystem::path dir_;
   std::string vocab_;
 };
@@ -461,11 +470,7 @@ TEST_F(TorchscriptEncoderTest, BadOptions) {
 // are those of the class loaded here directly.
 TEST_F(TorchscriptEncoderTest, MakeAnyEncoderLoadsThroughThePlugin) {
   const std::string module = SaveModule("mean.pt", kMeanPoolForward);
-  EncoderSpec spec;
-  spec.kind = "torchscript";
-  spec.torchscript_module = module;
-  spec.torchscript_vocab = vocab_;
-  auto via_plugin = MakeAnyEncoder(spec, {}, 1);
+  auto via_plugin = MakeAnyEncoder(SpecOf(module), {}, 1);
   ASSERT_TRUE(via_plugin.ok()) << via_plugin.status().ToString();
   EXPECT_TRUE(TorchPluginLoaded());
   auto direct = LoadOk(module);
@@ -479,11 +484,7 @@ TEST_F(TorchscriptEncoderTest, MakeAnyEncoderLoadsThroughThePlugin) {
 TEST_F(TorchscriptEncoderTest, MakeAnyEncoderNamesAModuleThatIsNotTorchscript) {
   const std::string module = Path("not.pt");
   std::ofstream(module, std::ios::binary) << "not a module";
-  EncoderSpec spec;
-  spec.kind = "torchscript";
-  spec.torchscript_module = module;
-  spec.torchscript_vocab = vocab_;
-  auto r = MakeAnyEncoder(spec, {}, 1);
+  auto r = MakeAnyEncoder(SpecOf(module), {}, 1);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(r.status().message(), HasSubstr(module));
