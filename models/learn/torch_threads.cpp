@@ -12,7 +12,7 @@ struct ThreadFns {
   TorchSetThreadsFn set = nullptr;
 };
 
-// libtorch's thread functions in the plugin, opening it (every scope's work
+// libtorch's thread functions in the plugin, opening it (a kOpen scope's work
 // may reach libtorch); both null when it cannot be opened: then nothing here
 // runs libtorch, and whatever needs it reports the plugin's error itself.
 ThreadFns PluginThreadFns() {
